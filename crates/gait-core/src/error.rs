@@ -1,0 +1,41 @@
+//! The crate's error types.
+//!
+//! Each module owns the error of its own concern ([`crate::robot::ModelError`] for loading,
+//! [`crate::stage1::PlanError`] for the LIPM planner, [`crate::multibody::IkError`] for inverse
+//! kinematics, [`crate::preview::PreviewError`] for the preview controller). Errors that can be
+//! raised on a hot path are `Copy`. [`Error`] gathers them for callers that do not care which
+//! stage failed.
+
+use thiserror::Error as ThisError;
+
+/// A buffer or vector of the wrong length.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ThisError)]
+#[error("{name} has length {got}, expected {expected}")]
+pub struct SizeError {
+    /// What was passed (e.g. `"q"`).
+    pub name: &'static str,
+    /// The length required.
+    pub expected: usize,
+    /// The length received.
+    pub got: usize,
+}
+
+/// Any error of the crate.
+#[derive(Debug, Clone, PartialEq, ThisError)]
+pub enum Error {
+    /// Loading or validating a robot model failed.
+    #[error(transparent)]
+    Model(#[from] crate::robot::ModelError),
+    /// The walking command cannot be planned.
+    #[error(transparent)]
+    Plan(#[from] crate::stage1::PlanError),
+    /// Inverse kinematics failed.
+    #[error(transparent)]
+    Ik(#[from] crate::multibody::IkError),
+    /// The preview controller was given invalid parameters.
+    #[error(transparent)]
+    Preview(#[from] crate::preview::PreviewError),
+    /// A vector of the wrong length.
+    #[error(transparent)]
+    Size(#[from] SizeError),
+}

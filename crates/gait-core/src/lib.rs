@@ -1,0 +1,30 @@
+//! # gait-core
+//!
+//! A two-stage walking-pattern generator for humanoid robots, after Kryczka et al.,
+//! "Hybrid gait pattern generator capable of rapid and dynamically consistent pattern
+//! regeneration" (URAI 2013).
+//!
+//! 1. **Stage 1** ([`stage1`]) plans with the Linear Inverted Pendulum: footsteps and their
+//!    timing from apex velocities and step lengths (orbital energy), lateral placement onto a
+//!    limit cycle, a start from standing and a stop, and the preliminary references of feet,
+//!    hands, waist and ZMP.
+//! 2. **Stage 2** ([`preview`], filter) is Kajita's ZMP preview control with the multibody
+//!    ZMP of the whole robot ([`multibody`]) in the loop.
+//!
+//! ## Units and frames
+//! SI units and radians everywhere. The world frame has `z` up, `x` the walking direction and
+//! `y` to the left; the ground is the plane `z = 0`. Transforms are named `a_from_b`.
+//!
+//! ## Limitations
+//! See the module docs; URDF fields not used by the generator (transmissions, gazebo tags,
+//! dynamics damping/friction, mimic joints, visual materials) are ignored.
+#![deny(missing_docs)]
+
+pub mod error;
+pub mod math;
+pub mod multibody;
+pub mod preview;
+pub mod robot;
+pub mod stage1;
+
+pub use error::{Error, SizeError};

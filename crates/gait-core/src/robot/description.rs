@@ -1,0 +1,138 @@
+//! The robot description: what the generator needs to know about a robot beyond its URDF.
+//!
+//! A description is a TOML file beside the URDF (see `models/README.md` for the bundled
+//! humanoid's), or the same values built in code for a third-party URDF. Every length is in
+//! metres, every angle in radians.
+//!
+//! ```toml
+//! name = "gaitbot"
+//! urdf = "gaitbot.urdf"            # relative to the description file
+//! base_link = "waist"              # the floating base; the waist the filter moves
+//!
+//! [feet]
+//! left_sole = "l_sole"             # frames at the centre of each sole, z along the normal
+//! right_sole = "r_sole"
+//! sole_length = 0.22               # along the foot's x
+//! sole_width = 0.13                # along the foot's y
+//!
+//! [legs]                           # six joints each, from the hip to the ankle
+//! left = ["l_hip_yaw", "l_hip_roll", "l_hip_pitch", "l_knee", "l_ankle_pitch", "l_ankle_roll"]
+//! right = ["r_hip_yaw", "r_hip_roll", "r_hip_pitch", "r_knee", "r_ankle_pitch", "r_ankle_roll"]
+//!
+//! [hands]                          # optional: hand frames that follow the waist
+//! left = "l_hand"
+//! right = "r_hand"
+//!
+//! [nominal]                        # the walking posture, feet flat and side by side
+//! foot_separation = 0.19           # lateral distance between the sole centres
+//! com_height = 0.80                # CoM height above the ground in this posture
+//! joints = { l_knee = 0.6, r_knee = 0.6 }   # others are zero
+//!
+//! [limits]                         # step workspace
+//! max_stride = 0.35                # longest step along x between the two feet
+//! min_step_width = 0.12            # lateral distance between the feet: legs never cross
+//! max_step_width = 0.30
+//! ```
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+
+/// Sole frames and sole size.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeetDescription {
+    /// Name of the left sole frame (a link, or a frame attached by a fixed joint).
+    pub left_sole: String,
+    /// Name of the right sole frame.
+    pub right_sole: String,
+    /// Sole length along the foot's x axis (m).
+    pub sole_length: f64,
+    /// Sole width along the foot's y axis (m).
+    pub sole_width: f64,
+}
+
+/// The two leg chains, hip first.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LegsDescription {
+    /// Left leg joint names, from the hip to the ankle (six revolute joints).
+    pub left: Vec<String>,
+    /// Right leg joint names, from the hip to the ankle.
+    pub right: Vec<String>,
+}
+
+/// A left/right pair of frame names (hands).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PairDescription {
+    /// Left frame name.
+    pub left: String,
+    /// Right frame name.
+    pub right: String,
+}
+
+/// Arm chains (joint names, shoulder first). Optional: arms are held in the nominal posture.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmsDescription {
+    /// Left arm joint names.
+    #[serde(default)]
+    pub left: Vec<String>,
+    /// Right arm joint names.
+    #[serde(default)]
+    pub right: Vec<String>,
+}
+
+/// The nominal walking posture.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NominalDescription {
+    /// Lateral distance between the two sole centres when standing (m).
+    pub foot_separation: f64,
+    /// CoM height above the ground in the nominal posture (m): the LIPM height.
+    pub com_height: f64,
+    /// Joint angles of the posture (rad); joints not named are zero. The legs' angles are
+    /// recomputed by inverse kinematics; they serve as the knee-bend hint and the IK seed.
+    #[serde(default)]
+    pub joints: BTreeMap<String, f64>,
+}
+
+/// Step workspace limits.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsDescription {
+    /// Longest step along x between the two sole centres (m).
+    pub max_stride: f64,
+    /// Smallest lateral distance between the sole centres (m).
+    pub min_step_width: f64,
+    /// Largest lateral distance between the sole centres (m).
+    pub max_step_width: f64,
+}
+
+/// Everything the generator needs to know about a robot beyond its URDF.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotDescription {
+    /// Robot name.
+    pub name: String,
+    /// Path of the URDF, relative to the description file (absent when built in code).
+    #[serde(default)]
+    pub urdf: Option<String>,
+    /// The floating-base link (the waist).
+    pub base_link: String,
+    /// Sole frames and size.
+    pub feet: FeetDescription,
+    /// Leg chains.
+    pub legs: LegsDescription,
+    /// Arm chains.
+    #[serde(default)]
+    pub arms: ArmsDescription,
+    /// Hand frames, if any.
+    #[serde(default)]
+    pub hands: Option<PairDescription>,
+    /// The nominal posture.
+    pub nominal: NominalDescription,
+    /// Step limits.
+    pub limits: LimitsDescription,
+}

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The whole test suite, Rust and Python, from a fresh machine:
+# installs the package with its test extras, then runs cargo test and pytest.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+python3 -m pip install --quiet --disable-pip-version-check ".[test]"
+cargo test --workspace --exclude gait-py --release
+python3 -m pytest -q tests
