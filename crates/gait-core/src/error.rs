@@ -22,6 +22,7 @@ pub struct SizeError {
 
 /// Any error of the crate.
 #[derive(Debug, Clone, PartialEq, ThisError)]
+#[non_exhaustive]
 pub enum Error {
     /// Loading or validating a robot model failed.
     #[error(transparent)]

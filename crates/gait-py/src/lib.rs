@@ -1,9 +1,14 @@
-//! Python bindings of `gait-core`: conversions and error mapping only.
+//! Python bindings of `gait-core`: conversions and error mapping only; no algorithm lives
+//! here. The compiled module is `gait._gait`; `python/gait/__init__.py` re-exports the public
+//! API.
 use pyo3::prelude::*;
 
-/// The compiled module `gait._gait`; the public API is re-exported by `gait/__init__.py`.
+mod errors;
+
+/// The compiled module `gait._gait`.
 #[pymodule]
 fn _gait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
     Ok(())
 }

@@ -4,6 +4,7 @@ use thiserror::Error;
 
 /// Inverse kinematics failed.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
 pub enum IkError {
     /// The sole target is out of the leg's reach.
     #[error("leg cannot reach its target: {distance} m beyond reach")]

@@ -4,6 +4,7 @@ use thiserror::Error;
 
 /// Invalid preview-control parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
 pub enum PreviewError {
     /// A parameter is out of its range.
     #[error("{name} = {value} is invalid: {expected}")]

@@ -8,6 +8,7 @@ use thiserror::Error;
 
 /// Loading or validating a robot model failed. The message names the offending element.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum ModelError {
     /// A file could not be read.
     #[error("cannot read {path}: {reason}")]

@@ -4,6 +4,7 @@ use thiserror::Error;
 
 /// The walking command cannot be planned.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
 pub enum PlanError {
     /// A parameter is not finite.
     #[error("{name} is not finite")]

@@ -1,0 +1,103 @@
+//! The Python exception hierarchy and the mapping of `gait_core` errors onto it.
+//!
+//! ```text
+//! GaitError(Exception)
+//! ├── ModelError                      the robot model or description
+//! │   ├── ModelNotFoundError(FileNotFoundError)
+//! │   └── InvalidModelError(ValueError)
+//! ├── ParameterError(ValueError)      a parameter, shape, dtype or value passed in
+//! ├── PlanError(ValueError)           the walking command cannot be planned
+//! │   └── IkError                     a pose the legs cannot reach
+//! └── ConvergenceError                the filter missed its tolerance (strict mode only)
+//! ```
+//!
+//! The classes are made once at import with `type(name, bases, {})`, so that they can derive
+//! from both `GaitError` and the matching built-in exception.
+
+use gait_core::robot::ModelError;
+use pyo3::exceptions::{PyException, PyFileNotFoundError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple, PyType};
+
+/// Names of the exception classes, in creation order, with their bases.
+const HIERARCHY: &[(&str, &[&str])] = &[
+    ("GaitError", &["Exception"]),
+    ("ModelError", &["GaitError"]),
+    ("ModelNotFoundError", &["ModelError", "FileNotFoundError"]),
+    ("InvalidModelError", &["ModelError", "ValueError"]),
+    ("ParameterError", &["GaitError", "ValueError"]),
+    ("PlanError", &["GaitError", "ValueError"]),
+    ("IkError", &["PlanError"]),
+    ("ConvergenceError", &["GaitError"]),
+];
+
+/// Creates the exception classes and adds them to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    let builtins = py.import("builtins")?;
+    let type_fn = builtins.getattr("type")?;
+    for (name, bases) in HIERARCHY {
+        let mut base_objs = Vec::with_capacity(bases.len());
+        for base in bases.iter() {
+            let obj = match *base {
+                "Exception" => py.get_type::<PyException>().into_any(),
+                "ValueError" => py.get_type::<PyValueError>().into_any(),
+                "FileNotFoundError" => py.get_type::<PyFileNotFoundError>().into_any(),
+                local => m.getattr(local)?,
+            };
+            base_objs.push(obj);
+        }
+        let dict = PyDict::new(py);
+        dict.set_item("__module__", "gait")?;
+        let cls = type_fn.call1((*name, PyTuple::new(py, base_objs)?, dict))?;
+        m.add(*name, cls)?;
+    }
+    Ok(())
+}
+
+/// An exception of class `name` (one of [`HIERARCHY`]) with `message`.
+pub fn raise(py: Python<'_>, name: &str, message: String) -> PyErr {
+    let cls = py
+        .import("gait._gait")
+        .and_then(|m| m.getattr(name))
+        .and_then(|c| c.cast_into::<PyType>().map_err(PyErr::from));
+    match cls {
+        Ok(cls) => PyErr::from_type(cls, message),
+        Err(e) => e,
+    }
+}
+
+/// The local error wrapper (the orphan rule forbids `From<gait_core::Error> for PyErr`).
+pub struct GaitPyError(pub gait_core::Error);
+
+impl<E: Into<gait_core::Error>> From<E> for GaitPyError {
+    fn from(e: E) -> Self {
+        GaitPyError(e.into())
+    }
+}
+
+impl From<GaitPyError> for PyErr {
+    fn from(e: GaitPyError) -> PyErr {
+        let class = class_of(&e.0);
+        Python::attach(|py| raise(py, class, e.0.to_string()))
+    }
+}
+
+/// The Python class for a core error.
+fn class_of(e: &gait_core::Error) -> &'static str {
+    use gait_core::Error as E;
+    match e {
+        E::Model(ModelError::Io { .. }) => "ModelNotFoundError",
+        E::Model(_) => "InvalidModelError",
+        E::Plan(_) => "PlanError",
+        E::Ik(_) => "IkError",
+        E::Preview(_) | E::Size(_) => "ParameterError",
+        _ => "GaitError",
+    }
+}
+
+/// A `ParameterError` with `message`.
+#[allow(dead_code)] // used by the class bindings as they land
+pub fn parameter_error(message: impl Into<String>) -> PyErr {
+    Python::attach(|py| raise(py, "ParameterError", message.into()))
+}
