@@ -1,5 +1,9 @@
 //! The articulated-body model: kinematics, centroidal quantities, the multibody ZMP and leg IK.
 
+pub mod model;
+
+pub use model::{Frame, Inertia, JointKind, JointLimits, Model};
+
 use thiserror::Error;
 
 /// Inverse kinematics failed.
