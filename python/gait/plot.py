@@ -1,0 +1,137 @@
+"""Figures of a walking pattern, drawn with matplotlib.
+
+Every function takes a :class:`gait.Pattern` (or several), returns the matplotlib
+``Figure`` and, when ``path`` is given, also saves it there. matplotlib is imported lazily
+(install the ``plot`` extra: ``pip install gait[plot]``).
+"""
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Optional, Sequence, Tuple
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+    from . import Pattern
+
+__all__ = ["top_view", "zmp_passes", "time_plot"]
+
+
+def _pyplot():
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg", force=False)
+        import matplotlib.pyplot as plt
+    except ImportError as exc:  # pragma: no cover - depends on the environment
+        raise ImportError("gait.plot needs matplotlib: pip install 'gait[plot]'") from exc
+    return plt
+
+
+def _finish(fig: "Figure", path: Optional[str]) -> "Figure":
+    if path is not None:
+        fig.savefig(path, dpi=130, bbox_inches="tight")
+    return fig
+
+
+def _sole_outline(center: np.ndarray, length: float, width: float) -> Tuple[np.ndarray, np.ndarray]:
+    x0, y0 = float(center[0]), float(center[1])
+    xs = x0 + np.array([-1, 1, 1, -1, -1]) * length / 2
+    ys = y0 + np.array([-1, -1, 1, 1, -1]) * width / 2
+    return xs, ys
+
+
+def top_view(
+    patterns: "Pattern | Sequence[Pattern]",
+    *,
+    labels: Optional[Sequence[str]] = None,
+    zmp: bool = True,
+    path: Optional[str] = None,
+    title: Optional[str] = None,
+) -> "Figure":
+    """Top view of the CoM, the footsteps and the ZMP (the paper's Figs. 3 and 5).
+
+    Several patterns (e.g. a regular walk and its regenerations) are drawn on one axis, each
+    with its own colour; footprints are the soles at their touchdown positions.
+    """
+    plt = _pyplot()
+    if not isinstance(patterns, (list, tuple)):
+        patterns = [patterns]
+    labels = list(labels) if labels is not None else [f"pattern {i}" for i in range(len(patterns))]
+    fig, ax = plt.subplots(figsize=(10, 4.2))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (pat, label) in enumerate(zip(patterns, labels)):
+        c = colours[k % len(colours)]
+        length, width = pat.sole_size
+        for step in pat.footsteps:
+            xs, ys = _sole_outline(np.asarray(step.position), length, width)
+            ax.plot(xs, ys, color=c, lw=0.9, alpha=0.8, ls="-" if step.side == "left" else "--")
+        com = np.asarray(pat.com)
+        ax.plot(com[:, 0], com[:, 1], color=c, lw=1.6, label=f"{label}: CoM")
+        if zmp:
+            z = np.asarray(pat.zmp_reference)
+            ax.plot(z[:, 0], z[:, 1], color=c, lw=0.7, alpha=0.6, ls=":", label=f"{label}: ZMP ref")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, lw=0.3)
+    ax.legend(loc="upper left", fontsize=8, ncol=2)
+    ax.set_title(title or "Top view: CoM, footsteps (left solid, right dashed) and ZMP reference")
+    return _finish(fig, path)
+
+
+def zmp_passes(
+    pattern: "Pattern",
+    *,
+    axis: str = "x",
+    window: Optional[Tuple[float, float]] = None,
+    path: Optional[str] = None,
+) -> "Figure":
+    """The ZMP reference and the multibody ZMP of every filter pass (the paper's Fig. 8).
+
+    Pass 0 is the unfiltered pattern (waist on the LIPM CoM); the lower panel shows each
+    pass's error against the reference.
+    """
+    plt = _pyplot()
+    i = {"x": 0, "y": 1}[axis]
+    t = np.asarray(pattern.t)
+    ref = np.asarray(pattern.zmp_reference)[:, i]
+    per_pass = np.asarray(pattern.zmp_passes)  # (passes, N, 2)
+    sel = slice(None)
+    if window is not None:
+        sel = (t >= window[0]) & (t <= window[1])
+    fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    ax.plot(t[sel], ref[sel], "k-", lw=1.8, label="reference")
+    for k in range(per_pass.shape[0]):
+        stats = pattern.passes[k]
+        lab = f"pass {k} (max {1e3 * stats.max_error:.2f} mm, rms {1e3 * stats.rms_error:.2f} mm)"
+        ax.plot(t[sel], per_pass[k, :, i][sel], lw=0.9, label=lab)
+        ax_err.plot(t[sel], 1e3 * (per_pass[k, :, i] - ref)[sel], lw=0.9, label=f"pass {k}")
+    ax.set_ylabel(f"ZMP {axis} (m)")
+    ax.legend(fontsize=8)
+    ax.grid(True, lw=0.3)
+    ax_err.set_ylabel("multibody - reference (mm)")
+    ax_err.set_xlabel("t (s)")
+    ax_err.grid(True, lw=0.3)
+    ax.set_title(f"ZMP reference and multibody ZMP per filter pass ({axis})")
+    return _finish(fig, path)
+
+
+def time_plot(pattern: "Pattern", *, path: Optional[str] = None) -> "Figure":
+    """CoM and ZMP (reference and final multibody) against time, sagittal and coronal."""
+    plt = _pyplot()
+    t = np.asarray(pattern.t)
+    com = np.asarray(pattern.com)
+    ref = np.asarray(pattern.zmp_reference)
+    mb = np.asarray(pattern.zmp_multibody)
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    for i, (ax, name) in enumerate(zip(axes, ("x", "y"))):
+        ax.plot(t, com[:, i], lw=1.5, label="CoM")
+        ax.plot(t, ref[:, i], "k--", lw=1.0, label="ZMP reference")
+        ax.plot(t, mb[:, i], lw=0.9, label="ZMP multibody")
+        ax.set_ylabel(f"{name} (m)")
+        ax.grid(True, lw=0.3)
+        ax.legend(fontsize=8)
+    axes[-1].set_xlabel("t (s)")
+    return _finish(fig, path)
