@@ -424,7 +424,7 @@ def solve_nominal(urdf_path: Path):
     for what, err in checks.items():
         if abs(err) > 1e-12:
             raise RuntimeError(f"nominal posture: {what} off by {err}")
-    head = [s for _, s in TRUNK_AND_HEAD if s.name == "head"][0].shape
+    head = next(link.shape for _, link in TRUNK_AND_HEAD if link.name == "head")
     top = data.oMf[model.getFrameId("head")].translation[2] + head.centre[2] + head.size[0]
     return {
         "joints": joints,
@@ -437,8 +437,6 @@ def solve_nominal(urdf_path: Path):
 
 
 def toml_text(nominal) -> str:
-    links, joints = robot()
-
     def names(prefix, parts):
         return "[" + ", ".join(f'"{prefix}{p}"' for p in parts) + "]"
 
@@ -500,11 +498,12 @@ def main(argv=None) -> int:
     nominal = solve_nominal(urdf_path)
     (args.out / "gaitbot.toml").write_text(toml_text(nominal), encoding="utf-8")
     if not args.quiet:
-        w = nominal["waist"]
+        w = nominal["waist"] + 0.0   # no "-0.000000"
         print(f"wrote {urdf_path} and {args.out / 'gaitbot.toml'}")
         print(f"total mass {nominal['mass']:.3f} kg, {nominal['nq_actuated']} actuated joints")
         print(f"nominal: com_height {nominal['com_height']:.6f} m, waist at "
               f"({w[0]:.6f}, {w[1]:.6f}, {w[2]:.6f}) m from the sole midpoint")
+        print(f"nominal: top of the head {nominal['head_top_nominal']:.4f} m above the ground")
         for name, value in nominal["joints"].items():
             print(f"  {name} = {value!r}")
     return 0
