@@ -30,7 +30,7 @@
 //!
 //! [limits]                         # step workspace
 //! max_stride = 0.35                # longest step along x between the two feet
-//! min_step_width = 0.12            # lateral distance between the feet: legs never cross
+//! min_step_width = 0.14            # lateral distance between the feet: legs never cross
 //! max_step_width = 0.30
 //! ```
 
