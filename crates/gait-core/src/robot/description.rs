@@ -35,8 +35,11 @@
 //! ```
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
 use serde::Deserialize;
+
+use super::ModelError;
 
 /// Sole frames and sole size.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -135,4 +138,92 @@ pub struct RobotDescription {
     pub nominal: NominalDescription,
     /// Step limits.
     pub limits: LimitsDescription,
+}
+
+impl RobotDescription {
+    /// Parses a description from TOML text; `path` names the source in errors.
+    pub fn from_toml_str(text: &str, path: &str) -> Result<Self, ModelError> {
+        toml::from_str(text).map_err(|e| ModelError::Toml {
+            path: path.to_owned(),
+            reason: e.to_string(),
+        })
+    }
+
+    /// Reads a description file.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ModelError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        Self::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// Checks the values that need no model: every length finite and positive,
+    /// `min_step_width <= foot_separation <= max_step_width`, nominal joint angles finite.
+    pub fn validate_values(&self) -> Result<(), ModelError> {
+        let positive = [
+            ("feet.sole_length", self.feet.sole_length),
+            ("feet.sole_width", self.feet.sole_width),
+            ("nominal.foot_separation", self.nominal.foot_separation),
+            ("nominal.com_height", self.nominal.com_height),
+            ("limits.max_stride", self.limits.max_stride),
+            ("limits.min_step_width", self.limits.min_step_width),
+            ("limits.max_step_width", self.limits.max_step_width),
+        ];
+        for (field, value) in positive {
+            if !value.is_finite() || value <= 0.0 {
+                return Err(invalid(
+                    field,
+                    format!("{value} must be a finite length > 0 (m)"),
+                ));
+            }
+        }
+        let l = &self.limits;
+        if l.min_step_width > l.max_step_width {
+            return Err(invalid(
+                "limits.min_step_width",
+                format!(
+                    "{} exceeds limits.max_step_width {}",
+                    l.min_step_width, l.max_step_width
+                ),
+            ));
+        }
+        let sep = self.nominal.foot_separation;
+        if sep < l.min_step_width || sep > l.max_step_width {
+            return Err(invalid(
+                "nominal.foot_separation",
+                format!(
+                    "{sep} lies outside [limits.min_step_width, limits.max_step_width] = [{}, {}]",
+                    l.min_step_width, l.max_step_width
+                ),
+            ));
+        }
+        for (name, &angle) in &self.nominal.joints {
+            if !angle.is_finite() {
+                return Err(invalid(
+                    &format!("nominal.joints.{name}"),
+                    format!("{angle} is not finite"),
+                ));
+            }
+        }
+        for (field, value) in [
+            ("name", &self.name),
+            ("base_link", &self.base_link),
+            ("feet.left_sole", &self.feet.left_sole),
+            ("feet.right_sole", &self.feet.right_sole),
+        ] {
+            if value.is_empty() {
+                return Err(invalid(field, "must not be empty".to_owned()));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn invalid(field: &str, reason: String) -> ModelError {
+    ModelError::InvalidDescription {
+        field: field.to_owned(),
+        reason,
+    }
 }
