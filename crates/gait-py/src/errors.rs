@@ -97,7 +97,6 @@ fn class_of(e: &gait_core::Error) -> &'static str {
 }
 
 /// A `ParameterError` with `message`.
-#[allow(dead_code)] // used by the class bindings as they land
 pub fn parameter_error(message: impl Into<String>) -> PyErr {
     Python::attach(|py| raise(py, "ParameterError", message.into()))
 }

@@ -4,11 +4,13 @@
 use pyo3::prelude::*;
 
 mod errors;
+mod robot;
 
 /// The compiled module `gait._gait`.
 #[pymodule]
 fn _gait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
+    m.add_class::<robot::Robot>()?;
     Ok(())
 }

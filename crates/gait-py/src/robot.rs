@@ -1,0 +1,271 @@
+//! `gait.Robot`: a loaded, validated robot (a frozen wrapper of `gait_core::robot::Robot`).
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use gait_core::robot::description::{
+    ArmsDescription, FeetDescription, LegsDescription, LimitsDescription, NominalDescription,
+    PairDescription,
+};
+use gait_core::robot::{Robot as CoreRobot, RobotDescription};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::errors::{parameter_error, GaitPyError};
+
+/// The keyword arguments of `Robot.from_urdf`: (name, required).
+const DESCRIPTION_KEYWORDS: &[(&str, bool)] = &[
+    ("base_link", true),
+    ("left_sole", true),
+    ("right_sole", true),
+    ("sole_length", true),
+    ("sole_width", true),
+    ("left_leg", true),
+    ("right_leg", true),
+    ("foot_separation", true),
+    ("com_height", true),
+    ("max_stride", true),
+    ("min_step_width", true),
+    ("max_step_width", true),
+    ("name", false),
+    ("left_arm", false),
+    ("right_arm", false),
+    ("left_hand", false),
+    ("right_hand", false),
+    ("nominal_joints", false),
+];
+
+/// A robot model with its description, validated against each other.
+#[pyclass(frozen, module = "gait", name = "Robot")]
+pub struct Robot {
+    /// The core robot, shared with the planners that use it.
+    pub inner: Arc<CoreRobot>,
+}
+
+#[pymethods]
+impl Robot {
+    /// Loads a robot description (TOML) and the URDF it names; a bare name such as
+    /// `"gaitbot"` loads a model bundled with gait.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<Robot> {
+        let resolved: PathBuf = py
+            .import("gait._models")?
+            .getattr("resolve_description")?
+            .call1((path,))?
+            .extract()?;
+        let robot = py
+            .detach(|| CoreRobot::load(&resolved))
+            .map_err(GaitPyError::from)?;
+        Ok(Robot {
+            inner: Arc::new(robot),
+        })
+    }
+
+    /// Loads a third-party URDF with a description given as keyword arguments.
+    #[staticmethod]
+    #[pyo3(signature = (urdf_path, **description))]
+    fn from_urdf(
+        py: Python<'_>,
+        urdf_path: PathBuf,
+        description: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Robot> {
+        let kwargs = Keywords::check(description)?;
+        let name = match kwargs.optional::<String>("name")? {
+            Some(name) => name,
+            None => urdf_path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "robot".to_owned()),
+        };
+        let hands = match (
+            kwargs.optional::<String>("left_hand")?,
+            kwargs.optional::<String>("right_hand")?,
+        ) {
+            (Some(left), Some(right)) => Some(PairDescription { left, right }),
+            (None, None) => None,
+            _ => {
+                return Err(parameter_error(
+                    "Robot.from_urdf: give both left_hand and right_hand, or neither",
+                ))
+            }
+        };
+        let description = RobotDescription {
+            name,
+            urdf: Some(urdf_path.display().to_string()),
+            base_link: kwargs.required("base_link")?,
+            feet: FeetDescription {
+                left_sole: kwargs.required("left_sole")?,
+                right_sole: kwargs.required("right_sole")?,
+                sole_length: kwargs.required("sole_length")?,
+                sole_width: kwargs.required("sole_width")?,
+            },
+            legs: LegsDescription {
+                left: kwargs.required("left_leg")?,
+                right: kwargs.required("right_leg")?,
+            },
+            arms: ArmsDescription {
+                left: kwargs.optional("left_arm")?.unwrap_or_default(),
+                right: kwargs.optional("right_arm")?.unwrap_or_default(),
+            },
+            hands,
+            nominal: NominalDescription {
+                foot_separation: kwargs.required("foot_separation")?,
+                com_height: kwargs.required("com_height")?,
+                joints: kwargs
+                    .optional::<BTreeMap<String, f64>>("nominal_joints")?
+                    .unwrap_or_default(),
+            },
+            limits: LimitsDescription {
+                max_stride: kwargs.required("max_stride")?,
+                min_step_width: kwargs.required("min_step_width")?,
+                max_step_width: kwargs.required("max_step_width")?,
+            },
+        };
+        let robot = py
+            .detach(|| CoreRobot::from_urdf(&urdf_path, description))
+            .map_err(GaitPyError::from)?;
+        Ok(Robot {
+            inner: Arc::new(robot),
+        })
+    }
+
+    /// Robot name.
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.description().name.clone()
+    }
+
+    /// Total mass (kg).
+    #[getter]
+    fn mass(&self) -> f64 {
+        self.inner.mass()
+    }
+
+    /// Actuated joint names in configuration order (`q[7:]`).
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.inner.model().joint_names.clone()
+    }
+
+    /// Length of the configuration vector.
+    #[getter]
+    fn nq(&self) -> usize {
+        self.inner.model().nq()
+    }
+
+    /// Length of the velocity vector.
+    #[getter]
+    fn nv(&self) -> usize {
+        self.inner.model().nv()
+    }
+
+    /// Nominal CoM height (m).
+    #[getter]
+    fn com_height(&self) -> f64 {
+        self.inner.com_height()
+    }
+
+    /// Sole (length, width) in metres.
+    #[getter]
+    fn sole_size(&self) -> (f64, f64) {
+        let feet = &self.inner.description().feet;
+        (feet.sole_length, feet.sole_width)
+    }
+
+    /// Nominal lateral distance between the sole centres (m).
+    #[getter]
+    fn foot_separation(&self) -> f64 {
+        self.inner.description().nominal.foot_separation
+    }
+
+    fn __repr__(&self) -> String {
+        let model = self.inner.model();
+        format!(
+            "Robot('{}', mass={:.2} kg, {} joints, nq={}, nv={}, com_height={:.3} m)",
+            self.inner.description().name,
+            self.inner.mass(),
+            model.njoints(),
+            model.nq(),
+            model.nv(),
+            self.inner.com_height()
+        )
+    }
+}
+
+/// The keyword arguments of `Robot.from_urdf`, checked against [`DESCRIPTION_KEYWORDS`].
+struct Keywords<'a, 'py> {
+    dict: Option<&'a Bound<'py, PyDict>>,
+}
+
+impl<'a, 'py> Keywords<'a, 'py> {
+    /// Rejects unknown keywords and reports every missing required one.
+    fn check(dict: Option<&'a Bound<'py, PyDict>>) -> PyResult<Self> {
+        let mut given = Vec::new();
+        if let Some(d) = dict {
+            for key in d.keys() {
+                let key: String = key.extract()?;
+                if !DESCRIPTION_KEYWORDS.iter().any(|(k, _)| *k == key) {
+                    let known: Vec<&str> = DESCRIPTION_KEYWORDS.iter().map(|(k, _)| *k).collect();
+                    return Err(parameter_error(format!(
+                        "Robot.from_urdf: unknown keyword argument '{key}'; expected {}",
+                        known.join(", ")
+                    )));
+                }
+                given.push(key);
+            }
+        }
+        let missing: Vec<&str> = DESCRIPTION_KEYWORDS
+            .iter()
+            .filter(|(k, required)| *required && !given.iter().any(|g| g == k))
+            .map(|(k, _)| *k)
+            .collect();
+        if !missing.is_empty() {
+            return Err(parameter_error(format!(
+                "Robot.from_urdf: missing keyword argument(s): {}",
+                missing.join(", ")
+            )));
+        }
+        Ok(Keywords { dict })
+    }
+
+    fn optional<T>(&self, key: &str) -> PyResult<Option<T>>
+    where
+        T: for<'b> FromPyObject<'b, 'py>,
+    {
+        let Some(d) = self.dict else { return Ok(None) };
+        match d.get_item(key)? {
+            None => Ok(None),
+            Some(v) if v.is_none() => Ok(None),
+            Some(v) => v.extract::<T>().map(Some).map_err(|_| {
+                let type_name = v
+                    .get_type()
+                    .name()
+                    .map(|n| n.to_string())
+                    .unwrap_or_else(|_| "?".to_owned());
+                parameter_error(format!(
+                    "Robot.from_urdf: {key} has the wrong type ({type_name}); expected {}",
+                    expected_type(key)
+                ))
+            }),
+        }
+    }
+
+    fn required<T>(&self, key: &str) -> PyResult<T>
+    where
+        T: for<'b> FromPyObject<'b, 'py>,
+    {
+        self.optional(key)?
+            .ok_or_else(|| parameter_error(format!("Robot.from_urdf: {key} must not be None")))
+    }
+}
+
+/// What a keyword expects, for error messages.
+fn expected_type(key: &str) -> &'static str {
+    match key {
+        "left_leg" | "right_leg" | "left_arm" | "right_arm" => "a list of joint names (str)",
+        "nominal_joints" => "a dict of joint name (str) to angle (float, rad)",
+        "name" | "base_link" | "left_sole" | "right_sole" | "left_hand" | "right_hand" => "a str",
+        _ => "a float (m)",
+    }
+}
