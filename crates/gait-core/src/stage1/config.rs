@@ -1,0 +1,159 @@
+//! Parameters of the stage-1 planner, independent of any robot model.
+
+use super::PlanError;
+use crate::math::GRAVITY;
+use serde::{Deserialize, Serialize};
+
+/// Limits on the footstep placement.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StepLimits {
+    /// Longest sagittal step (m). A longer commanded step is an error (it cannot be clamped
+    /// without changing the timing of the whole walk).
+    pub max_stride: f64,
+    /// Smallest lateral distance between consecutive feet (m). The swing foot always stays on
+    /// its own side of the stance foot by at least this much: legs never cross.
+    pub min_step_width: f64,
+    /// Largest lateral distance between consecutive feet (m).
+    pub max_step_width: f64,
+}
+
+impl Default for StepLimits {
+    fn default() -> Self {
+        Self {
+            max_stride: 0.4,
+            min_step_width: 0.14,
+            max_step_width: 0.35,
+        }
+    }
+}
+
+/// Parameters of the planner. SI units.
+///
+/// `Default` gives the paper's regular walk on a robot with the CoM at 0.8 m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Stage1Config {
+    /// Height of the CoM above the ground (m), constant.
+    pub com_height: f64,
+    /// Sampling period of the references (s).
+    pub dt: f64,
+    /// Gravitational acceleration (m/s^2).
+    pub gravity: f64,
+    /// Length of a sole along `x` (m); the sole centre is the foot position.
+    pub sole_length: f64,
+    /// Width of a sole along `y` (m).
+    pub sole_width: f64,
+    /// Lateral distance between the feet when standing, at the start and the end (m).
+    pub foot_separation: f64,
+    /// Height of the swing foot at mid-swing (m).
+    pub swing_height: f64,
+    /// Double-support time (s): the swing foot lands `double_support / 2` before the LIPM foot
+    /// exchange and the old support lifts off `double_support / 2` after it (paper 3.4: "land
+    /// early, lift off late"), so each single support loses `double_support`.
+    pub double_support: f64,
+    /// Width of the ZMP low-pass filter (s): a zero-phase triangular FIR (two cascaded moving
+    /// averages) of total support `zmp_filter_window`. Must not exceed `double_support`, which
+    /// keeps the filtered ZMP in the support polygon (see [`super::references`]).
+    pub zmp_filter_window: f64,
+    /// Time at rest before the start and after the stop (s).
+    pub rest_time: f64,
+    /// Step limits.
+    pub limits: StepLimits,
+}
+
+impl Default for Stage1Config {
+    fn default() -> Self {
+        Self {
+            com_height: 0.8,
+            dt: 0.01,
+            gravity: GRAVITY,
+            sole_length: 0.22,
+            sole_width: 0.13,
+            foot_separation: 0.19,
+            swing_height: 0.05,
+            double_support: 0.1,
+            zmp_filter_window: 0.1,
+            rest_time: 0.5,
+            limits: StepLimits::default(),
+        }
+    }
+}
+
+fn finite(name: &'static str, value: f64) -> Result<f64, PlanError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(PlanError::NotFinite { name })
+    }
+}
+
+fn check(
+    name: &'static str,
+    value: f64,
+    ok: bool,
+    expected: &'static str,
+) -> Result<(), PlanError> {
+    finite(name, value)?;
+    if ok {
+        Ok(())
+    } else {
+        Err(PlanError::Parameter {
+            name,
+            value,
+            expected,
+        })
+    }
+}
+
+impl Stage1Config {
+    /// Checks every parameter: finite, positive where needed, limits consistent.
+    pub fn validate(&self) -> Result<(), PlanError> {
+        let c = self;
+        check("com_height", c.com_height, c.com_height > 0.0, "> 0")?;
+        check("dt", c.dt, c.dt > 0.0, "> 0")?;
+        check("gravity", c.gravity, c.gravity > 0.0, "> 0")?;
+        check("sole_length", c.sole_length, c.sole_length > 0.0, "> 0")?;
+        check("sole_width", c.sole_width, c.sole_width > 0.0, "> 0")?;
+        check(
+            "swing_height",
+            c.swing_height,
+            c.swing_height >= 0.0,
+            ">= 0",
+        )?;
+        check(
+            "double_support",
+            c.double_support,
+            c.double_support >= 0.0,
+            ">= 0",
+        )?;
+        check(
+            "zmp_filter_window",
+            c.zmp_filter_window,
+            c.zmp_filter_window >= 0.0 && c.zmp_filter_window <= c.double_support,
+            "in [0, double_support]",
+        )?;
+        check("rest_time", c.rest_time, c.rest_time >= 0.0, ">= 0")?;
+        let l = &c.limits;
+        check("max_stride", l.max_stride, l.max_stride > 0.0, "> 0")?;
+        check(
+            "min_step_width",
+            l.min_step_width,
+            l.min_step_width >= 0.0,
+            ">= 0",
+        )?;
+        check(
+            "max_step_width",
+            l.max_step_width,
+            l.max_step_width >= l.min_step_width,
+            ">= min_step_width",
+        )?;
+        check(
+            "foot_separation",
+            c.foot_separation,
+            c.foot_separation > 0.0
+                && c.foot_separation >= l.min_step_width
+                && c.foot_separation <= l.max_step_width,
+            "> 0 and within [min_step_width, max_step_width]",
+        )?;
+        Ok(())
+    }
+}
