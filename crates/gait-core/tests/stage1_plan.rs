@@ -35,7 +35,7 @@ fn rk4(k: f64, p: f64, mut x: f64, mut v: f64, t: f64, h: f64) -> (f64, f64) {
 /// where the next begins (continuity), and the finite-difference acceleration satisfies
 /// `x'' = (g/z)(x - p)` within the central-difference error `dt^2/12 max|x''''|`.
 #[test]
-fn com_follows_the_lipm_about_its_support_point() {
+fn stage1_com_follows_the_lipm_about_its_support_point() {
     let (cfg, cmd) = regular();
     let plan = plan_of(cfg, &cmd);
     let k = (cfg.com_height / cfg.gravity).sqrt();
@@ -124,13 +124,13 @@ fn check_apexes(cfg: Stage1Config, cmd: &WalkCommand) {
 }
 
 #[test]
-fn apexes_of_the_regular_walk() {
+fn stage1_apexes_of_the_regular_walk() {
     let (cfg, cmd) = regular();
     check_apexes(cfg, &cmd);
 }
 
 #[test]
-fn apexes_with_changing_velocities_offsets_and_backward() {
+fn stage1_apexes_with_changing_velocities_offsets_and_backward() {
     let cfg = Stage1Config::default();
     let mut cmd = WalkCommand::uniform(6, 0.15, 0.19, 0.082);
     let vs = [0.1, 0.15, 0.12, 0.08, 0.06, 0.09];
@@ -149,7 +149,7 @@ fn apexes_with_changing_velocities_offsets_and_backward() {
 
 /// A forward step, a turn-around 2 cm before the foot (zero apex velocity), then backward.
 #[test]
-fn turn_around_step_reverses_the_walk() {
+fn stage1_turn_around_step_reverses_the_walk() {
     let cfg = Stage1Config::default();
     let mut steps = vec![StepCommand::new(0.15, 0.19, 0.1); 2];
     let mut turn = StepCommand::new(0.2, 0.19, 0.0);
@@ -202,7 +202,7 @@ fn check_lateral(cfg: Stage1Config, cmd: &WalkCommand, from_step: usize, to_step
 }
 
 #[test]
-fn lateral_limit_cycle_regular_and_varied() {
+fn stage1_lateral_limit_cycle_regular_and_varied() {
     let (cfg, cmd) = regular();
     check_lateral(cfg, &cmd, 2, cmd.steps.len());
     // Varying velocities, widths and targets over the first four steps, then steady: a limit
@@ -224,7 +224,7 @@ fn lateral_limit_cycle_regular_and_varied() {
 /// A sudden 5 cm shift of the walking line exceeds the step limits: the placements are clamped,
 /// reported, and the following steps recover the target.
 #[test]
-fn clamped_steps_recover_the_target() {
+fn stage1_clamped_steps_recover_the_target() {
     let cfg = Stage1Config::default();
     let mut cmd = WalkCommand::uniform(12, 0.15, 0.19, 0.082);
     for s in cmd.steps.iter_mut().skip(3) {
@@ -243,7 +243,7 @@ fn clamped_steps_recover_the_target() {
 }
 
 #[test]
-fn feet_are_smooth_at_rest_on_the_ground_and_clear_it() {
+fn stage1_feet_are_smooth_at_rest_on_the_ground_and_clear_it() {
     let (cfg, cmd) = regular();
     let plan = plan_of(cfg, &cmd);
     let dt = cfg.dt;
@@ -302,7 +302,7 @@ fn feet_are_smooth_at_rest_on_the_ground_and_clear_it() {
 }
 
 #[test]
-fn zmp_stays_in_the_support_polygon() {
+fn stage1_zmp_stays_in_the_support_polygon() {
     let (cfg, cmd) = regular();
     let plan = plan_of(cfg, &cmd);
     let (m, i) = zmp_margin(&cfg, &plan);
@@ -313,7 +313,7 @@ fn zmp_stays_in_the_support_polygon() {
 }
 
 #[test]
-fn walk_ends_standing_at_rest() {
+fn stage1_walk_ends_standing_at_rest() {
     let (cfg, cmd) = regular();
     let plan = plan_of(cfg, &cmd);
     let n = plan.len();
@@ -335,7 +335,7 @@ fn walk_ends_standing_at_rest() {
 }
 
 #[test]
-fn regular_walk_numbers() {
+fn stage1_regular_walk_numbers() {
     let (cfg, cmd) = regular();
     let plan = plan_of(cfg, &cmd);
     let k = (cfg.com_height / cfg.gravity).sqrt();

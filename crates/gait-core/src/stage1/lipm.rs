@@ -30,7 +30,10 @@ impl Lipm {
     /// `x'(t) = C x0 + A v0`.
     pub fn coefficients(&self, t: f64) -> (f64, f64, f64) {
         let tau = t / self.k;
-        let (s, c) = (tau.sinh(), tau.cosh());
+        // One exponential for both (the sampling hot path); the absolute error stays ~1e-16.
+        let e = tau.exp();
+        let ei = 1.0 / e;
+        let (s, c) = (0.5 * (e - ei), 0.5 * (e + ei));
         (c, self.k * s, s / self.k)
     }
 

@@ -17,9 +17,9 @@
 //! its support point, so an apex `d` ahead of the foot with a non-zero velocity means the
 //! support point (the ZMP) sits `d` ahead of the sole centre; the offset must stay inside the
 //! sole. With a zero apex velocity the CoM turns around: the ZMP stays at the sole centre and the
-//! turn-around point (speed zero, the slowest) is at `d` (the CoM comes from the side opposite to
-//! `d`... it approaches the foot from `-sign(d)`, stops at `d` and leaves towards `sign(d)`).
-//! Zero velocity with zero offset would take an infinite time and is rejected.
+//! turn-around point (speed zero, the slowest) is at `d`; the CoM approaches the foot from the
+//! side `-sign(d)`, stops at `d` and leaves towards `sign(d)`. Zero velocity with zero offset
+//! would take an infinite time and is rejected.
 
 use super::lipm::Lipm;
 use super::PlanError;
