@@ -21,6 +21,12 @@
 //! * **References** ([`references`]): quintic feet, the ZMP of eq. (12) and its low-pass filter.
 //!
 //! # Limitations
+//! * The lateral dead-beat placement reaches a target two steps ahead; a lateral target that
+//!   jumps by more than about 5 cm at once can make the CoM cross a (clamped) support foot, which
+//!   is reported as [`PlanError::CoMCrossesFoot`]: ramp such changes over several steps.
+//! * The lateral stop uses two ZMP phases on the final feet centres; in rare walks whose last
+//!   steps differ much from the standing width it has no solution ([`PlanError::StartStop`]).
+//!
 //! Straight walking on flat ground: feet orientations are the identity, the ground is `z = 0`,
 //! the CoM height is constant. Hands and waist are not planned here. Regeneration from a moving
 //! state ([`sagittal::transition`] and [`coronal::place_two_steps`] take any initial state) is
