@@ -1,0 +1,1142 @@
+"""Physics validation of a walking pattern in MuJoCo (issue 9).
+
+A pattern is replayed on a free-floating MuJoCo model of the robot standing on a stiff
+floor, and the centre of pressure (CoP) measured from the foot contact forces is compared
+with the pattern's reference ZMP and multibody ZMP. Two ways of driving the joints share
+one model and one set of contact settings:
+
+``ideal``
+    Every joint follows the plan exactly, as if driven by an unlimited motor: the drive is a
+    generalised force on that joint's degree of freedom only, the base stays free and is moved
+    by the contact forces alone. See :func:`simulate` for the method (an inertial penalty on
+    the joint accelerations with an exact torque feed-forward), tracking error ~1e-8 rad.
+``servo``
+    Position servos per joint, clamped to the URDF effort limits, optionally with the
+    pattern's feed-forward joint torques.
+
+Everything here is pure Python over numpy and MuJoCo, working on duck-typed inputs: a
+*pattern* is any object with ``dt``, ``t`` (N,), ``q`` (N, nq), ``v`` (N, nv), ``a`` (N, nv),
+``zmp_reference`` (N, 2) and optionally ``zmp_multibody`` (N, 2), ``phase`` (N,),
+``tau`` (N, nj), ``joint_names`` and ``robot_name``. ``q``, ``v`` and ``a`` follow the
+Pinocchio free-flyer convention of the library:
+
+* ``q = [base position in world (3), base quaternion x y z w (4), joints (nj)]``,
+* ``v = [base linear velocity, base angular velocity (both in the BASE frame), joints]``,
+* ``a = dv/dt``,
+
+joints in Pinocchio's depth-first URDF order (``pin.buildModelFromUrdf(urdf,
+pin.JointModelFreeFlyer()).names[2:]``; :func:`pinocchio_joint_order` reproduces it from the
+URDF text). MuJoCo's free joint uses ``qpos = [pos, quat w x y z]`` and ``qvel = [linear
+velocity in WORLD, angular velocity in BODY frame]``; joints are mapped by name.
+
+The settings, the measurement and the figures are documented in ``docs/sim.md``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import sys
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+
+import numpy as np
+
+__all__ = [
+    "SimError",
+    "SimSettings",
+    "DEFAULT",
+    "SimResult",
+    "build_model",
+    "simulate",
+    "load_description",
+    "pinocchio_joint_order",
+    "run_cli",
+    "main",
+]
+
+GRAVITY = 9.81  # m/s^2, the same as Pinocchio's default model.gravity
+
+
+# TODO(bindings): re-parent to gait.GaitError (keeping ValueError) once gait._gait exists:
+# ``class SimError(GaitError, ValueError)``.
+class SimError(ValueError):
+    """A pattern, description or option that the simulator cannot use (says what was expected)."""
+
+
+@dataclass(frozen=True)
+class SimSettings:
+    """Simulation settings, chosen once and the same for every pattern compared.
+
+    The values and the measurements that led to them are in ``docs/sim.md``.
+    """
+
+    #: s, physics step (20 steps per 10 ms pattern sample).
+    timestep: float = 0.0005
+    #: MuJoCo solver: Newton, run to a tight tolerance.
+    iterations: int = 200
+    tolerance: float = 1e-12
+    ls_iterations: int = 50
+    #: Post-processing of friction forces that removes the creep of soft friction.
+    noslip_iterations: int = 20
+    noslip_tolerance: float = 1e-12
+    #: Elliptic friction cones; impratio > 1 makes friction stiffer than the normal direction.
+    impratio: float = 10.0
+    #: Sole-floor contact: time constant (s) and damping ratio of the constraint, and
+    #: impedance (d0, dwidth, width m, midpoint, power). Stiff: 2 ms, critically damped,
+    #: d close to 1 (little constraint softness).
+    contact_solref: Tuple[float, float] = (0.002, 1.0)
+    contact_solimp: Tuple[float, float, float, float, float] = (0.99, 0.999, 0.0005, 0.5, 2.0)
+    friction: float = 1.0
+    #: Half thickness of the sole boxes (m); their bottom face lies in the sole frame's xy plane.
+    sole_half_thickness: float = 0.005
+    #: ideal mode: armature added to every joint (kg m^2), the inertial penalty of the drive.
+    ideal_armature: float = 1e4
+    #: servo mode: kp = effort / servo_full_effort_error (N m/rad), kd critically damped on
+    #: the joint's own inertia (diagonal of the mass matrix in the first state).
+    servo_full_effort_error: float = 0.05
+    servo_damping_ratio: float = 1.0
+    #: Fall detection: base height below this fraction of the initial, or base tilt above
+    #: this angle (rad).
+    fall_height_ratio: float = 0.7
+    fall_tilt: float = math.radians(30.0)
+    #: s, samples this close to a lift-off or touchdown are reported as "near contact changes".
+    contact_change_window: float = 0.05
+    #: m, a planned sole this close to the ground (and flat) is in contact when the pattern has
+    #: no ``phase``.
+    contact_height: float = 0.002
+    #: N, measured normal force above which a sole counts as touching the floor.
+    contact_force_threshold: float = 1.0
+
+
+DEFAULT = SimSettings()
+
+# Integer phase codes, should a pattern carry ints. TODO(bindings): align with gait.Pattern.
+PHASE_CODES = {0: "double", 1: "left", 2: "right"}
+
+
+# --------------------------------------------------------------------------------------------
+# Robot files
+# --------------------------------------------------------------------------------------------
+
+
+def load_description(path) -> Tuple[Path, dict]:
+    """Read a robot description TOML; returns ``(urdf_path, description)``.
+
+    The URDF path is resolved relative to the TOML file, as ``models/README.md`` specifies.
+    """
+    try:
+        import tomllib
+    except ImportError:  # pragma: no cover - Python < 3.11
+        import tomli as tomllib  # type: ignore[no-redef]
+    path = Path(path)
+    with path.open("rb") as f:
+        desc = tomllib.load(f)
+    if "urdf" not in desc:
+        raise SimError(f"{path}: the description has no 'urdf' key")
+    return (path.parent / desc["urdf"]).resolve(), desc
+
+
+@dataclass
+class _UrdfJoint:
+    name: str
+    kind: str
+    parent: str
+    child: str
+    effort: float
+
+
+def _parse_urdf(urdf_path) -> Tuple[str, List[_UrdfJoint]]:
+    try:
+        root = ET.parse(str(urdf_path)).getroot()
+    except (OSError, ET.ParseError) as exc:
+        raise SimError(f"cannot read the URDF {urdf_path}: {exc}") from exc
+    joints = []
+    for j in root.findall("joint"):
+        lim = j.find("limit")
+        effort = float(lim.get("effort", "inf")) if lim is not None else math.inf
+        joints.append(
+            _UrdfJoint(j.get("name"), j.get("type"), j.find("parent").get("link"),
+                       j.find("child").get("link"), effort)
+        )
+    return root.get("name", ""), joints
+
+
+def pinocchio_joint_order(urdf_path) -> List[str]:
+    """Names of the moving joints in Pinocchio's depth-first order for this URDF.
+
+    Pinocchio (through urdfdom) visits the child joints of a link sorted by joint name, so
+    the order is a depth-first walk from the root with name-sorted children. The tests check
+    this against ``pin.buildModelFromUrdf``.
+    """
+    _, joints = _parse_urdf(urdf_path)
+    children: Dict[str, List[_UrdfJoint]] = {}
+    child_links = set()
+    for j in joints:
+        children.setdefault(j.parent, []).append(j)
+        child_links.add(j.child)
+    roots = [link for link in children if link not in child_links]
+    if len(roots) != 1:
+        raise SimError(f"{urdf_path}: expected one root link, found {roots}")
+    order: List[str] = []
+
+    def visit(link: str) -> None:
+        for j in sorted(children.get(link, []), key=lambda jj: jj.name):
+            if j.kind not in ("fixed",):
+                if j.kind not in ("revolute", "continuous", "prismatic"):
+                    raise SimError(f"{urdf_path}: joint {j.name!r} of type {j.kind!r} is not supported")
+                order.append(j.name)
+            visit(j.child)
+
+    visit(roots[0])
+    return order
+
+
+def _get(desc: Mapping, dotted: str):
+    node: Any = desc
+    for key in dotted.split("."):
+        if not isinstance(node, Mapping) or key not in node:
+            raise SimError(f"the robot description has no '{dotted}' key")
+        node = node[key]
+    return node
+
+
+# --------------------------------------------------------------------------------------------
+# Model
+# --------------------------------------------------------------------------------------------
+
+
+def _mujoco():
+    try:
+        import mujoco
+    except ImportError as exc:  # pragma: no cover - depends on the environment
+        raise ImportError("gait.sim needs MuJoCo: pip install 'gait[sim]'") from exc
+    return mujoco
+
+
+def build_model(urdf_path, description: Mapping, *, settings: SimSettings = DEFAULT):
+    """The robot on a floor, as a MuJoCo model.
+
+    * a free joint on the base link (MuJoCo's URDF import fixes the root to the world);
+    * a floor plane z = 0 and, per sole, a box of the sole's size whose bottom face lies in
+      the sole frame's xy plane (box-plane contacts are the 4 bottom corners, on the sole's
+      edge, so any CoP inside the sole can be carried), plus a site ``<sole>`` at the sole
+      frame;
+    * only sole-floor contacts: every URDF geometry has collisions disabled (no self
+      collisions, no shin or hand on the floor);
+    * per joint a general actuator ``force = ctrl - kp q - kv qdot`` clamped to the URDF
+      effort (used by the servo mode, disabled in the ideal mode), gains from ``settings``;
+    * stiff contact and a converged Newton solver (``settings``, ``docs/sim.md``).
+    """
+    mujoco = _mujoco()
+    urdf_path = Path(urdf_path)
+    if not urdf_path.is_file():
+        raise SimError(f"URDF not found: {urdf_path}")
+    base = str(_get(description, "base_link")) if "base_link" in description else None
+    soles = (str(_get(description, "feet.left_sole")), str(_get(description, "feet.right_sole")))
+    length = float(_get(description, "feet.sole_length"))
+    width = float(_get(description, "feet.sole_width"))
+    _, ujoints = _parse_urdf(urdf_path)
+    effort = {j.name: j.effort for j in ujoints}
+
+    spec = mujoco.MjSpec.from_file(str(urdf_path))
+    if base is None:
+        base = spec.worldbody.first_body().name
+    base_body = spec.body(base)
+    if base_body is None:
+        raise SimError(f"base link {base!r} not in {urdf_path}")
+    base_body.add_freejoint(name="base")
+
+    for g in spec.geoms:
+        g.contype = 0
+        g.conaffinity = 0
+
+    o = spec.option
+    o.timestep = settings.timestep
+    o.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    o.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    o.iterations = settings.iterations
+    o.tolerance = settings.tolerance
+    o.ls_iterations = settings.ls_iterations
+    o.noslip_iterations = settings.noslip_iterations
+    o.noslip_tolerance = settings.noslip_tolerance
+    o.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    o.impratio = settings.impratio
+    o.gravity = [0.0, 0.0, -GRAVITY]
+
+    contact = dict(
+        condim=3,
+        friction=[settings.friction, 0.005, 0.0001],
+        solref=list(settings.contact_solref),
+        solimp=list(settings.contact_solimp),
+    )
+    spec.worldbody.add_geom(
+        name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0.0, 0.0, 0.05],
+        contype=0, conaffinity=1, rgba=[0.8, 0.8, 0.8, 1.0], **contact,
+    )
+    h = settings.sole_half_thickness
+    for sole in soles:
+        body = spec.body(sole)
+        if body is None:
+            raise SimError(f"sole frame {sole!r} is not a link of {urdf_path}")
+        body.add_site(name=sole, pos=[0.0, 0.0, 0.0], size=[0.01, 0.01, 0.01])
+        body.add_geom(
+            name=f"{sole}_contact", type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[length / 2, width / 2, h], pos=[0.0, 0.0, h],
+            contype=1, conaffinity=0, mass=0.0, density=0.0, rgba=[0.1, 0.1, 0.1, 1.0], **contact,
+        )
+
+    # Actuators for the servo mode; their gains are set per joint in simulate().
+    for j in spec.joints:
+        if j.name == "base" or j.type == mujoco.mjtJoint.mjJNT_FREE:
+            continue
+        act = spec.add_actuator(name=j.name, target=j.name)
+        act.trntype = mujoco.mjtTrn.mjTRN_JOINT
+        act.gaintype = mujoco.mjtGain.mjGAIN_FIXED
+        act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
+        act.gainprm[0] = 1.0
+        act.ctrllimited = 0
+        e = effort.get(j.name, math.inf)
+        if math.isfinite(e):
+            act.forcelimited = 1
+            act.forcerange = [-e, e]
+    return spec.compile()
+
+
+# --------------------------------------------------------------------------------------------
+# Pattern checks and conversions
+# --------------------------------------------------------------------------------------------
+
+
+def _array(pattern, name: str, shape: Tuple[Optional[int], ...], required: bool = True):
+    value = getattr(pattern, name, None)
+    if value is None:
+        if required:
+            raise SimError(f"not a pattern: it has no '{name}' attribute")
+        return None
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise SimError(f"pattern.{name} is not numeric: {exc}") from exc
+    if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape)):
+        want = "(" + ", ".join("?" if s is None else str(s) for s in shape) + ")"
+        raise SimError(f"pattern.{name} has shape {arr.shape}, expected {want}")
+    if not np.all(np.isfinite(arr)):
+        raise SimError(f"pattern.{name} has non-finite values")
+    return arr
+
+
+@dataclass
+class _Plan:
+    dt: float
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    zmp_ref: np.ndarray
+    zmp_mb: Optional[np.ndarray]
+    tau: Optional[np.ndarray]
+    phase: Optional[List[str]]
+    joint_names: List[str]
+
+
+def _check_pattern(pattern, joint_names: List[str], robot: str) -> _Plan:
+    if not hasattr(pattern, "q") or not hasattr(pattern, "t"):
+        raise SimError(
+            f"not a pattern: {type(pattern).__name__} has no 't'/'q' attributes "
+            "(expected dt, t, q, v, a, zmp_reference)"
+        )
+    nj = len(joint_names)
+    t = _array(pattern, "t", (None,))
+    n = len(t)
+    if n < 2:
+        raise SimError(f"the pattern has {n} sample(s); at least 2 are needed")
+    names = getattr(pattern, "joint_names", None)
+    q = _array(pattern, "q", (n, None))
+    if q.shape[1] != 7 + nj:
+        raise SimError(
+            f"pattern.q has {q.shape[1]} columns = 7 base + {q.shape[1] - 7} joints, but the "
+            f"model {robot!r} has {nj} joints: expected q of shape ({n}, {7 + nj}) "
+            "(base position, quaternion x y z w, joints in Pinocchio order)"
+        )
+    v = _array(pattern, "v", (n, 6 + nj))
+    a = _array(pattern, "a", (n, 6 + nj))
+    zr = _array(pattern, "zmp_reference", (n, 2))
+    zm = _array(pattern, "zmp_multibody", (n, 2), required=False)
+    tau = _array(pattern, "tau", (n, nj), required=False)
+    try:
+        dt = float(getattr(pattern, "dt"))
+    except (AttributeError, TypeError, ValueError) as exc:
+        raise SimError("pattern.dt must be a number (s)") from exc
+    if not dt > 0 or not np.allclose(np.diff(t), dt, rtol=1e-6, atol=1e-9):
+        raise SimError(f"pattern.t must be uniformly sampled at pattern.dt = {dt}")
+    nrm = np.linalg.norm(q[:, 3:7], axis=1)
+    if np.any(np.abs(nrm - 1.0) > 1e-6):
+        raise SimError("pattern.q[:, 3:7] must be unit quaternions (x, y, z, w)")
+    if names is not None:
+        names = [str(x) for x in names]
+        if sorted(names) != sorted(joint_names):
+            missing = sorted(set(joint_names) - set(names))
+            extra = sorted(set(names) - set(joint_names))
+            raise SimError(f"pattern.joint_names do not match the model: missing {missing}, unknown {extra}")
+    else:
+        names = list(joint_names)
+    phase = getattr(pattern, "phase", None)
+    if phase is not None:
+        phase = [_phase_name(p) for p in phase]
+        if len(phase) != n:
+            raise SimError(f"pattern.phase has {len(phase)} entries, expected {n}")
+    return _Plan(dt, t, q, v, a, zr, zm, tau, phase, names)
+
+
+def _phase_name(p) -> str:
+    if isinstance(p, (bytes, str)):
+        s = p.decode() if isinstance(p, bytes) else p
+        s = s.lower()
+        for key in ("double", "left", "right"):
+            if s.startswith(key) or s == key[0] + "s":
+                return key
+        raise SimError(f"unknown support phase {p!r}; expected 'left', 'right' or 'double'")
+    if hasattr(p, "name"):  # an enum
+        return _phase_name(p.name)
+    try:
+        return PHASE_CODES[int(p)]
+    except (KeyError, TypeError, ValueError) as exc:
+        raise SimError(f"unknown support phase {p!r}; expected one of {PHASE_CODES}") from exc
+
+
+def _quat_xyzw_to_wxyz(q):
+    return np.array([q[3], q[0], q[1], q[2]])
+
+
+def _rot_from_wxyz(w):
+    a, b, c, d = w
+    return np.array([
+        [1 - 2 * (c * c + d * d), 2 * (b * c - a * d), 2 * (b * d + a * c)],
+        [2 * (b * c + a * d), 1 - 2 * (b * b + d * d), 2 * (c * d - a * b)],
+        [2 * (b * d - a * c), 2 * (c * d + a * b), 1 - 2 * (b * b + c * c)],
+    ])
+
+
+class _Quintic:
+    """C2 piecewise quintic Hermite interpolation of (q, v, a) samples, per column."""
+
+    def __init__(self, dt: float, q: np.ndarray, v: np.ndarray, a: np.ndarray):
+        self.dt = dt
+        self.n = len(q)
+        h = dt
+        c0, c1, c2 = q[:-1], h * v[:-1], 0.5 * h * h * a[:-1]
+        dp = q[1:] - c0 - c1 - c2
+        dv = h * v[1:] - c1 - 2 * c2
+        da = h * h * a[1:] - 2 * c2
+        c3 = 10 * dp - 4 * dv + 0.5 * da
+        c4 = -15 * dp + 7 * dv - da
+        c5 = 6 * dp - 3 * dv + 0.5 * da
+        self.c = np.stack([c0, c1, c2, c3, c4, c5])  # (6, N-1, ncols)
+
+    def __call__(self, time: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        h = self.dt
+        i = min(max(int(math.floor(time / h)), 0), self.n - 2)
+        s = time / h - i
+        c = self.c[:, i]
+        p = c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))))
+        d1 = c[1] + s * (2 * c[2] + s * (3 * c[3] + s * (4 * c[4] + s * 5 * c[5])))
+        d2 = 2 * c[2] + s * (6 * c[3] + s * (12 * c[4] + s * 20 * c[5]))
+        return p, d1 / h, d2 / (h * h)
+
+
+# --------------------------------------------------------------------------------------------
+# Result
+# --------------------------------------------------------------------------------------------
+
+
+def _stats(err: np.ndarray, mask: np.ndarray) -> Dict[str, float]:
+    e = err[mask]
+    e = e[np.isfinite(e)]
+    if len(e) == 0:
+        return {"rms": math.nan, "max": math.nan, "n": 0}
+    return {"rms": float(np.sqrt(np.mean(e ** 2))), "max": float(np.max(e)), "n": int(len(e))}
+
+
+@dataclass
+class SimResult:
+    """What a simulation measured. Lengths in m, angles in rad, times in s.
+
+    ``cop`` is the measured centre of pressure per pattern sample (NaN after a fall or while
+    no foot touches), averaged over ``[t_i - dt/2, t_i + dt/2]``. ``errors`` holds RMS/max
+    statistics of ``|cop - zmp|`` (horizontal distance) against the reference and the
+    multibody ZMP, over all samples and split by support (single/double) and by distance to
+    contact changes (near/away).
+    """
+
+    mode: str
+    feedforward: bool
+    fell: bool
+    fall_time: Optional[float]
+    t: np.ndarray
+    cop: np.ndarray
+    zmp_reference: np.ndarray
+    zmp_multibody: Optional[np.ndarray]
+    support: List[str]
+    near_contact_change: np.ndarray
+    errors: Dict[str, Dict[str, Dict[str, float]]]
+    final_base_position_error: float
+    final_base_orientation_error: float
+    final_base_position: np.ndarray
+    planned_base_position: np.ndarray
+    max_joint_error: float
+    foot_slip: float
+    foot_tilt: float
+    max_torque_ratio: float
+    initial_sink: float
+    robot_name: str = ""
+    settings: SimSettings = field(default=DEFAULT, repr=False)
+
+    def summary(self) -> str:
+        """A text table of the figures."""
+        lines = [
+            f"{self.robot_name or 'robot'}: mode {self.mode}"
+            + (f" (feed-forward {'on' if self.feedforward else 'off'})" if self.mode == "servo" else "")
+            + f", {len(self.t)} samples, {self.t[-1] - self.t[0]:.2f} s",
+            f"  fell: {'yes at t = %.3f s' % self.fall_time if self.fell else 'no'}",
+            "  CoP error (mm)        reference ZMP        multibody ZMP",
+            "                        RMS      max         RMS      max       samples",
+        ]
+        for key in ("all", "single", "double", "away", "near"):
+            ref = self.errors["reference"][key]
+            mb = self.errors.get("multibody", {}).get(key, {"rms": math.nan, "max": math.nan})
+            lines.append(
+                f"  {key:20s} {1e3 * ref['rms']:8.3f} {1e3 * ref['max']:8.3f}    "
+                f"{1e3 * mb['rms']:8.3f} {1e3 * mb['max']:8.3f}   {ref['n']:6d}"
+            )
+        lines += [
+            f"  final base position error  {1e3 * self.final_base_position_error:.3f} mm, "
+            f"orientation error {math.degrees(self.final_base_orientation_error):.4f} deg",
+            f"  max joint tracking error   {self.max_joint_error:.3e} rad",
+            f"  foot slip {1e3 * self.foot_slip:.4f} mm, sole tilt {math.degrees(self.foot_tilt):.4f} deg",
+            f"  max |torque| / effort      {self.max_torque_ratio:.3f}",
+            f"  initial sink into the floor {1e6 * self.initial_sink:.2f} um (soft-contact equilibrium)",
+        ]
+        return "\n".join(lines)
+
+    def plot(self, path: Optional[str] = None):
+        """Measured CoP against the reference (and multibody) ZMP, x and y against time."""
+        import matplotlib
+
+        matplotlib.use("Agg", force=False)
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
+        for k, (ax, lab) in enumerate(zip(axes, ("x", "y"))):
+            ax.plot(self.t, self.zmp_reference[:, k], color="k", lw=1.2, label="reference ZMP")
+            if self.zmp_multibody is not None:
+                ax.plot(self.t, self.zmp_multibody[:, k], color="tab:blue", lw=1.0, ls="--",
+                        label="multibody ZMP (plan)")
+            ax.plot(self.t, self.cop[:, k], color="tab:red", lw=1.0, label="measured CoP")
+            ax.set_ylabel(f"{lab} (m)")
+            ax.grid(alpha=0.3)
+            if self.fell:
+                ax.axvline(self.fall_time, color="tab:red", ls=":", lw=1)
+        axes[0].legend(loc="best", fontsize=8)
+        axes[1].set_xlabel("t (s)")
+        rms = self.errors["reference"]["all"]["rms"]
+        axes[0].set_title(f"{self.robot_name} {self.mode}: CoP vs ZMP, RMS {1e3 * rms:.2f} mm")
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=130, bbox_inches="tight")
+        return fig
+
+
+# --------------------------------------------------------------------------------------------
+# Simulation
+# --------------------------------------------------------------------------------------------
+
+
+class _Robot:
+    """Index maps between the pattern (Pinocchio order) and the MuJoCo model."""
+
+    def __init__(self, m, plan_joint_names: List[str], soles: Tuple[str, str]):
+        mujoco = _mujoco()
+        self.qadr = np.array([m.jnt_qposadr[m.joint(n).id] for n in plan_joint_names])
+        self.dadr = np.array([m.jnt_dofadr[m.joint(n).id] for n in plan_joint_names])
+        self.act = np.array([m.actuator(n).id for n in plan_joint_names])
+        self.base_q = m.jnt_qposadr[m.joint("base").id]
+        self.base_v = m.jnt_dofadr[m.joint("base").id]
+        self.base_body = m.jnt_bodyid[m.joint("base").id]
+        self.sites = [m.site(s).id for s in soles]
+        self.sole_geoms = [m.geom(f"{s}_contact").id for s in soles]
+        self.sole_bodies = [m.geom_bodyid[g] for g in self.sole_geoms]
+        self.floor = m.geom("floor").id
+        self.effort = np.array(m.actuator_forcerange[self.act, 1])
+        self.mujoco = mujoco
+
+    def set_state(self, m, d, q, v):
+        """Write a pattern state (Pinocchio convention) into MuJoCo's qpos/qvel."""
+        b, bv = self.base_q, self.base_v
+        d.qpos[b:b + 3] = q[0:3]
+        quat = _quat_xyzw_to_wxyz(q[3:7])
+        d.qpos[b + 3:b + 7] = quat
+        d.qpos[self.qadr] = q[7:]
+        rot = _rot_from_wxyz(quat)
+        d.qvel[bv:bv + 3] = rot @ v[0:3]  # MuJoCo: linear velocity in the world frame
+        d.qvel[bv + 3:bv + 6] = v[3:6]  # angular velocity in the body frame for both
+        d.qvel[self.dadr] = v[6:]
+
+    def qacc(self, q, v, a):
+        """Pattern acceleration -> MuJoCo qacc (free joint linear part in the world frame).
+
+        v_world = R v_base, so d/dt v_world = R (a_base + w x v_base), w in the base frame.
+        """
+        out = np.zeros(len(v))
+        rot = _rot_from_wxyz(_quat_xyzw_to_wxyz(q[3:7]))
+        out[0:3] = rot @ (a[0:3] + np.cross(v[3:6], v[0:3]))
+        out[3:6] = a[3:6]
+        return out
+
+    def contact_wrench(self, m, d, buf):
+        """Ground reaction force and moment about the world origin, per sole (world frame)."""
+        forces = np.zeros((2, 3))
+        moments = np.zeros((2, 3))
+        for i in range(d.ncon):
+            c = d.contact[i]
+            g1, g2 = c.geom[0], c.geom[1]
+            if g1 == self.floor:
+                other, sign = g2, 1.0
+            elif g2 == self.floor:
+                other, sign = g1, -1.0
+            else:
+                continue
+            if other == self.sole_geoms[0]:
+                k = 0
+            elif other == self.sole_geoms[1]:
+                k = 1
+            else:
+                continue
+            self.mujoco.mj_contactForce(m, d, i, buf)
+            # mj_contactForce gives the force that geom[0] exerts on geom[1] in the contact
+            # frame (rows of c.frame, the first is the normal from geom[0] to geom[1]).
+            fr = c.frame
+            f0, f1, f2 = sign * buf[0], sign * buf[1], sign * buf[2]
+            fx = fr[0] * f0 + fr[3] * f1 + fr[6] * f2
+            fy = fr[1] * f0 + fr[4] * f1 + fr[7] * f2
+            fz = fr[2] * f0 + fr[5] * f1 + fr[8] * f2
+            px, py, pz = c.pos
+            forces[k, 0] += fx
+            forces[k, 1] += fy
+            forces[k, 2] += fz
+            moments[k, 0] += py * fz - pz * fy
+            moments[k, 1] += pz * fx - px * fz
+            moments[k, 2] += px * fy - py * fx
+        return forces, moments
+
+
+def _cop_on_ground(force, moment):
+    """Point on z = 0 about which the horizontal moment of the wrench vanishes (the CoP)."""
+    fz = force[..., 2]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        px = -moment[..., 1] / fz
+        py = moment[..., 0] / fz
+    return np.stack([px, py], axis=-1)
+
+
+def _servo_gains(m, d, robot: _Robot, settings: SimSettings):
+    mujoco = robot.mujoco
+    mujoco.mj_forward(m, d)
+    full = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, full)
+    inertia = full[robot.dadr, robot.dadr]
+    kp = robot.effort / settings.servo_full_effort_error
+    kp[~np.isfinite(kp)] = 1e3
+    kd = 2.0 * settings.servo_damping_ratio * np.sqrt(kp * inertia)
+    return kp, kd
+
+
+def _planned_torques(m, plan: _Plan, robot: _Robot, support: List[str]):
+    """Joint torques of the plan by inverse dynamics in contact (servo feed-forward).
+
+    Per sample: qfrc = M(q) a + c(q, v) (``mj_inverse`` with constraints disabled), then the
+    sole wrenches w (force and moment at each sole frame, world axes) are the weighted
+    least-norm solution of the base rows ``J_base^T w = qfrc_base`` over the feet in support,
+    each foot weighted by its share of the load (from where the planned ZMP lies between the
+    two soles, so the load moves smoothly from foot to foot), and ``tau = qfrc_joints -
+    J_joints^T w``. Moments are scaled by 0.1 m in the least-norm problem to balance units.
+    """
+    mujoco = robot.mujoco
+    d = mujoco.MjData(m)
+    saved = m.opt.disableflags
+    m.opt.disableflags = saved | int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
+    n = len(plan.t)
+    tau = np.zeros((n, len(robot.dadr)))
+    jacp = np.zeros((3, m.nv))
+    jacr = np.zeros((3, m.nv))
+    bv = robot.base_v
+    zmp = plan.zmp_mb if plan.zmp_mb is not None else plan.zmp_ref
+    try:
+        for i in range(n):
+            robot.set_state(m, d, plan.q[i], plan.v[i])
+            qacc = robot.qacc(plan.q[i], plan.v[i], plan.a[i])
+            qacc[robot.dadr] = plan.a[i, 6:]
+            d.qacc[:] = qacc
+            mujoco.mj_inverse(m, d)
+            qfrc = d.qfrc_inverse.copy()
+            cols = []
+            weights = []
+            pos = [d.site_xpos[s].copy() for s in robot.sites]
+            share = _load_share(support[i], pos, zmp[i])
+            for k, s in enumerate(robot.sites):
+                if share[k] <= 0:
+                    continue
+                mujoco.mj_jacSite(m, d, jacp, jacr, s)
+                cols.append(np.vstack([jacp, 0.1 * jacr]).T)  # (nv, 6): force, moment / 0.1
+                weights.append(math.sqrt(share[k]))
+            if not cols:
+                continue
+            big = np.hstack([c * w for c, w in zip(cols, weights)])
+            u, *_ = np.linalg.lstsq(big[bv:bv + 6], qfrc[bv:bv + 6], rcond=None)
+            qfrc_contact = big @ u
+            tau[i] = qfrc[robot.dadr] - qfrc_contact[robot.dadr]
+    finally:
+        m.opt.disableflags = saved
+    return tau
+
+
+def _load_share(support: str, sole_pos, zmp) -> Tuple[float, float]:
+    if support == "left":
+        return (1.0, 0.0)
+    if support == "right":
+        return (0.0, 1.0)
+    if support == "none":
+        return (0.0, 0.0)
+    left, right = np.asarray(sole_pos[0][:2]), np.asarray(sole_pos[1][:2])
+    seg = left - right
+    s = float(np.dot(np.asarray(zmp) - right, seg) / max(np.dot(seg, seg), 1e-12))
+    s = min(max(s, 0.02), 0.98)  # keep both feet loaded in double support
+    return (s, 1.0 - s)
+
+
+def _planned_support(m, plan: _Plan, robot: _Robot, settings: SimSettings):
+    """Planned support per sample, and the planned sole placements (positions, z axes)."""
+    mujoco = robot.mujoco
+    d = mujoco.MjData(m)
+    n = len(plan.t)
+    pos = np.zeros((n, 2, 3))
+    zaxis = np.zeros((n, 2, 3))
+    for i in range(n):
+        robot.set_state(m, d, plan.q[i], plan.v[i])
+        mujoco.mj_kinematics(m, d)
+        for k, s in enumerate(robot.sites):
+            pos[i, k] = d.site_xpos[s]
+            zaxis[i, k] = d.site_xmat[s].reshape(3, 3)[:, 2]
+    on = (pos[:, :, 2] < settings.contact_height) & (zaxis[:, :, 2] > math.cos(math.radians(2.0)))
+    if plan.phase is not None:
+        support = list(plan.phase)
+        for i, ph in enumerate(support):
+            need = {"left": (0,), "right": (1,), "double": (0, 1)}[ph]
+            for k in need:
+                if pos[i, k, 2] > 0.005:
+                    raise SimError(
+                        f"pattern.phase[{i}] = {ph!r} but the {'left' if k == 0 else 'right'} sole is "
+                        f"{1e3 * pos[i, k, 2]:.1f} mm above the ground (integer phases read as {PHASE_CODES})"
+                    )
+    else:
+        support = []
+        for i in range(n):
+            l, r = on[i]
+            support.append("double" if l and r else "left" if l else "right" if r else "none")
+    in_contact = np.array([[s in ("left", "double"), s in ("right", "double")] for s in support])
+    return support, in_contact, pos, zaxis
+
+
+class _IdealDrive:
+    """Unlimited motor per joint: an inertial penalty with an exact torque feed-forward.
+
+    Every joint has an armature ``A`` and receives the generalised force
+    ``A a* + tau_prev``. Its equation of motion reads ``(M_jj + A) qacc_j + ... = A a* +
+    tau_prev``, i.e. ``qacc_j = a* + (tau_prev - tau) / (A + M_jj)`` where ``tau`` is the
+    torque the motion needs now: the joints follow ``a*`` up to the one-step change of
+    torque over ``A``, while the base rows of the dynamics (no armature, no drive) are
+    untouched. The physical torque is ``tau = A a* + tau_prev - A qacc_j`` (the armature is a
+    numerical device and is removed from it). ``a*`` is the deadbeat target of the
+    semi-implicit step ``v' = v + h a``, ``q' = q + h v'``: ``a* = (q_ref(t + h) - q - h v) /
+    h^2`` lands each joint on its reference at the next step.
+    """
+
+    def __init__(self, m, d, robot: _Robot, interp: "_Quintic", settings: SimSettings):
+        mujoco = robot.mujoco
+        self.m, self.d, self.robot, self.interp = m, d, robot, interp
+        self.A = settings.ideal_armature
+        self.h = m.opt.timestep
+        m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_ACTUATION)
+        m.dof_armature[robot.dadr] = self.A
+        mujoco.mj_setConst(m, d)
+        self.tau = np.zeros(len(robot.dadr))
+
+    def apply(self, tk: float) -> Tuple[np.ndarray, np.ndarray]:
+        d, r, h = self.d, self.robot, self.h
+        q_ref = self.interp(tk)[0]
+        q_next = self.interp(tk + h)[0]
+        q_j = d.qpos[r.qadr]
+        a_star = (q_next - q_j - h * d.qvel[r.dadr]) / (h * h)
+        d.qfrc_applied[r.dadr] = self.A * a_star + self.tau
+        return q_ref, q_j
+
+    def torque(self) -> np.ndarray:
+        """Physical joint torque of the last forward pass; becomes the next feed-forward."""
+        r = self.robot
+        self.tau = self.d.qfrc_applied[r.dadr] - self.A * self.d.qacc[r.dadr]
+        return self.tau
+
+
+class _ServoDrive:
+    """Position servo per joint within the URDF effort: the model's general actuators give
+    ``clamp(ctrl - kp q - kd qdot, +-effort)`` (kd implicit under ``implicitfast``), with
+    ``ctrl = tau_ff + kp q_ref + kd v_ref``; ``tau_ff`` linearly interpolated between samples.
+    """
+
+    def __init__(self, m, d, robot: _Robot, interp: "_Quintic", plan: _Plan, tau_ff, settings):
+        self.m, self.d, self.robot, self.interp = m, d, robot, interp
+        robot.set_state(m, d, plan.q[0], plan.v[0])
+        self.kp, self.kd = _servo_gains(m, d, robot, settings)
+        m.actuator_biasprm[robot.act, 0] = 0.0
+        m.actuator_biasprm[robot.act, 1] = -self.kp
+        m.actuator_biasprm[robot.act, 2] = -self.kd
+        self.tau_ff = tau_ff
+        self.dt = plan.dt
+        self.n = len(plan.t)
+
+    def apply(self, tk: float) -> Tuple[np.ndarray, np.ndarray]:
+        q_ref, v_ref, _ = self.interp(tk)
+        ff = 0.0
+        if self.tau_ff is not None:
+            i = min(int(tk / self.dt), self.n - 2)
+            s = min(tk / self.dt - i, 1.0)
+            ff = (1 - s) * self.tau_ff[i] + s * self.tau_ff[i + 1]
+        self.d.ctrl[self.robot.act] = ff + self.kp * q_ref + self.kd * v_ref
+        return q_ref, self.d.qpos[self.robot.qadr]
+
+    def torque(self) -> np.ndarray:
+        return self.d.actuator_force[self.robot.act]
+
+
+def _settle(m, d, robot: _Robot, plan: _Plan, drive: _IdealDrive) -> float:
+    """Start on the soft contact's equilibrium: lower the base until its vertical
+    acceleration is the planned one (bisection on the sink depth), the joints held by the
+    ideal drive. Leaves ``d`` in that state and returns the depth (m).
+
+    A soft contact carries load only with some penetration; starting at zero penetration
+    would drop the robot onto the floor and ring the contact.
+    """
+    mujoco = robot.mujoco
+    robot.set_state(m, d, plan.q[0], plan.v[0])
+    target = robot.qacc(plan.q[0], plan.v[0], plan.a[0])[2]
+    bq, bv = robot.base_q, robot.base_v
+    z = float(plan.q[0, 2])
+
+    def residual(depth: float, passes: int = 3) -> float:
+        d.qpos[bq + 2] = z - depth
+        for _ in range(passes):  # converge the ideal drive's torque estimate at this depth
+            drive.apply(0.0)
+            mujoco.mj_forward(m, d)
+            drive.torque()
+        return float(d.qacc[bv + 2] - target)
+
+    lo, hi = 0.0, 1e-7
+    if residual(lo) >= 0:
+        return 0.0  # nothing on the ground (or already pushed up): start as planned
+    while residual(hi) < 0:
+        lo, hi = hi, 2 * hi
+        if hi > 0.01:
+            raise SimError("the first state does not stand on the floor (no support within 10 mm)")
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if residual(mid) < 0:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-12:
+            break
+    depth = 0.5 * (lo + hi)
+    residual(depth, passes=6)
+    return depth
+
+
+def simulate(
+    pattern,
+    *,
+    urdf_path,
+    description: Mapping,
+    mode: str = "ideal",
+    feedforward: bool = True,
+    settings: SimSettings = DEFAULT,
+) -> SimResult:
+    """Replay ``pattern`` on the robot in MuJoCo and measure the CoP.
+
+    The simulation starts in the pattern's first state (base pose and velocity, joints) and
+    runs to its last sample, or until a fall (base height below ``fall_height_ratio`` of the
+    initial, or base tilt above ``fall_tilt``).
+
+    Joint references per physics step come from C2 quintic Hermite interpolation of the
+    pattern's (q, v, a) at the ends of each sample interval.
+
+    ``mode="ideal"`` (unlimited motor per joint, base free): every joint gets an armature
+    ``A`` (``settings.ideal_armature``) and the generalised force ``A a* + tau_prev``, where
+    ``a* = a_ref + w^2 (q_ref - q) + 2 w (v_ref - v)`` and ``tau_prev`` is the physical joint
+    torque of the previous step. The joint equations then read
+    ``(M_jj + A) qacc_j + ... = A a* + tau_prev``, so ``qacc_j = a* + (tau_prev - tau)/(A+M)``:
+    the joints follow ``a*`` up to the one-step change of torque divided by ``A``, while the
+    base rows of the dynamics (no armature, no drive) are exact. The physical torque of the
+    drive is ``tau = A a* + tau_prev - A qacc_j`` (the armature is a numerical device, removed
+    from the reported torque). The drive acts only on the joint's own degree of freedom.
+
+    ``mode="servo"``: per joint ``tau = clamp(tau_ff + kp (q_ref - q) + kd (v_ref - v),
+    +-effort)`` with ``kp = effort / settings.servo_full_effort_error`` and ``kd`` critically
+    damped on the joint's own inertia (implicit in velocity). ``tau_ff`` is ``pattern.tau``
+    if present, else computed by :func:`_planned_torques`; ``feedforward=False`` drops it.
+    """
+    mujoco = _mujoco()
+    if mode not in ("ideal", "servo"):
+        raise SimError(f"mode must be 'ideal' or 'servo', got {mode!r}")
+    soles = (str(_get(description, "feet.left_sole")), str(_get(description, "feet.right_sole")))
+    urdf_path = Path(urdf_path)
+    joint_order = pinocchio_joint_order(urdf_path)
+    robot_name = str(description.get("name", "")) or _parse_urdf(urdf_path)[0]
+    plan = _check_pattern(pattern, joint_order, robot_name)
+    pname = getattr(pattern, "robot_name", None)
+    if pname and robot_name and str(pname) != robot_name:
+        raise SimError(f"the pattern is for robot {pname!r}, the model is {robot_name!r}")
+
+    m = build_model(urdf_path, description, settings=settings)
+    d = mujoco.MjData(m)
+    robot = _Robot(m, plan.joint_names, soles)
+    nj = len(plan.joint_names)
+    # A pattern with joint_names in another order: permute its joint columns to Pinocchio order
+    # is not needed, as the index maps are built from plan.joint_names.
+
+    support, planned_contact, planned_sole_pos, _ = _planned_support(m, plan, robot, settings)
+
+    interp = _Quintic(plan.dt, plan.q[:, 7:], plan.v[:, 6:], plan.a[:, 6:])
+    z0 = float(plan.q[0, 2])
+
+    h = m.opt.timestep
+    per = plan.dt / h
+    if abs(per - round(per)) > 1e-6:
+        raise SimError(f"pattern.dt = {plan.dt} s is not a multiple of the physics step {h} s")
+    per = int(round(per))
+    n = len(plan.t)
+    half = per // 2
+    # Simulate half a sample past the last one (references continue the last interval's
+    # polynomial) so that the last sample has a full, centred averaging window.
+    nsteps = (n - 1) * per + half + 1
+    t0 = float(plan.t[0])
+
+    # The initial sink into the floor is found with the joints held exactly (ideal drive),
+    # whatever the mode, so that both modes start from the same state.
+    if mode == "ideal":
+        drive = _IdealDrive(m, d, robot, interp, settings)
+        sink = _settle(m, d, robot, plan, drive)
+    else:
+        m2 = build_model(urdf_path, description, settings=settings)
+        d2 = mujoco.MjData(m2)
+        sink = _settle(m2, d2, robot, plan, _IdealDrive(m2, d2, robot, interp, settings))
+        tau_ff = None
+        if feedforward:
+            tau_ff = plan.tau if plan.tau is not None else _planned_torques(m, plan, robot, support)
+        drive = _ServoDrive(m, d, robot, interp, plan, tau_ff, settings)
+        robot.set_state(m, d, plan.q[0], plan.v[0])
+        d.qpos[robot.base_q + 2] -= sink
+        mujoco.mj_forward(m, d)
+
+    # Per physics step records (time t0 + k h).
+    force = np.zeros((nsteps, 2, 3))
+    moment = np.zeros((nsteps, 2, 3))
+    sole_pos = np.zeros((nsteps, 2, 3))
+    sole_z = np.zeros((nsteps, 2, 3))
+    joint_err = np.zeros(nsteps)
+    base_rec = np.zeros((nsteps, 7))
+    torque_ratio = np.zeros(nsteps)
+    buf = np.zeros(6)
+    fell, fall_time, valid_steps = False, None, nsteps
+    cos_tilt = math.cos(settings.fall_tilt)
+    bq = robot.base_q
+
+    for k in range(nsteps):
+        tk = k * h
+        mujoco.mj_step1(m, d)
+        q_ref, q_j = drive.apply(tk)
+        joint_err[k] = float(np.max(np.abs(q_ref - q_j)))
+        mujoco.mj_step2(m, d)
+        # d.contact, d.efc_force, d.qacc and the site poses are still those of time tk.
+        torque = drive.torque()
+        torque_ratio[k] = float(np.max(np.abs(torque) / robot.effort))
+        force[k], moment[k] = robot.contact_wrench(m, d, buf)
+        base_rec[k] = d.qpos[bq:bq + 7]  # the state at time tk + h
+        for s_i, s in enumerate(robot.sites):
+            sole_pos[k, s_i] = d.site_xpos[s]
+            sole_z[k, s_i] = d.site_xmat[s][2::3]
+        # Fall check on the new state.
+        quat = d.qpos[bq + 3:bq + 7]
+        up = 1.0 - 2.0 * (quat[1] ** 2 + quat[2] ** 2)  # (R)_zz: cosine of the base tilt
+        if d.qpos[bq + 2] < settings.fall_height_ratio * z0 or up < cos_tilt or not np.all(np.isfinite(d.qpos)):
+            fell, fall_time, valid_steps = True, t0 + (k + 1) * h, k  # drop the falling step
+            break
+
+    # ---- per-sample measurement: the CoP of the mean ground wrench over
+    # [t_i - dt/2, t_i + dt/2] (trapezoid weights; the first sample's window is one-sided).
+    cop = np.full((n, 2), np.nan)
+    total_f = force.sum(axis=1)
+    total_m = moment.sum(axis=1)
+    for i in range(n):
+        c = i * per
+        lo, hi = max(c - half, 0), c + half
+        if hi >= valid_steps:
+            break
+        wts = np.ones(hi - lo + 1)
+        if lo == c - half:
+            wts[0] = 0.5
+        wts[-1] = 0.5
+        f = (wts[:, None] * total_f[lo:hi + 1]).sum(axis=0)
+        mo = (wts[:, None] * total_m[lo:hi + 1]).sum(axis=0)
+        if f[2] > settings.contact_force_threshold:
+            cop[i] = _cop_on_ground(f, mo)
+
+    # ---- statistics
+    single = np.array([s in ("left", "right") for s in support])
+    double = np.array([s == "double" for s in support])
+    change_t = [plan.t[i] for i in range(1, n) if np.any(planned_contact[i] != planned_contact[i - 1])]
+    near = np.zeros(n, dtype=bool)
+    for tc in change_t:
+        near |= np.abs(plan.t - tc) <= settings.contact_change_window + 1e-9
+    # The first sample has only a one-sided window (the simulation starts there): it is
+    # reported in ``cop`` but left out of the statistics.
+    centred = np.ones(n, dtype=bool)
+    centred[0] = False
+    masks = {"all": centred, "single": single & centred, "double": double & centred,
+             "away": ~near & centred, "near": near & centred}
+    errors: Dict[str, Dict[str, Dict[str, float]]] = {}
+    for label, ref in (("reference", plan.zmp_ref), ("multibody", plan.zmp_mb)):
+        if ref is None:
+            continue
+        err = np.linalg.norm(cop - ref, axis=1)
+        errors[label] = {key: _stats(err, mk) for key, mk in masks.items()}
+
+    # foot slip and tilt while planned in stance and measured in contact
+    slip, tilt = 0.0, 0.0
+    stance_steps = np.zeros((nsteps, 2), dtype=bool)
+    for k in range(valid_steps):
+        i = min(int(round(k / per)), n - 1)
+        stance_steps[k] = planned_contact[i] & (force[k, :, 2] > settings.contact_force_threshold)
+    for s_i in range(2):
+        start = None
+        for k in range(valid_steps):
+            if stance_steps[k, s_i]:
+                if start is None:
+                    start = sole_pos[k, s_i, :2].copy()
+                slip = max(slip, float(np.linalg.norm(sole_pos[k, s_i, :2] - start)))
+                tilt = max(tilt, float(math.acos(min(1.0, max(-1.0, sole_z[k, s_i, 2])))))
+            else:
+                start = None
+
+    # final base pose against the plan (at the last simulated step)
+    # final base pose against the plan: at the last sample, or at the last state before a fall
+    if fell:
+        k_end = max(valid_steps - 1, 0)
+        i_end = min(int(round((k_end + 1) / per)), n - 1)
+    else:
+        k_end = (n - 1) * per - 1  # base_rec[k] is the state at (k + 1) h
+        i_end = n - 1
+    base_q = base_rec[k_end] if valid_steps else d.qpos[bq:bq + 7].copy()
+    planned_pos = plan.q[i_end, 0:3]
+    pos_err = float(np.linalg.norm(base_q[0:3] - planned_pos))
+    q_plan = _quat_xyzw_to_wxyz(plan.q[i_end, 3:7])
+    dot = abs(float(np.dot(q_plan, base_q[3:7]) / np.linalg.norm(base_q[3:7])))
+    ori_err = 2.0 * math.acos(min(1.0, dot))
+
+    return SimResult(
+        mode=mode,
+        feedforward=bool(feedforward) if mode == "servo" else True,
+        fell=fell,
+        fall_time=fall_time,
+        t=plan.t.copy(),
+        cop=cop,
+        zmp_reference=plan.zmp_ref.copy(),
+        zmp_multibody=None if plan.zmp_mb is None else plan.zmp_mb.copy(),
+        support=support,
+        near_contact_change=near,
+        errors=errors,
+        final_base_position_error=pos_err,
+        final_base_orientation_error=ori_err,
+        final_base_position=base_q[0:3],
+        planned_base_position=planned_pos.copy(),
+        max_joint_error=float(np.max(joint_err[:valid_steps])) if valid_steps else math.nan,
+        foot_slip=slip,
+        foot_tilt=tilt,
+        max_torque_ratio=float(np.max(torque_ratio[:valid_steps])) if valid_steps else math.nan,
+        initial_sink=sink,
+        robot_name=robot_name,
+        settings=settings,
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# Command line
+# --------------------------------------------------------------------------------------------
+
+
+def run_cli(
+    pattern,
+    *,
+    urdf_path,
+    description: Mapping,
+    mode: str = "ideal",
+    feedforward: bool = True,
+    plot: Optional[str] = None,
+    settings: SimSettings = DEFAULT,
+    out=None,
+) -> SimResult:
+    """Simulate, print the summary table and optionally write the CoP figure.
+
+    For the future ``gait simulate SCENARIO|FILE --mode ideal|servo --plot out.png``.
+    """
+    out = out if out is not None else sys.stdout
+    res = simulate(pattern, urdf_path=urdf_path, description=description, mode=mode,
+                   feedforward=feedforward, settings=settings)
+    print(res.summary(), file=out)
+    if plot:
+        res.plot(plot)
+        print(f"wrote {plot}", file=out)
+    return res
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """``simulate PATTERN.npz --robot TOML --mode ideal|servo [--no-feedforward] [--plot P]``.
+
+    Until the generator lands this reads a pattern from an ``.npz`` holding the pattern's
+    arrays (``dt, t, q, v, a, zmp_reference`` and optional ``zmp_multibody, tau, phase``);
+    the ``gait simulate SCENARIO`` subcommand will generate it instead.
+    """
+    import argparse
+    from types import SimpleNamespace
+
+    p = argparse.ArgumentParser(prog="gait simulate", description="Replay a pattern in MuJoCo.")
+    p.add_argument("pattern", help="a pattern saved as .npz")
+    p.add_argument("--robot", required=True, help="robot description TOML")
+    p.add_argument("--mode", choices=("ideal", "servo"), default="ideal")
+    p.add_argument("--no-feedforward", action="store_true", help="servo mode without joint torques")
+    p.add_argument("--plot", help="write the CoP figure (PNG)")
+    args = p.parse_args(argv)
+    try:
+        urdf, desc = load_description(args.robot)
+        with np.load(args.pattern, allow_pickle=False) as z:
+            pat = SimpleNamespace(**{k: z[k] for k in z.files})
+        pat.dt = float(np.asarray(pat.dt))
+        run_cli(pat, urdf_path=urdf, description=desc, mode=args.mode,
+                feedforward=not args.no_feedforward, plot=args.plot)
+    except (SimError, OSError) as exc:
+        print(f"gait simulate: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
