@@ -72,9 +72,16 @@ def standing_sway(
     duration: float = 2.0,
     dt: float = 0.01,
     amplitude=(0.02, 0.03, -0.01),
+    pitch: float = 0.0,
     with_phase: bool = False,
 ) -> SwayPattern:
-    """Waist offset ``amplitude * bump(t / duration)`` (x, y, z in m) from the nominal pose."""
+    """Waist offset ``amplitude * bump(t / duration)`` (x, y, z in m) from the nominal pose,
+    and waist pitch ``pitch * bump(t / duration)`` (rad, a lean about y).
+
+    With the pitch the base velocity in the base frame is ``R^T p'`` and its derivative
+    ``R^T p'' - w x (R^T p')`` (w the angular velocity, base frame), which exercises the
+    conversions to MuJoCo's free joint.
+    """
     import pinocchio as pin
 
     model = pin.buildModelFromUrdf(str(urdf_path), pin.JointModelFreeFlyer())
@@ -105,15 +112,25 @@ def standing_sway(
     v = np.zeros((n, model.nv))
     a = np.zeros((n, model.nv))
     q[:, 0:3] += f[:, None] * amp
-    v[:, 0:3] = (df / duration)[:, None] * amp  # base frame = world frame (upright waist)
-    a[:, 0:3] = (ddf / duration**2)[:, None] * amp
+    pd = (df / duration)[:, None] * amp  # world-frame velocity and acceleration of the waist
+    pdd = (ddf / duration**2)[:, None] * amp
+    ey = np.array([0.0, 1.0, 0.0])
+    for i in range(n):
+        th, dth, ddth = pitch * f[i], pitch * df[i] / duration, pitch * ddf[i] / duration**2
+        rot = pin.exp3(th * ey)
+        q[i, 3:7] = pin.Quaternion(rot).coeffs()  # x y z w
+        w = dth * ey  # base frame (a rotation about y keeps y)
+        v[i, 0:3] = rot.T @ pd[i]
+        v[i, 3:6] = w
+        a[i, 0:3] = rot.T @ pdd[i] - np.cross(w, v[i, 0:3])
+        a[i, 3:6] = ddth * ey
 
     zmp = np.zeros((n, 2))
     com = np.zeros((n, 3))
     qi = q0.copy()
     jac = np.zeros((6, model.nv))
     for i in range(n):
-        qi[0:3] = q[i, 0:3]
+        qi[0:7] = q[i, 0:7]
         for k in range(2):
             for _ in range(50):
                 pin.framesForwardKinematics(model, data, qi)

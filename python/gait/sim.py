@@ -101,6 +101,16 @@ class SimSettings:
     #: this angle (rad).
     fall_height_ratio: float = 0.7
     fall_tilt: float = math.radians(30.0)
+    #: Friction cone: elliptic (True) or MuJoCo's default pyramidal.
+    elliptic_cone: bool = True
+    #: Clamp the servo torques to the URDF effort (False only to show stiff unlimited servos).
+    servo_effort_limited: bool = True
+    #: Joint reference interpolation between samples: "quintic" (C2, from q, v, a) or
+    #: "cubic" (C1, from q, v; only to show what it spoils).
+    interpolation: str = "quintic"
+    #: CoP per sample: "centred" mean over [t_i - dt/2, t_i + dt/2], or "instant" (the value
+    #: at t_i; only to show what it spoils).
+    cop_window: str = "centred"
     #: s, samples this close to a lift-off or touchdown are reported as "near contact changes".
     contact_change_window: float = 0.05
     #: m, a planned sole this close to the ground (and flat) is in contact when the pattern has
@@ -261,7 +271,7 @@ def build_model(urdf_path, description: Mapping, *, settings: SimSettings = DEFA
     o.ls_iterations = settings.ls_iterations
     o.noslip_iterations = settings.noslip_iterations
     o.noslip_tolerance = settings.noslip_tolerance
-    o.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    o.cone = mujoco.mjtCone.mjCONE_ELLIPTIC if settings.elliptic_cone else mujoco.mjtCone.mjCONE_PYRAMIDAL
     o.impratio = settings.impratio
     o.gravity = [0.0, 0.0, -GRAVITY]
 
@@ -297,8 +307,9 @@ def build_model(urdf_path, description: Mapping, *, settings: SimSettings = DEFA
         act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
         act.gainprm[0] = 1.0
         act.ctrllimited = 0
+        j.actfrclimited = 0  # the URDF import's joint-level clamp; set by forcerange instead
         e = effort.get(j.name, math.inf)
-        if math.isfinite(e):
+        if math.isfinite(e) and settings.servo_effort_limited:
             act.forcelimited = 1
             act.forcerange = [-e, e]
     return spec.compile()
@@ -443,6 +454,29 @@ class _Quintic:
         p = c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))))
         d1 = c[1] + s * (2 * c[2] + s * (3 * c[3] + s * (4 * c[4] + s * 5 * c[5])))
         d2 = 2 * c[2] + s * (6 * c[3] + s * (12 * c[4] + s * 20 * c[5]))
+        return p, d1 / h, d2 / (h * h)
+
+
+class _Cubic:
+    """C1 piecewise cubic Hermite interpolation of (q, v) samples (for comparison only)."""
+
+    def __init__(self, dt: float, q: np.ndarray, v: np.ndarray):
+        self.dt = dt
+        self.n = len(q)
+        h = dt
+        c0, c1 = q[:-1], h * v[:-1]
+        dp = q[1:] - c0 - c1
+        dv = h * v[1:] - c1
+        self.c = np.stack([c0, c1, 3 * dp - dv, -2 * dp + dv])
+
+    def __call__(self, time: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        h = self.dt
+        i = min(max(int(math.floor(time / h)), 0), self.n - 2)
+        s = time / h - i
+        c = self.c[:, i]
+        p = c[0] + s * (c[1] + s * (c[2] + s * c[3]))
+        d1 = c[1] + s * (2 * c[2] + s * 3 * c[3])
+        d2 = 2 * c[2] + s * 6 * c[3]
         return p, d1 / h, d2 / (h * h)
 
 
@@ -915,7 +949,14 @@ def simulate(
 
     support, planned_contact, planned_sole_pos, _ = _planned_support(m, plan, robot, settings)
 
-    interp = _Quintic(plan.dt, plan.q[:, 7:], plan.v[:, 6:], plan.a[:, 6:])
+    if settings.interpolation == "quintic":
+        interp = _Quintic(plan.dt, plan.q[:, 7:], plan.v[:, 6:], plan.a[:, 6:])
+    elif settings.interpolation == "cubic":
+        interp = _Cubic(plan.dt, plan.q[:, 7:], plan.v[:, 6:])
+    else:
+        raise SimError(f"settings.interpolation must be 'quintic' or 'cubic', got {settings.interpolation!r}")
+    if settings.cop_window not in ("centred", "instant"):
+        raise SimError(f"settings.cop_window must be 'centred' or 'instant', got {settings.cop_window!r}")
     z0 = float(plan.q[0, 2])
 
     h = m.opt.timestep
@@ -989,12 +1030,15 @@ def simulate(
     for i in range(n):
         c = i * per
         lo, hi = max(c - half, 0), c + half
+        if settings.cop_window == "instant":
+            lo = hi = c
         if hi >= valid_steps:
             break
         wts = np.ones(hi - lo + 1)
-        if lo == c - half:
-            wts[0] = 0.5
-        wts[-1] = 0.5
+        if hi > lo:
+            if lo == c - half:
+                wts[0] = 0.5
+            wts[-1] = 0.5
         f = (wts[:, None] * total_f[lo:hi + 1]).sum(axis=0)
         mo = (wts[:, None] * total_m[lo:hi + 1]).sum(axis=0)
         if f[2] > settings.contact_force_threshold:

@@ -1,0 +1,204 @@
+"""Tests of gait.sim, the MuJoCo replay of a pattern, on a standing sway built here.
+
+The generator is not needed: ``gait._sim_testing.standing_sway`` builds a pattern of gaitbot
+standing on both soles while the waist sways and leans (leg joints from Pinocchio IK, exact
+velocities and accelerations, reference ZMP = Pinocchio's multibody ZMP). Replaying it with
+the joints driven exactly (``ideal``) must reproduce that ZMP as the measured CoP: this checks
+the whole chain (model import, state conversions, joint mapping, interpolation, contact,
+measurement) against an independent reference (Pinocchio).
+"""
+from __future__ import annotations
+
+import importlib
+import math
+import sys
+import tomllib
+import types
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+pytest.importorskip("mujoco")
+pin = pytest.importorskip("pinocchio")
+
+ROOT = Path(__file__).resolve().parent.parent
+URDF = ROOT / "models" / "gaitbot.urdf"
+TOML = ROOT / "models" / "gaitbot.toml"
+
+
+def _import_sim():
+    """gait.sim and gait._sim_testing; without loading gait/__init__ (and gait._gait) if the
+    compiled package is not built yet. The sim modules are pure Python by design."""
+    try:
+        import gait  # noqa: F401
+        return importlib.import_module("gait.sim"), importlib.import_module("gait._sim_testing")
+    except ImportError:
+        pass
+    saved = sys.modules.get("gait")
+    stub = types.ModuleType("gait")
+    stub.__path__ = [str(ROOT / "python" / "gait")]
+    sys.modules["gait"] = stub
+    try:
+        return importlib.import_module("gait.sim"), importlib.import_module("gait._sim_testing")
+    finally:
+        if saved is None:
+            del sys.modules["gait"]
+        else:
+            sys.modules["gait"] = saved
+
+
+sim, simtest = _import_sim()
+
+
+@pytest.fixture(scope="module")
+def desc():
+    with TOML.open("rb") as f:
+        return tomllib.load(f)
+
+
+@pytest.fixture(scope="module")
+def sway(desc):
+    # 2 s at 10 ms: waist 2 cm forward, 3 cm left, 1 cm down and back, leaning 0.05 rad.
+    return simtest.standing_sway(URDF, desc, duration=2.0, dt=0.01, pitch=0.05)
+
+
+@pytest.fixture(scope="module")
+def ideal(sway, desc):
+    return sim.simulate(sway, urdf_path=URDF, description=desc, mode="ideal")
+
+
+def test_joint_order_matches_pinocchio():
+    model = pin.buildModelFromUrdf(str(URDF), pin.JointModelFreeFlyer())
+    assert sim.pinocchio_joint_order(URDF) == list(model.names[2:])
+
+
+def test_model_matches_pinocchio(desc):
+    """Same mass and CoM as Pinocchio in the nominal posture, sole sites at the sole frames."""
+    import mujoco
+
+    m = sim.build_model(URDF, desc)
+    model = pin.buildModelFromUrdf(str(URDF), pin.JointModelFreeFlyer())
+    data = model.createData()
+    q = pin.neutral(model)
+    for name, val in desc["nominal"]["joints"].items():
+        q[model.joints[model.getJointId(name)].idx_q] = val
+    q[0:3] = [0.1, -0.2, 0.9]
+    pin.centerOfMass(model, data, q)
+    pin.framesForwardKinematics(model, data, q)
+
+    d = mujoco.MjData(m)
+    robot = sim._Robot(m, list(model.names[2:]), ("l_sole", "r_sole"))
+    robot.set_state(m, d, q, np.zeros(model.nv))
+    mujoco.mj_forward(m, d)
+    assert mujoco.mj_getTotalmass(m) == pytest.approx(pin.computeTotalMass(model), abs=1e-9)
+    np.testing.assert_allclose(d.subtree_com[robot.base_body], data.com[0], atol=1e-9)
+    for k, frame in enumerate(("l_sole", "r_sole")):
+        np.testing.assert_allclose(d.site_xpos[robot.sites[k]], data.oMf[model.getFrameId(frame)].translation, atol=1e-9)
+    # only the two sole boxes collide, and only with the floor
+    colliding = [i for i in range(m.ngeom) if m.geom_contype[i] or m.geom_conaffinity[i]]
+    assert sorted(m.geom(i).name for i in colliding) == ["floor", "l_sole_contact", "r_sole_contact"]
+
+
+def test_quintic_interpolation_is_c2_and_exact():
+    """Reproduces a quintic exactly, and position, velocity, acceleration are continuous."""
+    dt = 0.01
+    t = np.arange(6) * dt
+    coef = np.array([0.3, -1.0, 2.0, 5.0, -40.0, 100.0])
+    p = np.polynomial.Polynomial(coef)
+    interp = sim._Quintic(dt, p(t)[:, None], p.deriv(1)(t)[:, None], p.deriv(2)(t)[:, None])
+    for tau in (0.0, 0.0123, 0.02, 0.0371, 0.05):
+        q, v, a = interp(tau)
+        assert q[0] == pytest.approx(p(tau), abs=1e-12)
+        assert v[0] == pytest.approx(p.deriv(1)(tau), abs=1e-10)
+        assert a[0] == pytest.approx(p.deriv(2)(tau), abs=1e-8)
+
+
+def test_ideal_cop_follows_the_multibody_zmp(ideal, sway):
+    """The measurement chain: CoP within 1 mm RMS of Pinocchio's multibody ZMP (in practice
+    a few micrometres), the robot standing, at the planned pose, soles neither slipping
+    nor tilting, joints on their references."""
+    res = ideal
+    assert not res.fell
+    err = res.errors["multibody"]["all"]
+    assert err["n"] == len(sway.t) - 1
+    assert err["rms"] < 1e-3 and err["max"] < 2e-3, res.summary()
+    # the sway is not trivial: the ZMP moves ~4 cm and its dynamic part is > 1 cm
+    assert np.ptp(sway.zmp_multibody[:, 1]) > 0.03
+    assert np.max(np.abs(sway.zmp_multibody[:, :2] - sway.com[:, :2])) > 0.01
+    assert res.final_base_position_error < 1e-4
+    assert res.final_base_orientation_error < 1e-4
+    assert res.foot_slip < 1e-4
+    assert res.foot_tilt < 1e-3
+    assert res.max_joint_error < 1e-6
+    assert set(res.support) == {"double"}
+    assert not np.any(np.isnan(res.cop))
+    assert "CoP error" in res.summary()
+
+
+def test_ideal_handles_a_turned_and_shifted_pattern(sway, desc, ideal):
+    """The same sway turned by 40 deg about z and moved: base-frame v and a are unchanged,
+    the world quantities rotate; the measured CoP must follow the rotated ZMP as well."""
+    yaw = math.radians(40.0)
+    rz = pin.utils.rpyToMatrix(0.0, 0.0, yaw)
+    shift = np.array([0.5, -0.3, 0.0])
+    q = sway.q.copy()
+    for i in range(len(q)):
+        q[i, 0:3] = rz @ sway.q[i, 0:3] + shift
+        rot = rz @ pin.Quaternion(sway.q[i, 3:7]).matrix()
+        q[i, 3:7] = pin.Quaternion(rot).coeffs()
+    zmp = sway.zmp_multibody @ rz[:2, :2].T + shift[:2]
+    pat = SimpleNamespace(dt=sway.dt, t=sway.t, q=q, v=sway.v, a=sway.a,
+                          zmp_reference=zmp, zmp_multibody=zmp, robot_name="gaitbot")
+    res = sim.simulate(pat, urdf_path=URDF, description=desc, mode="ideal")
+    assert not res.fell
+    assert res.errors["multibody"]["all"]["rms"] < 1e-3, res.summary()
+    assert res.final_base_position_error < 1e-4
+
+
+def test_servo_stands(sway, desc):
+    """Servos within the URDF effort limits, feed-forward from inverse dynamics in contact."""
+    res = sim.simulate(sway, urdf_path=URDF, description=desc, mode="servo")
+    assert not res.fell
+    assert res.max_torque_ratio <= 1.0 + 1e-9
+    assert res.errors["reference"]["all"]["rms"] < 1e-3, res.summary()
+
+
+def test_servo_without_feedforward_stands_but_strays(sway, desc, ideal):
+    res = sim.simulate(sway, urdf_path=URDF, description=desc, mode="servo", feedforward=False)
+    assert not res.fell
+    # gravity sag of the servos: the CoP error is far larger than with the ideal drive
+    assert res.errors["reference"]["all"]["rms"] > 10 * ideal.errors["reference"]["all"]["rms"]
+
+
+def test_wrong_joint_count_is_a_clear_error(sway, desc):
+    bad = SimpleNamespace(dt=sway.dt, t=sway.t, q=sway.q[:, :-1], v=sway.v[:, :-1], a=sway.a[:, :-1],
+                          zmp_reference=sway.zmp_reference, zmp_multibody=sway.zmp_multibody)
+    with pytest.raises(sim.SimError, match=r"29 joints.*30 joints.*\(201, 37\)"):
+        sim.simulate(bad, urdf_path=URDF, description=desc)
+    assert issubclass(sim.SimError, ValueError)
+
+
+def test_not_a_pattern_is_a_clear_error(desc, sway):
+    with pytest.raises(sim.SimError, match="not a pattern"):
+        sim.simulate({"q": 1}, urdf_path=URDF, description=desc)
+    no_zmp = SimpleNamespace(dt=sway.dt, t=sway.t, q=sway.q, v=sway.v, a=sway.a)
+    with pytest.raises(sim.SimError, match="zmp_reference"):
+        sim.simulate(no_zmp, urdf_path=URDF, description=desc)
+    with pytest.raises(sim.SimError, match="mode"):
+        sim.simulate(sway, urdf_path=URDF, description=desc, mode="perfect")
+
+
+def test_cli_prints_the_table_and_plots(sway, tmp_path, capsys):
+    """``main`` (the future ``gait simulate``) on a pattern saved as .npz."""
+    pytest.importorskip("matplotlib")
+    npz = tmp_path / "sway.npz"
+    np.savez(npz, dt=sway.dt, t=sway.t, q=sway.q, v=sway.v, a=sway.a,
+             zmp_reference=sway.zmp_reference, zmp_multibody=sway.zmp_multibody)
+    png = tmp_path / "cop.png"
+    assert sim.main([str(npz), "--robot", str(TOML), "--mode", "ideal", "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "multibody ZMP" in out and "fell: no" in out
+    assert png.stat().st_size > 1000
+    assert sim.main([str(tmp_path / "missing.npz"), "--robot", str(TOML)]) == 2
