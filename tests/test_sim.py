@@ -157,6 +157,31 @@ def test_ideal_handles_a_turned_and_shifted_pattern(sway, desc, ideal):
     assert res.final_base_position_error < 1e-4
 
 
+def test_ideal_single_support_and_contact_changes(desc):
+    """Weight shift, right foot lifted 3 cm for 1 s and put down (4 s). Support is derived
+    from the sole heights (no phase given). The issue's figures for a walk: 0.2 mm RMS away
+    from contact changes and about 3 mm RMS overall; the error is concentrated within 50 ms
+    of the lift-off and the touchdown."""
+    pat = simtest.lift_right_foot(URDF, desc, with_phase=False)
+    assert pat.phase is None
+    res = sim.simulate(pat, urdf_path=URDF, description=desc, mode="ideal")
+    assert not res.fell
+    single = [i for i, s in enumerate(res.support) if s == "left"]
+    # lift-off once the sole is 10 um up (bump: ~1.7 % of the 1 s lift), touchdown likewise
+    assert abs(pat.t[single[0]] - 1.5) < 0.03 and abs(pat.t[single[-1]] - 2.5) < 0.03
+    assert set(res.support) == {"double", "left"}
+    e = res.errors["multibody"]
+    assert e["single"]["n"] > 90 and e["near"]["n"] > 10
+    assert e["away"]["rms"] < 2e-4, res.summary()
+    assert e["all"]["rms"] < 3e-3, res.summary()
+    assert e["near"]["rms"] > e["away"]["rms"]
+    assert res.foot_slip < 1e-4 and res.foot_tilt < 1e-3
+    assert res.final_base_position_error < 1e-4
+    # the multibody ZMP stays inside the left sole in single support
+    zy = pat.zmp_multibody[single, 1]
+    assert np.all(np.abs(zy - 0.095) < 0.065)
+
+
 def test_servo_stands(sway, desc):
     """Servos within the URDF effort limits, feed-forward from inverse dynamics in contact."""
     res = sim.simulate(sway, urdf_path=URDF, description=desc, mode="servo")

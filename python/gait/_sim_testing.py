@@ -65,22 +65,22 @@ def multibody_zmp(model, data, q, v, a):
     return np.array([px, py]), c.copy()
 
 
-def standing_sway(
-    urdf_path,
-    description: dict,
-    *,
-    duration: float = 2.0,
-    dt: float = 0.01,
-    amplitude=(0.02, 0.03, -0.01),
-    pitch: float = 0.0,
-    with_phase: bool = False,
-) -> SwayPattern:
-    """Waist offset ``amplitude * bump(t / duration)`` (x, y, z in m) from the nominal pose,
-    and waist pitch ``pitch * bump(t / duration)`` (rad, a lean about y).
+def smoothstep(tau: np.ndarray):
+    """``10 s^3 - 15 s^4 + 6 s^5`` and its first two derivatives: 0 -> 1, C2 at rest."""
+    s = np.clip(tau, 0.0, 1.0)
+    inside = (tau > 0) & (tau < 1)
+    f = s**3 * (10 - 15 * s + 6 * s**2)
+    df = 30 * s**2 * (1 - s) ** 2 * inside
+    ddf = 60 * s * (1 - s) * (1 - 2 * s) * inside
+    return f, df, ddf
 
-    With the pitch the base velocity in the base frame is ``R^T p'`` and its derivative
-    ``R^T p'' - w x (R^T p')`` (w the angular velocity, base frame), which exercises the
-    conversions to MuJoCo's free joint.
+
+def _build(urdf_path, description, t, waist, pitch, right_lift, with_phase) -> SwayPattern:
+    """Whole-body pattern: waist offset (x, y, z) and pitch, right sole height over time.
+
+    ``waist``: (f, df, ddf) arrays (n, 3) of the waist offset from the nominal pose and its
+    derivatives; ``pitch``: (th, dth, ddth) arrays (n,); ``right_lift``: (z, dz, ddz) arrays
+    (n,) of the right sole height (the left sole never moves; both stay flat).
     """
     import pinocchio as pin
 
@@ -102,34 +102,34 @@ def standing_sway(
     mid = 0.5 * (data.oMf[sole_ids[0]].translation + data.oMf[sole_ids[1]].translation)
     q0[0:3] -= mid
     pin.framesForwardKinematics(model, data, q0)
-    targets = [data.oMf[f].copy() for f in sole_ids]
+    home = [data.oMf[f].copy() for f in sole_ids]
 
-    n = int(round(duration / dt)) + 1
-    t = np.arange(n) * dt
-    f, df, ddf = bump(t / duration)
-    amp = np.asarray(amplitude, float)
+    n = len(t)
+    dt = float(t[1] - t[0])
+    f, df, ddf = waist
+    th, dth, ddth = pitch
+    z, dz, ddz = right_lift
     q = np.tile(q0, (n, 1))
     v = np.zeros((n, model.nv))
     a = np.zeros((n, model.nv))
-    q[:, 0:3] += f[:, None] * amp
-    pd = (df / duration)[:, None] * amp  # world-frame velocity and acceleration of the waist
-    pdd = (ddf / duration**2)[:, None] * amp
     ey = np.array([0.0, 1.0, 0.0])
-    for i in range(n):
-        th, dth, ddth = pitch * f[i], pitch * df[i] / duration, pitch * ddf[i] / duration**2
-        rot = pin.exp3(th * ey)
-        q[i, 3:7] = pin.Quaternion(rot).coeffs()  # x y z w
-        w = dth * ey  # base frame (a rotation about y keeps y)
-        v[i, 0:3] = rot.T @ pd[i]
-        v[i, 3:6] = w
-        a[i, 0:3] = rot.T @ pdd[i] - np.cross(w, v[i, 0:3])
-        a[i, 3:6] = ddth * ey
-
+    ez = np.array([0.0, 0.0, 1.0])
     zmp = np.zeros((n, 2))
     com = np.zeros((n, 3))
     qi = q0.copy()
-    jac = np.zeros((6, model.nv))
     for i in range(n):
+        rot = pin.exp3(th[i] * ey)
+        q[i, 0:3] = q0[0:3] + f[i]
+        q[i, 3:7] = pin.Quaternion(rot).coeffs()  # x y z w
+        w = dth[i] * ey  # base frame (a rotation about y keeps y)
+        v[i, 0:3] = rot.T @ df[i]
+        v[i, 3:6] = w
+        a[i, 0:3] = rot.T @ ddf[i] - np.cross(w, v[i, 0:3])
+        a[i, 3:6] = ddth[i] * ey
+        targets = [home[0], pin.SE3(home[1].rotation, home[1].translation + z[i] * ez)]
+        # sole velocity / acceleration wanted, LOCAL frame (flat soles: R = I, no rotation)
+        nu = [np.zeros(6), np.r_[dz[i] * ez, np.zeros(3)]]
+        alpha = [np.zeros(6), np.r_[ddz[i] * ez, np.zeros(3)]]
         qi[0:7] = q[i, 0:7]
         for k in range(2):
             for _ in range(50):
@@ -139,27 +139,88 @@ def standing_sway(
                     break
                 jac = pin.computeFrameJacobian(model, data, qi, sole_ids[k], pin.LOCAL)
                 jl = jac[:, leg_v[k]]
-                dq = np.linalg.solve(jl.T @ jl + 1e-12 * np.eye(6), jl.T @ err)
-                qi[leg_q[k]] += dq
+                qi[leg_q[k]] += np.linalg.solve(jl.T @ jl + 1e-12 * np.eye(6), jl.T @ err)
             else:
                 raise RuntimeError(f"leg IK did not converge at t = {t[i]:.3f}")
         q[i] = qi
-        # velocities and accelerations with both soles fixed
+        # J_leg qd_leg = nu - J_base v_base, J_leg qdd_leg = alpha - J_base a_base - dJ v
         pin.computeJointJacobians(model, data, qi)
-        pin.forwardKinematics(model, data, qi, v[i], np.zeros(model.nv))
         for k in range(2):
             jac = pin.getFrameJacobian(model, data, sole_ids[k], pin.LOCAL)
-            jl = jac[:, leg_v[k]]
-            v[i, leg_v[k]] = np.linalg.solve(jl, -jac[:, :6] @ v[i, :6])
+            v[i, leg_v[k]] = np.linalg.solve(jac[:, leg_v[k]], nu[k] - jac[:, :6] @ v[i, :6])
         pin.forwardKinematics(model, data, qi, v[i], np.zeros(model.nv))
         for k in range(2):
             drift = pin.getFrameAcceleration(model, data, sole_ids[k], pin.LOCAL).vector
             jac = pin.getFrameJacobian(model, data, sole_ids[k], pin.LOCAL)
-            jl = jac[:, leg_v[k]]
-            a[i, leg_v[k]] = np.linalg.solve(jl, -(jac[:, :6] @ a[i, :6] + drift))
+            a[i, leg_v[k]] = np.linalg.solve(jac[:, leg_v[k]], alpha[k] - jac[:, :6] @ a[i, :6] - drift)
         zmp[i], com[i] = multibody_zmp(model, data, q[i], v[i], a[i])
 
-    phase = ["double"] * n if with_phase else None
+    phase = None
+    if with_phase:
+        phase = ["left" if zi > 0 else "double" for zi in z]
     return SwayPattern(dt=dt, t=t, q=q, v=v, a=a, zmp_reference=zmp.copy(), zmp_multibody=zmp,
                        com=com, phase=phase, robot_name=description.get("name", ""),
                        joint_names=names)
+
+
+def standing_sway(
+    urdf_path,
+    description: dict,
+    *,
+    duration: float = 2.0,
+    dt: float = 0.01,
+    amplitude=(0.02, 0.03, -0.01),
+    pitch: float = 0.0,
+    with_phase: bool = False,
+) -> SwayPattern:
+    """Waist offset ``amplitude * bump(t / duration)`` (x, y, z in m) from the nominal pose,
+    and waist pitch ``pitch * bump(t / duration)`` (rad, a lean about y); both soles fixed.
+
+    With the pitch the base velocity in the base frame is ``R^T p'`` and its derivative
+    ``R^T p'' - w x (R^T p')`` (w the angular velocity, base frame), which exercises the
+    conversions to MuJoCo's free joint.
+    """
+    n = int(round(duration / dt)) + 1
+    t = np.arange(n) * dt
+    f, df, ddf = bump(t / duration)
+    amp = np.asarray(amplitude, float)
+    waist = (f[:, None] * amp, (df / duration)[:, None] * amp, (ddf / duration**2)[:, None] * amp)
+    pitch_traj = (pitch * f, pitch * df / duration, pitch * ddf / duration**2)
+    zero = np.zeros(n)
+    return _build(urdf_path, description, t, waist, pitch_traj, (zero, zero, zero), with_phase)
+
+
+def lift_right_foot(
+    urdf_path,
+    description: dict,
+    *,
+    dt: float = 0.01,
+    shift: float = 0.10,
+    shift_time: float = 1.5,
+    lift: float = 0.03,
+    lift_time: float = 1.0,
+    with_phase: bool = True,
+) -> SwayPattern:
+    """Weight shift onto the left foot, right foot lifted and put down, shift back.
+
+    The waist moves ``shift`` (m) to the left in ``shift_time`` (smoothstep), the right sole
+    rises ``lift`` (m) and comes down in ``lift_time`` (``bump``, C2, touching down at rest),
+    then the waist moves back. Contact changes: lift-off at ``shift_time`` and touchdown at
+    ``shift_time + lift_time``.
+    """
+    total = 2 * shift_time + lift_time
+    n = int(round(total / dt)) + 1
+    t = np.arange(n) * dt
+    s1, ds1, dds1 = smoothstep(t / shift_time)
+    s2, ds2, dds2 = smoothstep((t - shift_time - lift_time) / shift_time)
+    y = shift * (s1 - s2)
+    dy = shift * (ds1 - ds2) / shift_time
+    ddy = shift * (dds1 - dds2) / shift_time**2
+    ey = np.array([0.0, 1.0, 0.0])
+    waist = (y[:, None] * ey, dy[:, None] * ey, ddy[:, None] * ey)
+    tau = (t - shift_time) / lift_time
+    b, db, ddb = bump(tau)
+    inside = (tau > 0) & (tau < 1)
+    lift_traj = (lift * b * inside, lift * db * inside / lift_time, lift * ddb * inside / lift_time**2)
+    zero = np.zeros(n)
+    return _build(urdf_path, description, t, waist, (zero, zero, zero), lift_traj, with_phase)

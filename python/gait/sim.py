@@ -115,7 +115,7 @@ class SimSettings:
     contact_change_window: float = 0.05
     #: m, a planned sole this close to the ground (and flat) is in contact when the pattern has
     #: no ``phase``.
-    contact_height: float = 0.002
+    contact_height: float = 1e-5
     #: N, measured normal force above which a sole counts as touching the floor.
     contact_force_threshold: float = 1.0
 
@@ -602,7 +602,9 @@ class _Robot:
         self.sole_geoms = [m.geom(f"{s}_contact").id for s in soles]
         self.sole_bodies = [m.geom_bodyid[g] for g in self.sole_geoms]
         self.floor = m.geom("floor").id
-        self.effort = np.array(m.actuator_forcerange[self.act, 1])
+        # URDF efforts (the import stores them as the joints' actuator force ranges)
+        self.effort = np.array([m.jnt_actfrcrange[m.joint(n).id, 1] for n in plan_joint_names])
+        self.effort[self.effort <= 0] = np.inf
         self.mujoco = mujoco
 
     def set_state(self, m, d, q, v):
