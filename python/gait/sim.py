@@ -33,7 +33,6 @@ The settings, the measurement and the figures are documented in ``docs/sim.md``.
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 import sys
 import xml.etree.ElementTree as ET
@@ -600,7 +599,6 @@ class _Robot:
         self.base_body = m.jnt_bodyid[m.joint("base").id]
         self.sites = [m.site(s).id for s in soles]
         self.sole_geoms = [m.geom(f"{s}_contact").id for s in soles]
-        self.sole_bodies = [m.geom_bodyid[g] for g in self.sole_geoms]
         self.floor = m.geom("floor").id
         # URDF efforts (the import stores them as the joints' actuator force ranges)
         self.effort = np.array([m.jnt_actfrcrange[m.joint(n).id, 1] for n in plan_joint_names])
@@ -752,7 +750,12 @@ def _load_share(support: str, sole_pos, zmp) -> Tuple[float, float]:
 
 
 def _planned_support(m, plan: _Plan, robot: _Robot, settings: SimSettings):
-    """Planned support per sample, and the planned sole placements (positions, z axes)."""
+    """Planned support per sample ('double', 'left', 'right', 'none') and per-sole contact.
+
+    From ``pattern.phase`` if given (checked against the sole heights), else from forward
+    kinematics: a sole is in contact when it is flat (within 2 deg) and lower than
+    ``settings.contact_height``.
+    """
     mujoco = robot.mujoco
     d = mujoco.MjData(m)
     n = len(plan.t)
@@ -781,7 +784,7 @@ def _planned_support(m, plan: _Plan, robot: _Robot, settings: SimSettings):
             l, r = on[i]
             support.append("double" if l and r else "left" if l else "right" if r else "none")
     in_contact = np.array([[s in ("left", "double"), s in ("right", "double")] for s in support])
-    return support, in_contact, pos, zaxis
+    return support, in_contact
 
 
 class _IdealDrive:
@@ -915,15 +918,11 @@ def simulate(
     Joint references per physics step come from C2 quintic Hermite interpolation of the
     pattern's (q, v, a) at the ends of each sample interval.
 
-    ``mode="ideal"`` (unlimited motor per joint, base free): every joint gets an armature
-    ``A`` (``settings.ideal_armature``) and the generalised force ``A a* + tau_prev``, where
-    ``a* = a_ref + w^2 (q_ref - q) + 2 w (v_ref - v)`` and ``tau_prev`` is the physical joint
-    torque of the previous step. The joint equations then read
-    ``(M_jj + A) qacc_j + ... = A a* + tau_prev``, so ``qacc_j = a* + (tau_prev - tau)/(A+M)``:
-    the joints follow ``a*`` up to the one-step change of torque divided by ``A``, while the
-    base rows of the dynamics (no armature, no drive) are exact. The physical torque of the
-    drive is ``tau = A a* + tau_prev - A qacc_j`` (the armature is a numerical device, removed
-    from the reported torque). The drive acts only on the joint's own degree of freedom.
+    ``mode="ideal"`` (unlimited motor per joint, base free): see :class:`_IdealDrive`. Each
+    joint gets an armature ``A`` and the generalised force ``A a* + tau_prev`` on its own
+    degree of freedom, with ``a*`` the deadbeat target that lands it on the reference at the
+    next physics step and ``tau_prev`` the physical torque of the previous step; the joints
+    track to ~1e-10 rad while the base rows of the dynamics are untouched.
 
     ``mode="servo"``: per joint ``tau = clamp(tau_ff + kp (q_ref - q) + kd (v_ref - v),
     +-effort)`` with ``kp = effort / settings.servo_full_effort_error`` and ``kd`` critically
@@ -945,11 +944,9 @@ def simulate(
     m = build_model(urdf_path, description, settings=settings)
     d = mujoco.MjData(m)
     robot = _Robot(m, plan.joint_names, soles)
-    nj = len(plan.joint_names)
-    # A pattern with joint_names in another order: permute its joint columns to Pinocchio order
-    # is not needed, as the index maps are built from plan.joint_names.
-
-    support, planned_contact, planned_sole_pos, _ = _planned_support(m, plan, robot, settings)
+    # The index maps follow plan.joint_names (pattern.joint_names if given, else Pinocchio's
+    # order), so the pattern's joint columns need no permutation.
+    support, planned_contact = _planned_support(m, plan, robot, settings)
 
     if settings.interpolation == "quintic":
         interp = _Quintic(plan.dt, plan.q[:, 7:], plan.v[:, 6:], plan.a[:, 6:])
