@@ -83,9 +83,9 @@ class SimSettings:
     #: Elliptic friction cones; impratio > 1 makes friction stiffer than the normal direction.
     impratio: float = 10.0
     #: Sole-floor contact: time constant (s) and damping ratio of the constraint, and
-    #: impedance (d0, dwidth, width m, midpoint, power). Stiff: 2 ms, critically damped,
-    #: d close to 1 (little constraint softness).
-    contact_solref: Tuple[float, float] = (0.002, 1.0)
+    #: impedance (d0, dwidth, width m, midpoint, power). Stiff: 1 ms (= 2 timesteps, the
+    #: stiffest MuJoCo accepts), critically damped, d close to 1 (little constraint softness).
+    contact_solref: Tuple[float, float] = (0.001, 1.0)
     contact_solimp: Tuple[float, float, float, float, float] = (0.99, 0.999, 0.0005, 0.5, 2.0)
     friction: float = 1.0
     #: Half thickness of the sole boxes (m); their bottom face lies in the sole frame's xy plane.
