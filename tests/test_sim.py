@@ -197,6 +197,27 @@ def test_servo_without_feedforward_stands_but_strays(sway, desc, ideal):
     assert res.errors["reference"]["all"]["rms"] > 10 * ideal.errors["reference"]["all"]["rms"]
 
 
+def test_a_fall_is_detected_and_timed(sway, desc):
+    """Servos 200 times too weak (full effort at 10 rad of error), no feed-forward: the
+    robot collapses; the simulation stops at the fall and reports its time."""
+    import dataclasses
+
+    weak = dataclasses.replace(sim.DEFAULT, servo_full_effort_error=10.0)
+    res = sim.simulate(sway, urdf_path=URDF, description=desc, mode="servo", feedforward=False,
+                       settings=weak)
+    assert res.fell and 0.0 < res.fall_time < sway.t[-1]
+    after = sway.t > res.fall_time + sway.dt
+    assert np.all(np.isnan(res.cop[after]))
+    assert "fell: yes" in res.summary()
+
+
+def test_phase_inconsistent_with_the_soles_is_a_clear_error(desc):
+    pat = simtest.lift_right_foot(URDF, desc, lift_time=0.5, shift_time=0.5, with_phase=True)
+    pat.phase = ["right" if p == "left" else p for p in pat.phase]  # the lifted foot as support
+    with pytest.raises(sim.SimError, match=r"phase\[\d+\] = 'right' but the right sole is .* above"):
+        sim.simulate(pat, urdf_path=URDF, description=desc)
+
+
 def test_wrong_joint_count_is_a_clear_error(sway, desc):
     bad = SimpleNamespace(dt=sway.dt, t=sway.t, q=sway.q[:, :-1], v=sway.v[:, :-1], a=sway.a[:, :-1],
                           zmp_reference=sway.zmp_reference, zmp_multibody=sway.zmp_multibody)
