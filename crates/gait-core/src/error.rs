@@ -33,6 +33,15 @@ pub enum Error {
     /// Inverse kinematics failed.
     #[error(transparent)]
     Ik(#[from] crate::multibody::IkError),
+    /// A multibody algorithm refused its input (state, index) or found no ZMP.
+    #[error(transparent)]
+    Multibody(#[from] crate::multibody::MultibodyError),
+    /// A whole-body state from references failed.
+    #[error(transparent)]
+    State(#[from] crate::multibody::StateError),
+    /// A whole-body trajectory failed at a sample.
+    #[error(transparent)]
+    Trajectory(#[from] crate::multibody::TrajectoryError),
     /// The preview controller was given invalid parameters.
     #[error(transparent)]
     Preview(#[from] crate::preview::PreviewError),

@@ -1,19 +1,104 @@
 //! The articulated-body model: kinematics, centroidal quantities, the multibody ZMP and leg IK.
+//!
+//! The split follows Pinocchio: a [`Model`] is the robot (immutable), a [`Data`] holds every
+//! buffer the algorithms write (sized once by [`Data::new`], never resized), and the
+//! algorithms are free functions `f(&model, &mut data, inputs) -> Result<&Output, _>`:
+//!
+//! | function | computes |
+//! |---|---|
+//! | [`forward_kinematics`] | world placement of every body |
+//! | [`forward_kinematics_motion`] | placements, spatial velocities and accelerations |
+//! | [`frame_placements`], [`frame_placement`] | world placement of named frames |
+//! | [`center_of_mass`] | CoM position, velocity, acceleration |
+//! | [`centroidal_momentum`], [`centroidal_momentum_rate`] | momentum about the CoM and its rate |
+//! | [`multibody_zmp`] | the ZMP on the ground plane `z = 0` from the total contact wrench |
+//!
+//! [`LegChain`] solves the six-joint leg inverse kinematics and [`WholeBody`] turns waist and
+//! sole references into a consistent `(q, v, a)` and its ZMP, sample by sample.
+//!
+//! ## Conventions
+//! State as in Pinocchio's free-flyer (see [`model`]): `q = [base position, quaternion x y z w,
+//! joints]`, `v = [base linear, base angular velocity (both in the base frame), joint rates]`,
+//! `a = dv/dt`. Spatial velocities and accelerations of bodies ([`Motion`]) are expressed in
+//! the body frame at the body origin, linear part first (Pinocchio's `LOCAL` convention;
+//! Featherstone, RBDA ch. 2, with the halves swapped). The base quaternion must have unit norm
+//! within [`QUATERNION_TOLERANCE`]; within it the algorithms normalise it, beyond it they
+//! refuse.
+//!
+//! ## Limitations
+//! Revolute and prismatic joints only (besides the free-flyer). Contacts are not modelled: the
+//! ZMP is that of the total external wrench needed to produce the given motion, assumed to act
+//! on the ground plane `z = 0`.
 
+pub mod centroidal;
+pub mod data;
+pub mod ik;
+pub mod kinematics;
 pub mod model;
+pub mod whole_body;
 
+pub use centroidal::{
+    center_of_mass, centroidal_momentum, centroidal_momentum_rate, multibody_zmp,
+    zmp_from_momentum_rate, Centroidal, Com, Momentum, Zmp,
+};
+pub use data::Data;
+pub use ik::{IkError, LegChain, Side};
+pub use kinematics::{
+    forward_kinematics, forward_kinematics_motion, frame_placement, frame_placements, BodyMotions,
+    Motion,
+};
 pub use model::{Frame, Inertia, JointKind, JointLimits, Model};
+pub use whole_body::{
+    whole_body_state, whole_body_trajectory, BodyReference, StateError, TrajectoryError, WholeBody,
+    WholeBodyData, WholeBodyReference, WholeBodyState,
+};
 
+use crate::SizeError;
 use thiserror::Error;
 
-/// Inverse kinematics failed.
+/// A rigid transform stored with a rotation matrix: the form the recursions compose fastest.
+/// Convert with [`Pose3::from`]`(iso)` / `nalgebra::convert` to the quaternion form
+/// [`crate::math::Iso3`].
+pub type Pose3 = nalgebra::IsometryMatrix3<f64>;
+
+/// How far from one the norm of the base quaternion may be. Within it the quaternion is
+/// normalised; beyond it the state is refused with [`MultibodyError::QuaternionNorm`].
+pub const QUATERNION_TOLERANCE: f64 = 1e-6;
+
+/// A multibody algorithm was given an invalid state or index.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 #[non_exhaustive]
-pub enum IkError {
-    /// The sole target is out of the leg's reach.
-    #[error("leg cannot reach its target: {distance} m beyond reach")]
-    Unreachable {
-        /// How far the target lies beyond the reachable set (m).
-        distance: f64,
+pub enum MultibodyError {
+    /// A vector of the wrong length.
+    #[error(transparent)]
+    Size(#[from] SizeError),
+    /// An entry is NaN or infinite.
+    #[error("{name}[{index}] is not finite")]
+    NotFinite {
+        /// Which vector (`"q"`, `"v"`, `"a"`).
+        name: &'static str,
+        /// The offending entry.
+        index: usize,
+    },
+    /// The base quaternion `q[3..7]` is too far from unit norm.
+    #[error("base quaternion q[3..7] has norm {norm}, expected 1 within 1e-6")]
+    QuaternionNorm {
+        /// Its norm.
+        norm: f64,
+    },
+    /// The vertical contact force is not positive: the robot is falling (or pulled up), so the
+    /// contact wrench has no ZMP on the ground.
+    #[error("no ZMP: the vertical contact force is {fz} N, it must be positive")]
+    NoZmp {
+        /// The vertical component of the total contact force (N).
+        fz: f64,
+    },
+    /// A frame index out of range.
+    #[error("frame index {index} out of range: the model has {count} frames")]
+    FrameIndex {
+        /// The index given.
+        index: usize,
+        /// Number of frames.
+        count: usize,
     },
 }

@@ -1,0 +1,659 @@
+//! Inverse kinematics of a six-joint leg: base pose and sole pose in, six joint angles out.
+//!
+//! ## Method
+//! When the three hip axes meet in one point `H` and the two ankle axes in one point `A` (as on
+//! TALOS and the bundled humanoid; checked by [`LegChain::new`] to 1e-9 m), the leg is solved in
+//! closed form, as a chain of Paden-Kahan subproblems (Murray, Li, Sastry, *A Mathematical
+//! Introduction to Robotic Manipulation*, 1994, sec. 3.2):
+//!
+//! 1. **Knee.** `|H - A|` depends on the knee angle only: with `u` the ankle point in the
+//!    knee's frame and `w` the hip point in the knee's joint frame,
+//!    `|H - A|^2 = C0 - 2 (alpha cos q3 + beta sin q3)` (Rodrigues' formula), which gives two
+//!    knee angles or none (the target is out of reach: [`IkError::Unreachable`]).
+//! 2. **Ankle.** The vector from `A` to `H`, known in the sole frame from the target and in the
+//!    knee frame from the knee angle, is turned by the ankle pitch and roll: subproblem 2
+//!    (two rotations about intersecting axes), up to two solutions.
+//! 3. **Hip.** The hip's rotation is then known; its third axis, rotated by the first two,
+//!    gives subproblem 2 again, and the third angle follows from subproblem 1.
+//!
+//! Of the up to eight branches, those within the joint limits are kept and the one nearest the
+//! seed chosen; if none is within the limits, [`IkError::JointLimit`] names the joint of the
+//! least-violating branch. The result is polished by damped Newton iterations (below) and
+//! verified: FK reproduces the target to [`IK_TOLERANCE`] or [`IkError::NotConverged`] is
+//! returned.
+//!
+//! Without intersecting axes the solver runs damped Newton (Levenberg-Marquardt) from the seed:
+//! `dq = (J^T J + lambda^2 I)^-1 J^T e`, `e` = (position error, `log(R_target R^T)`) in the base
+//! frame, `J` the geometric Jacobian at the sole origin, `lambda^2 = 1e-12 + 1e-4 |e|^2`, until
+//! `|e| < 1e-12`.
+
+// The solver walks several parallel six-element arrays (angles, limits, seeds) by joint index.
+#![allow(clippy::needless_range_loop)]
+
+use super::kinematics::axis_rotation;
+use super::model::{JointKind, Model};
+use super::Pose3;
+use crate::math::{Iso3, Mat3, Vec3};
+use nalgebra::{Matrix6, Rotation3, Vector6};
+use thiserror::Error;
+
+/// Largest residual (m, rad; norm of the 6-vector) of an accepted IK solution.
+pub const IK_TOLERANCE: f64 = 1e-10;
+
+/// Which leg.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Side {
+    /// The left leg.
+    Left,
+    /// The right leg.
+    Right,
+}
+
+impl std::fmt::Display for Side {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        })
+    }
+}
+
+/// Inverse kinematics failed.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum IkError {
+    /// The sole target is out of the leg's reach.
+    #[error("{leg} leg cannot reach its target: {distance} m beyond reach")]
+    Unreachable {
+        /// The leg.
+        leg: Side,
+        /// How far the target lies beyond the reachable set (m): for the hip-ankle distance,
+        /// the excess over the longest (or shortfall under the shortest) reachable distance;
+        /// for a sole orientation the ankle cannot take, the distance of the nearest
+        /// reachable ankle-to-hip direction at the same length.
+        distance: f64,
+    },
+    /// Every solution puts a joint beyond its limits.
+    #[error(
+        "{leg} leg: the target needs joint {joint} at {value} rad, outside [{lower}, {upper}]"
+    )]
+    JointLimit {
+        /// The leg.
+        leg: Side,
+        /// The joint's index in [`Model::joint_names`].
+        joint: usize,
+        /// The angle the target needs (rad).
+        value: f64,
+        /// Its lower limit (rad).
+        lower: f64,
+        /// Its upper limit (rad).
+        upper: f64,
+    },
+    /// The numerical solver did not reach the tolerance.
+    #[error("{leg} leg: IK did not converge, residual {residual}")]
+    NotConverged {
+        /// The leg.
+        leg: Side,
+        /// The final residual (norm of position error in m and rotation error in rad).
+        residual: f64,
+    },
+    /// A target, base pose or seed with NaN or infinite entries.
+    #[error("{leg} leg: IK input is not finite")]
+    NotFinite {
+        /// The leg.
+        leg: Side,
+    },
+    /// The joints given to [`LegChain::new`] do not form a leg.
+    #[error("{leg} leg: not a six-joint leg chain: {reason}")]
+    InvalidChain {
+        /// The leg.
+        leg: Side,
+        /// What is wrong.
+        reason: &'static str,
+    },
+}
+
+/// The intersection points that make the closed form possible.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Spherical {
+    /// Hip point `H` in the base frame.
+    hip_in_base: Vec3,
+    /// `H` in the frame of the hip's third body.
+    hip_in_b2: Vec3,
+    /// Ankle point `A` in the knee body's frame.
+    ankle_in_b3: Vec3,
+    /// `A` in the last (ankle roll) body's frame.
+    ankle_in_b5: Vec3,
+}
+
+/// The geometry of one leg, precomputed from the model: six revolute joints from the base to
+/// the sole, in order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LegChain {
+    side: Side,
+    joints: [usize; 6],
+    sole_frame: usize,
+    /// `parent_from_joint` of the six bodies; the first parent is the base.
+    placements: [Pose3; 6],
+    /// Joint axes, each in its body frame.
+    axes: [Vec3; 6],
+    lower: [f64; 6],
+    upper: [f64; 6],
+    /// Placement of the sole frame in the last body.
+    last_from_sole: Pose3,
+    spherical: Option<Spherical>,
+}
+
+/// Closest point to a set of lines (point, unit direction) and its largest distance to them.
+fn lines_meet(lines: &[(Vec3, Vec3)]) -> Option<(Vec3, f64)> {
+    let mut m = Mat3::zeros();
+    let mut b = Vec3::zeros();
+    for (p, d) in lines {
+        let proj = Mat3::identity() - d * d.transpose();
+        m += proj;
+        b += proj * p;
+    }
+    let x = m.try_inverse()? * b;
+    let worst = lines
+        .iter()
+        .map(|(p, d)| {
+            let r = x - p;
+            (r - d * d.dot(&r)).norm()
+        })
+        .fold(0.0, f64::max);
+    Some((x, worst))
+}
+
+/// Subproblem 1: the angle about unit `axis` that turns `p` onto `q` (their components normal
+/// to the axis).
+fn subproblem1(axis: &Vec3, p: &Vec3, q: &Vec3) -> f64 {
+    let pp = p - axis * axis.dot(p);
+    let qp = q - axis * axis.dot(q);
+    axis.dot(&pp.cross(&qp)).atan2(pp.dot(&qp))
+}
+
+/// Subproblem 2: angles `(t1, t2)` with `rot(w1, t1) rot(w2, t2) p = q`, axes through the
+/// origin and not parallel. Two solutions (possibly equal), or `Err(distance)` when none
+/// exists, `distance` the shortfall of the normal component.
+fn subproblem2(w1: &Vec3, w2: &Vec3, p: &Vec3, q: &Vec3) -> Result<[(f64, f64); 2], f64> {
+    let c = w1.dot(w2);
+    let det = 1.0 - c * c;
+    let (w1q, w2p) = (w1.dot(q), w2.dot(p));
+    let alpha = (w1q - c * w2p) / det;
+    let beta = (w2p - c * w1q) / det;
+    let n = w1.cross(w2);
+    let n2 = n.norm_squared();
+    let g2 = (p.norm_squared() - alpha * alpha - beta * beta - 2.0 * alpha * beta * c) / n2;
+    let scale = p.norm_squared().max(1e-300);
+    let g = if g2 >= 0.0 {
+        g2.sqrt()
+    } else if g2 > -1e-12 * scale {
+        0.0
+    } else {
+        return Err((-g2 * n2).sqrt());
+    };
+    let mut out = [(0.0, 0.0); 2];
+    for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
+        let z = w1 * alpha + w2 * beta + n * (sign * g);
+        out[k] = (subproblem1(w1, &z, q), subproblem1(w2, p, &z));
+    }
+    Ok(out)
+}
+
+/// The rotation vector (axis times angle) of the rotation matrix `r`, robust near the identity
+/// (where nalgebra's `scaled_axis` can return NaN for a matrix a rounding error off
+/// orthogonal) and near a half turn.
+pub(crate) fn log3(r: &Mat3) -> Vec3 {
+    let v = Vec3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    ) * 0.5;
+    let sin = v.norm();
+    let cos = ((r.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
+    let angle = sin.atan2(cos);
+    if sin > 1e-8 {
+        return v * (angle / sin);
+    }
+    if cos > 0.0 {
+        // Near the identity: the first-order term is exact to O(angle^3).
+        return v;
+    }
+    // Near a half turn: r + I = 2 axis axis^T; take its largest column.
+    let b = r + Mat3::identity();
+    let mut best = 0;
+    for k in 1..3 {
+        if b.column(k).norm_squared() > b.column(best).norm_squared() {
+            best = k;
+        }
+    }
+    let axis = b.column(best).normalize();
+    let axis = if axis.dot(&v) < 0.0 { -axis } else { axis };
+    axis * angle
+}
+
+/// `x` shifted by a multiple of 2 pi into `[lower, upper]` where possible.
+fn wrap_into(x: f64, lower: f64, upper: f64) -> f64 {
+    use std::f64::consts::TAU;
+    let mut y = x;
+    if y < lower {
+        y += TAU * ((lower - y) / TAU).ceil();
+    } else if y > upper {
+        y -= TAU * ((y - upper) / TAU).ceil();
+    }
+    if y >= lower && y <= upper {
+        y
+    } else {
+        x
+    }
+}
+
+impl LegChain {
+    /// The leg of `model` through `joints` (indices into [`Model::joint_names`], hip first,
+    /// each the child of the one before, the first a child of the base; all revolute) ending
+    /// at frame `sole_frame` (index into [`Model::frames`], fixed to the last joint's body).
+    pub fn new(
+        model: &Model,
+        side: Side,
+        joints: [usize; 6],
+        sole_frame: usize,
+    ) -> Result<LegChain, IkError> {
+        let invalid = |reason| IkError::InvalidChain { leg: side, reason };
+        let mut placements = [Pose3::identity(); 6];
+        let mut axes = [Vec3::zeros(); 6];
+        let mut lower = [0.0; 6];
+        let mut upper = [0.0; 6];
+        for (k, &j) in joints.iter().enumerate() {
+            if j >= model.njoints() {
+                return Err(invalid("joint index out of range"));
+            }
+            let body = j + 2;
+            let expected_parent = if k == 0 { 1 } else { joints[k - 1] + 2 };
+            if model.parents[body] != expected_parent {
+                return Err(invalid(
+                    "each joint must be the child of the one before, the first of the base",
+                ));
+            }
+            match model.joint_kinds[body] {
+                JointKind::Revolute { axis } => axes[k] = axis.into_inner(),
+                _ => return Err(invalid("leg joints must be revolute")),
+            }
+            placements[k] = nalgebra::convert(model.parent_from_joint[body]);
+            let lim = &model.limits[j];
+            lower[k] = lim.lower;
+            upper[k] = lim.upper;
+        }
+        let frame = model
+            .frames
+            .get(sole_frame)
+            .ok_or(invalid("sole frame index out of range"))?;
+        if frame.body != joints[5] + 2 {
+            return Err(invalid(
+                "the sole frame must be fixed to the last joint's body",
+            ));
+        }
+        let mut chain = LegChain {
+            side,
+            joints,
+            sole_frame,
+            placements,
+            axes,
+            lower,
+            upper,
+            last_from_sole: nalgebra::convert(frame.body_from_frame),
+            spherical: None,
+        };
+        chain.spherical = chain.find_spherical();
+        Ok(chain)
+    }
+
+    /// The hip and ankle intersection points, when the axes meet.
+    fn find_spherical(&self) -> Option<Spherical> {
+        const TOL: f64 = 1e-9;
+        let x = &self.placements;
+        let line = |t: &Pose3, k: usize| (t.translation.vector, t.rotation * self.axes[k]);
+        let t0 = x[0];
+        let t1 = t0 * x[1];
+        let t2 = t1 * x[2];
+        let (hip_in_base, err) = lines_meet(&[line(&t0, 0), line(&t1, 1), line(&t2, 2)])?;
+        if err > TOL {
+            return None;
+        }
+        let t4 = x[4];
+        let t5 = t4 * x[5];
+        let (ankle_in_b3, err) = lines_meet(&[line(&t4, 4), line(&t5, 5)])?;
+        if err > TOL {
+            return None;
+        }
+        let sph = Spherical {
+            hip_in_base,
+            hip_in_b2: t2.inverse_transform_point(&hip_in_base.into()).coords,
+            ankle_in_b3,
+            ankle_in_b5: t5.inverse_transform_point(&ankle_in_b3.into()).coords,
+        };
+        // The knee must change the hip-ankle distance.
+        let (_, _, _, rho) = self.knee_coefficients(&sph);
+        if rho < TOL {
+            return None;
+        }
+        Some(sph)
+    }
+
+    /// `(C0, alpha, beta, rho)` of the knee equation (module doc).
+    fn knee_coefficients(&self, sph: &Spherical) -> (f64, f64, f64, f64) {
+        let s = self.axes[3];
+        let u = sph.ankle_in_b3;
+        let w = self.placements[3]
+            .inverse_transform_point(&sph.hip_in_b2.into())
+            .coords;
+        let (sw, su) = (s.dot(&w), s.dot(&u));
+        let c0 = u.norm_squared() + w.norm_squared() - 2.0 * sw * su;
+        let alpha = w.dot(&u) - sw * su;
+        let beta = w.dot(&s.cross(&u));
+        (c0, alpha, beta, alpha.hypot(beta))
+    }
+
+    /// Which leg.
+    pub fn side(&self) -> Side {
+        self.side
+    }
+
+    /// The six joint indices (into [`Model::joint_names`]), hip first.
+    pub fn joints(&self) -> &[usize; 6] {
+        &self.joints
+    }
+
+    /// The sole frame's index.
+    pub fn sole_frame(&self) -> usize {
+        self.sole_frame
+    }
+
+    /// Whether the closed-form solver applies (hip and ankle axes intersect).
+    pub fn is_analytic(&self) -> bool {
+        self.spherical.is_some()
+    }
+
+    /// `parent_from_body` of leg body `k` at joint angle `angle`.
+    pub(crate) fn local_placement(&self, k: usize, angle: f64) -> Pose3 {
+        let local = self.placements[k].rotation.matrix() * axis_rotation(&self.axes[k], angle);
+        Pose3::from_parts(
+            self.placements[k].translation,
+            Rotation3::from_matrix_unchecked(local),
+        )
+    }
+
+    /// Axis of leg joint `k` in its body frame.
+    pub(crate) fn axis(&self, k: usize) -> Vec3 {
+        self.axes[k]
+    }
+
+    /// Placement of the sole frame in the last leg body.
+    pub(crate) fn last_from_sole(&self) -> &Pose3 {
+        &self.last_from_sole
+    }
+
+    /// Placements of the six leg bodies in the base frame at joint angles `q`.
+    pub fn base_from_bodies(&self, q: &[f64; 6]) -> [Pose3; 6] {
+        let mut out = [Pose3::identity(); 6];
+        let mut acc = Pose3::identity();
+        for k in 0..6 {
+            acc *= self.local_placement(k, q[k]);
+            out[k] = acc;
+        }
+        out
+    }
+
+    /// Placement of the sole in the base frame at joint angles `q` (`base_from_sole`).
+    pub fn base_from_sole(&self, q: &[f64; 6]) -> Pose3 {
+        self.base_from_bodies(q)[5] * self.last_from_sole
+    }
+
+    /// `base_from_sole` and the geometric Jacobian of the sole origin in base coordinates
+    /// (rows: linear velocity, angular velocity): `[p'; w] = J q'`.
+    pub fn jacobian(&self, q: &[f64; 6]) -> (Pose3, Matrix6<f64>) {
+        let bodies = self.base_from_bodies(q);
+        let sole = bodies[5] * self.last_from_sole;
+        let p = sole.translation.vector;
+        let mut jac = Matrix6::zeros();
+        for k in 0..6 {
+            let z = bodies[k].rotation * self.axes[k];
+            let lin = z.cross(&(p - bodies[k].translation.vector));
+            jac.fixed_view_mut::<3, 1>(0, k).copy_from(&lin);
+            jac.fixed_view_mut::<3, 1>(3, k).copy_from(&z);
+        }
+        (sole, jac)
+    }
+
+    /// Joint angles that put the sole at `sole_target` (`world_from_sole`) with the base at
+    /// `base_pose` (`world_from_base`). `seed` picks the branch (nearest within the limits) and
+    /// starts the numerical solver. See the module doc for the method and the errors.
+    pub fn solve(
+        &self,
+        model: &Model,
+        base_pose: &Iso3,
+        sole_target: &Iso3,
+        seed: &[f64; 6],
+    ) -> Result<[f64; 6], IkError> {
+        debug_assert!(self.joints.iter().all(|&j| j < model.njoints()));
+        let finite_iso = |t: &Iso3| {
+            t.translation.vector.iter().all(|x| x.is_finite())
+                && t.rotation.coords.iter().all(|x| x.is_finite())
+        };
+        if !finite_iso(base_pose) || !finite_iso(sole_target) || !seed.iter().all(|x| x.is_finite())
+        {
+            return Err(IkError::NotFinite { leg: self.side });
+        }
+        let base_from_sole: Pose3 = nalgebra::convert(base_pose.inverse() * sole_target);
+        self.solve_in_base(&base_from_sole, seed)
+    }
+
+    /// [`LegChain::solve`] with the target given relative to the base (`base_from_sole`).
+    pub fn solve_in_base(
+        &self,
+        base_from_sole: &Pose3,
+        seed: &[f64; 6],
+    ) -> Result<[f64; 6], IkError> {
+        let start = match &self.spherical {
+            Some(sph) => self.closed_form(sph, base_from_sole, seed)?,
+            None => *seed,
+        };
+        let q = self.newton(base_from_sole, start)?;
+        for k in 0..6 {
+            if q[k] < self.lower[k] || q[k] > self.upper[k] {
+                return Err(IkError::JointLimit {
+                    leg: self.side,
+                    joint: self.joints[k],
+                    value: q[k],
+                    lower: self.lower[k],
+                    upper: self.upper[k],
+                });
+            }
+        }
+        Ok(q)
+    }
+
+    /// The closed-form solution nearest `seed` within the limits (module doc).
+    fn closed_form(
+        &self,
+        sph: &Spherical,
+        base_from_sole: &Pose3,
+        seed: &[f64; 6],
+    ) -> Result<[f64; 6], IkError> {
+        let side = self.side;
+        let x = &self.placements;
+        let s = &self.axes;
+        let base_from_b5 = base_from_sole * self.last_from_sole.inverse();
+        let ankle_in_base = base_from_b5 * nalgebra::Point3::from(sph.ankle_in_b5);
+        let dist = (ankle_in_base.coords - sph.hip_in_base).norm();
+
+        // 1. Knee.
+        let (c0, alpha, beta, rho) = self.knee_coefficients(sph);
+        let ratio = (c0 - dist * dist) / (2.0 * rho);
+        let ratio = if ratio.abs() > 1.0 {
+            if ratio.abs() - 1.0 > 1e-12 {
+                let distance = if ratio < 0.0 {
+                    dist - (c0 + 2.0 * rho).sqrt()
+                } else {
+                    (c0 - 2.0 * rho).max(0.0).sqrt() - dist
+                };
+                return Err(IkError::Unreachable {
+                    leg: side,
+                    distance,
+                });
+            }
+            ratio.signum()
+        } else {
+            ratio
+        };
+        let phi = beta.atan2(alpha);
+        let half = ratio.acos();
+        let knees = [phi + half, phi - half];
+
+        // Hip point relative to the ankle, in the last body's frame, from the target.
+        let hip_in_b5 = base_from_b5
+            .inverse_transform_point(&sph.hip_in_base.into())
+            .coords;
+        let r5 = hip_in_b5 - sph.ankle_in_b5;
+        let base_r_b5 = base_from_b5.rotation.matrix();
+        let hip_m = x[1].rotation.matrix() * x[2].rotation.matrix();
+        let hip_w1 = x[1].rotation * s[1];
+        let hip_w2 = hip_m * s[2];
+
+        let mut best: Option<([f64; 6], f64)> = None;
+        let mut least_bad: Option<([f64; 6], f64)> = None;
+        let mut unreachable = f64::INFINITY;
+        for &q3 in &knees {
+            let r3_rot = axis_rotation(&s[3], q3);
+            // 2. Ankle: rot(s4, q4) X5.R rot(s5, q5) r5 = X4.R^T r3.
+            let w = x[3].inverse_transform_point(&sph.hip_in_b2.into()).coords;
+            let r3 = r3_rot.transpose() * w - sph.ankle_in_b3;
+            let ankles = match subproblem2(
+                &s[4],
+                &(x[5].rotation * s[5]),
+                &(x[5].rotation * r5),
+                &(x[4].rotation.inverse() * r3),
+            ) {
+                Ok(a) => a,
+                Err(d) => {
+                    unreachable = unreachable.min(d);
+                    continue;
+                }
+            };
+            for &(q4, q5) in &ankles {
+                // 3. Hip: base_R_b2 = base_R_b5 (X3.R R3 X4.R R4 X5.R R5)^T.
+                let lower_leg = x[3].rotation.matrix()
+                    * r3_rot
+                    * x[4].rotation.matrix()
+                    * axis_rotation(&s[4], q4)
+                    * x[5].rotation.matrix()
+                    * axis_rotation(&s[5], q5);
+                let base_r_b2 = base_r_b5 * lower_leg.transpose();
+                let k_rot = x[0].rotation.matrix().transpose() * base_r_b2 * hip_m.transpose();
+                let hips = match subproblem2(&s[0], &hip_w1, &hip_w2, &(k_rot * hip_w2)) {
+                    Ok(h) => h,
+                    Err(d) => {
+                        unreachable = unreachable.min(d);
+                        continue;
+                    }
+                };
+                for &(q0, q1) in &hips {
+                    let r01 = axis_rotation(&s[0], q0) * axis_rotation(&hip_w1, q1);
+                    let n = hip_w2.cross(&Vec3::x());
+                    let n = if n.norm_squared() < 1e-6 {
+                        hip_w2.cross(&Vec3::y())
+                    } else {
+                        n
+                    };
+                    let q2 = subproblem1(&hip_w2, &n, &(r01.transpose() * k_rot * n));
+                    let mut cand = [q0, q1, q2, q3, q4, q5];
+                    let mut violation = 0.0;
+                    let mut dist_seed = 0.0;
+                    for k in 0..6 {
+                        cand[k] = wrap_into(cand[k], self.lower[k], self.upper[k]);
+                        violation +=
+                            (self.lower[k] - cand[k]).max(0.0) + (cand[k] - self.upper[k]).max(0.0);
+                        dist_seed += (cand[k] - seed[k]).powi(2);
+                    }
+                    // Allow round-off at a limit; the Newton polish and final check settle it.
+                    if violation <= 1e-12 {
+                        for k in 0..6 {
+                            cand[k] = cand[k].clamp(self.lower[k], self.upper[k]);
+                        }
+                        if best.map_or(true, |(_, d)| dist_seed < d) {
+                            best = Some((cand, dist_seed));
+                        }
+                    } else if least_bad.map_or(true, |(_, v)| violation < v) {
+                        least_bad = Some((cand, violation));
+                    }
+                }
+            }
+        }
+        if let Some((q, _)) = best {
+            return Ok(q);
+        }
+        if let Some((q, _)) = least_bad {
+            // Name the joint with the largest violation.
+            let mut worst = 0;
+            let mut worst_v = 0.0;
+            for k in 0..6 {
+                let v = (self.lower[k] - q[k]).max(0.0) + (q[k] - self.upper[k]).max(0.0);
+                if v > worst_v {
+                    worst_v = v;
+                    worst = k;
+                }
+            }
+            return Err(IkError::JointLimit {
+                leg: side,
+                joint: self.joints[worst],
+                value: q[worst],
+                lower: self.lower[worst],
+                upper: self.upper[worst],
+            });
+        }
+        Err(IkError::Unreachable {
+            leg: side,
+            distance: unreachable,
+        })
+    }
+
+    /// Pose error `(p_target - p, log(R_target R^T))`, base frame.
+    fn pose_error(target: &Pose3, pose: &Pose3) -> Vector6<f64> {
+        let dp = target.translation.vector - pose.translation.vector;
+        let dr = log3(&(target.rotation.matrix() * pose.rotation.matrix().transpose()));
+        Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+    }
+
+    /// Damped Newton (module doc) from `q` until the residual is below 1e-12.
+    fn newton(&self, target: &Pose3, mut q: [f64; 6]) -> Result<[f64; 6], IkError> {
+        const MAX_ITERATIONS: usize = 100;
+        let mut residual = f64::INFINITY;
+        for _ in 0..MAX_ITERATIONS {
+            let (pose, jac) = self.jacobian(&q);
+            let e = Self::pose_error(target, &pose);
+            residual = e.norm();
+            if residual < 1e-12 {
+                return Ok(q);
+            }
+            let lambda2 = 1e-12 + 1e-4 * residual * residual;
+            let jt = jac.transpose();
+            let h = jt * jac + Matrix6::identity() * lambda2;
+            let Some(chol) = h.cholesky() else {
+                break;
+            };
+            let dq = chol.solve(&(jt * e));
+            for k in 0..6 {
+                q[k] += dq[k];
+            }
+        }
+        let (pose, _) = self.jacobian(&q);
+        let final_residual = Self::pose_error(target, &pose).norm();
+        if final_residual <= IK_TOLERANCE {
+            Ok(q)
+        } else {
+            Err(IkError::NotConverged {
+                leg: self.side,
+                residual: residual.min(final_residual),
+            })
+        }
+    }
+}

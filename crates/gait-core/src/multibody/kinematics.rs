@@ -1,0 +1,308 @@
+//! Forward kinematics: world placements, spatial velocities and accelerations of every body,
+//! and placements of frames.
+//!
+//! The recursion is Featherstone's (RBDA, Table 5.1, the forward pass of the RNEA), in body
+//! coordinates: for body `i` with parent `p`, joint motion subspace `S_i` and
+//! `X = i_X_p` the motion transform from the parent frame to the body frame,
+//!
+//! ```text
+//! v_i = X v_p + S_i qd_i
+//! a_i = X a_p + S_i qdd_i + v_i x (S_i qd_i)
+//! ```
+//!
+//! (`S` is constant in body coordinates for revolute and prismatic joints, so no `dS/dt`
+//! term). The free-flyer's `S` is the identity in base coordinates: `v_1 = v[0..6]`,
+//! `a_1 = a[0..6]`. Gravity is not folded into the accelerations; the centroidal algorithms
+//! account for it explicitly.
+
+use super::data::Data;
+use super::model::{JointKind, Model};
+use super::{MultibodyError, Pose3, QUATERNION_TOLERANCE};
+use crate::math::{Mat3, Vec3};
+use crate::SizeError;
+use nalgebra::{Quaternion, Rotation3, Translation3, UnitQuaternion};
+
+/// A spatial motion vector (velocity or acceleration of a body), expressed in the body frame
+/// at the body origin: `linear` is the velocity (or the spatial-acceleration linear part) of
+/// the point at the body origin, `angular` the angular velocity (acceleration).
+///
+/// Note that the linear part of a spatial acceleration is not the classical acceleration of
+/// the origin: that is `linear + angular_velocity x linear_velocity`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Motion {
+    /// Linear part (m/s or m/s^2), body axes.
+    pub linear: Vec3,
+    /// Angular part (rad/s or rad/s^2), body axes.
+    pub angular: Vec3,
+}
+
+impl Motion {
+    /// Zero motion.
+    pub fn zero() -> Self {
+        Motion {
+            linear: Vec3::zeros(),
+            angular: Vec3::zeros(),
+        }
+    }
+
+    /// The motion `self` (expressed in frame `a`) expressed in frame `b`, given `a_from_b`.
+    #[inline(always)]
+    pub fn to_child(&self, a_from_b: &Pose3) -> Motion {
+        let rt = a_from_b.rotation.matrix().transpose();
+        let p = a_from_b.translation.vector;
+        Motion {
+            linear: rt * (self.linear + self.angular.cross(&p)),
+            angular: rt * self.angular,
+        }
+    }
+
+    /// Spatial cross product for motions, `self x other` (RBDA eq. 2.31, linear part first).
+    #[inline(always)]
+    pub fn cross(&self, other: &Motion) -> Motion {
+        Motion {
+            linear: self.angular.cross(&other.linear) + self.linear.cross(&other.angular),
+            angular: self.angular.cross(&other.angular),
+        }
+    }
+}
+
+/// Views of the bodies' kinematics after [`forward_kinematics_motion`].
+#[derive(Debug, Clone, Copy)]
+pub struct BodyMotions<'a> {
+    /// World placement of every body.
+    pub world_from_body: &'a [Pose3],
+    /// Spatial velocity of every body, body frame.
+    pub velocity: &'a [Motion],
+    /// Spatial acceleration of every body, body frame.
+    pub acceleration: &'a [Motion],
+}
+
+/// Rotation by `angle` about the unit `axis` (Rodrigues' formula).
+#[inline(always)]
+pub(crate) fn axis_rotation(axis: &Vec3, angle: f64) -> Mat3 {
+    let (s, c) = angle.sin_cos();
+    let t = 1.0 - c;
+    let (x, y, z) = (axis.x, axis.y, axis.z);
+    Mat3::new(
+        t * x * x + c,
+        t * x * y - s * z,
+        t * x * z + s * y,
+        t * x * y + s * z,
+        t * y * y + c,
+        t * y * z - s * x,
+        t * x * z - s * y,
+        t * y * z + s * x,
+        t * z * z + c,
+    )
+}
+
+/// `parent_from_joint * joint_transform(value)` for a revolute or prismatic joint.
+#[inline(always)]
+pub(crate) fn joint_placement(parent_from_joint: &Pose3, kind: &JointKind, value: f64) -> Pose3 {
+    match kind {
+        JointKind::Revolute { axis } => {
+            let r = parent_from_joint.rotation.matrix() * axis_rotation(axis, value);
+            Pose3::from_parts(
+                parent_from_joint.translation,
+                Rotation3::from_matrix_unchecked(r),
+            )
+        }
+        JointKind::Prismatic { axis } => {
+            let t = parent_from_joint.translation.vector
+                + parent_from_joint.rotation * (axis.into_inner() * value);
+            Pose3::from_parts(Translation3::from(t), parent_from_joint.rotation)
+        }
+        JointKind::World | JointKind::FreeFlyer => *parent_from_joint,
+    }
+}
+
+/// Checks the lengths and finiteness of a slice.
+#[inline]
+pub(crate) fn check_vector(
+    name: &'static str,
+    x: &[f64],
+    expected: usize,
+) -> Result<(), MultibodyError> {
+    if x.len() != expected {
+        return Err(SizeError {
+            name,
+            expected,
+            got: x.len(),
+        }
+        .into());
+    }
+    if let Some(index) = x.iter().position(|e| !e.is_finite()) {
+        return Err(MultibodyError::NotFinite { name, index });
+    }
+    Ok(())
+}
+
+/// Checks `q` and returns the base placement `world_from_base` (quaternion normalised).
+#[inline]
+pub(crate) fn check_configuration(model: &Model, q: &[f64]) -> Result<Pose3, MultibodyError> {
+    check_vector("q", q, model.nq())?;
+    let quat = Quaternion::new(q[6], q[3], q[4], q[5]);
+    let norm = quat.norm();
+    if (norm - 1.0).abs() > QUATERNION_TOLERANCE {
+        return Err(MultibodyError::QuaternionNorm { norm });
+    }
+    let rotation = UnitQuaternion::new_unchecked(quat / norm).to_rotation_matrix();
+    Ok(Pose3::from_parts(
+        Translation3::new(q[0], q[1], q[2]),
+        rotation,
+    ))
+}
+
+/// World placement of every body at configuration `q` (Pinocchio's `forwardKinematics(q)`).
+pub fn forward_kinematics<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+) -> Result<&'d [Pose3], MultibodyError> {
+    debug_assert!(data.fits(model), "Data was made for another model");
+    let world_from_base = check_configuration(model, q)?;
+    placements(model, data, &world_from_base, q);
+    Ok(&data.world_from_body)
+}
+
+/// The placement recursion, inputs checked.
+#[inline]
+pub(crate) fn placements(model: &Model, data: &mut Data, world_from_base: &Pose3, q: &[f64]) {
+    data.world_from_body[0] = Pose3::identity();
+    for i in 1..model.nbodies() {
+        let parent = model.parents[i];
+        let parent_from_body = if i == 1 {
+            data.parent_from_joint[1] * world_from_base
+        } else {
+            joint_placement(&data.parent_from_joint[i], &model.joint_kinds[i], q[5 + i])
+        };
+        data.world_from_body[i] = data.world_from_body[parent] * parent_from_body;
+    }
+}
+
+/// Placements, spatial velocities and spatial accelerations of every body (Pinocchio's
+/// `forwardKinematics(q, v, a)`, `LOCAL` convention).
+pub fn forward_kinematics_motion<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+) -> Result<BodyMotions<'d>, MultibodyError> {
+    debug_assert!(data.fits(model), "Data was made for another model");
+    let world_from_base = check_configuration(model, q)?;
+    check_vector("v", v, model.nv())?;
+    check_vector("a", a, model.nv())?;
+    motions(model, data, &world_from_base, q, v, a);
+    Ok(BodyMotions {
+        world_from_body: &data.world_from_body,
+        velocity: &data.velocity,
+        acceleration: &data.acceleration,
+    })
+}
+
+/// The forward pass of the RNEA (module doc), inputs checked.
+#[inline]
+pub(crate) fn motions(
+    model: &Model,
+    data: &mut Data,
+    world_from_base: &Pose3,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+) {
+    data.world_from_body[0] = Pose3::identity();
+    data.velocity[0] = Motion::zero();
+    data.acceleration[0] = Motion::zero();
+    for i in 1..model.nbodies() {
+        let parent = model.parents[i];
+        if i == 1 {
+            let parent_from_body = data.parent_from_joint[1] * world_from_base;
+            data.world_from_body[1] = data.world_from_body[parent] * parent_from_body;
+            data.velocity[1] = Motion {
+                linear: Vec3::new(v[0], v[1], v[2]),
+                angular: Vec3::new(v[3], v[4], v[5]),
+            };
+            data.acceleration[1] = Motion {
+                linear: Vec3::new(a[0], a[1], a[2]),
+                angular: Vec3::new(a[3], a[4], a[5]),
+            };
+            continue;
+        }
+        let kind = &model.joint_kinds[i];
+        let parent_from_body = joint_placement(&data.parent_from_joint[i], kind, q[5 + i]);
+        data.world_from_body[i] = data.world_from_body[parent] * parent_from_body;
+        let (qd, qdd) = (v[4 + i], a[4 + i]);
+        // S qd and S qdd: the joint's motion subspace in body coordinates.
+        let (s_qd, s_qdd) = match kind {
+            JointKind::Revolute { axis } => (
+                Motion {
+                    linear: Vec3::zeros(),
+                    angular: axis.into_inner() * qd,
+                },
+                Motion {
+                    linear: Vec3::zeros(),
+                    angular: axis.into_inner() * qdd,
+                },
+            ),
+            JointKind::Prismatic { axis } => (
+                Motion {
+                    linear: axis.into_inner() * qd,
+                    angular: Vec3::zeros(),
+                },
+                Motion {
+                    linear: axis.into_inner() * qdd,
+                    angular: Vec3::zeros(),
+                },
+            ),
+            JointKind::World | JointKind::FreeFlyer => (Motion::zero(), Motion::zero()),
+        };
+        let vp = data.velocity[parent].to_child(&parent_from_body);
+        let vi = Motion {
+            linear: vp.linear + s_qd.linear,
+            angular: vp.angular + s_qd.angular,
+        };
+        let ap = data.acceleration[parent].to_child(&parent_from_body);
+        let bias = vi.cross(&s_qd);
+        data.acceleration[i] = Motion {
+            linear: ap.linear + s_qdd.linear + bias.linear,
+            angular: ap.angular + s_qdd.angular + bias.angular,
+        };
+        data.velocity[i] = vi;
+    }
+}
+
+/// World placement of every frame at configuration `q` (forward kinematics, then Pinocchio's
+/// `updateFramePlacements`).
+pub fn frame_placements<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+) -> Result<&'d [Pose3], MultibodyError> {
+    forward_kinematics(model, data, q)?;
+    for ((out, frame), body_from_frame) in data
+        .world_from_frame
+        .iter_mut()
+        .zip(&model.frames)
+        .zip(&data.body_from_frame)
+    {
+        *out = data.world_from_body[frame.body] * body_from_frame;
+    }
+    Ok(&data.world_from_frame)
+}
+
+/// World placement of frame `frame` (an index into [`Model::frames`]; see
+/// [`Model::frame_index`]) at configuration `q`.
+pub fn frame_placement(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: usize,
+) -> Result<Pose3, MultibodyError> {
+    let f = model.frames.get(frame).ok_or(MultibodyError::FrameIndex {
+        index: frame,
+        count: model.frames.len(),
+    })?;
+    forward_kinematics(model, data, q)?;
+    Ok(data.world_from_body[f.body] * data.body_from_frame[frame])
+}

@@ -1,0 +1,412 @@
+//! The whole-body state `(q, v, a)` from waist and sole references, and its multibody ZMP:
+//! what the stage-2 filter evaluates sample by sample.
+//!
+//! ## Method
+//! - **Posture.** The base is the waist. The legs come from inverse kinematics
+//!   ([`LegChain::solve`], seeded with the previous sample's solution); every other joint (arms,
+//!   trunk, neck) stays at the nominal posture, fixed relative to the waist, so the hands follow
+//!   the waist at a constant offset (sec. 3.4 of the paper).
+//! - **Velocities, analytically.** With `r = p_sole - p_waist` (world), the sole's motion
+//!   relative to the waist, in waist coordinates, is
+//!   `p'_rel = R_w^T (r' - w_w x r)`, `w_rel = R_w^T (w_sole - w_w)`, and equals `J q'` with `J`
+//!   the leg's geometric Jacobian at the sole origin in waist coordinates
+//!   ([`LegChain::jacobian`]). A 6x6 solve gives the leg joint rates.
+//! - **Accelerations, analytically.** Differentiating the same relations
+//!   (`d/dt (R_w^T x) = R_w^T (x' - w_w x x)`),
+//!   `p''_rel = R_w^T (r'' - dw_w x r - w_w x r' - w_w x (r' - w_w x r))`,
+//!   `w'_rel = R_w^T (dw_sole - dw_w - w_w x (w_sole - w_w))`, and these equal
+//!   `J q'' + J' q'`; the bias `J' q'` is the leg's forward kinematics with `q'' = 0`
+//!   ([`LegChain::bias_acceleration`]). A second solve gives the joint accelerations.
+//!
+//! The derivatives are exact for the given references, sample by sample; no finite differences
+//! and no future samples. The waist's world-frame velocities are converted to Pinocchio's
+//! base-frame `v`: `v_lin = R_w^T p'_w`, `v_ang = R_w^T w_w`, and `a_lin = R_w^T p''_w - v_ang x
+//! v_lin` (the derivative of `R_w^T p'_w`), `a_ang = R_w^T dw_w`.
+
+use super::centroidal::{multibody_zmp, Zmp};
+use super::data::Data;
+use super::ik::{IkError, LegChain, Side};
+use super::model::Model;
+use super::{MultibodyError, Pose3};
+use crate::math::{Iso3, Vec3};
+use crate::SizeError;
+use nalgebra::Vector6;
+use thiserror::Error;
+
+/// Pose, velocity and acceleration of one frame (waist or sole), world frame. Velocities and
+/// accelerations are those of the frame origin (classical, not spatial).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyReference {
+    /// `world_from_frame`.
+    pub pose: Iso3,
+    /// Velocity of the origin (m/s).
+    pub linear_velocity: Vec3,
+    /// Angular velocity (rad/s).
+    pub angular_velocity: Vec3,
+    /// Acceleration of the origin (m/s^2).
+    pub linear_acceleration: Vec3,
+    /// Angular acceleration (rad/s^2).
+    pub angular_acceleration: Vec3,
+}
+
+impl BodyReference {
+    /// A frame at rest at `pose`.
+    pub fn at_rest(pose: Iso3) -> Self {
+        BodyReference {
+            pose,
+            linear_velocity: Vec3::zeros(),
+            angular_velocity: Vec3::zeros(),
+            linear_acceleration: Vec3::zeros(),
+            angular_acceleration: Vec3::zeros(),
+        }
+    }
+
+    fn is_finite(&self) -> bool {
+        self.pose.translation.vector.iter().all(|x| x.is_finite())
+            && self.pose.rotation.coords.iter().all(|x| x.is_finite())
+            && self
+                .linear_velocity
+                .iter()
+                .chain(self.angular_velocity.iter())
+                .chain(self.linear_acceleration.iter())
+                .chain(self.angular_acceleration.iter())
+                .all(|x| x.is_finite())
+    }
+}
+
+/// The references of one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WholeBodyReference {
+    /// The waist (the floating base).
+    pub waist: BodyReference,
+    /// The left sole frame.
+    pub left_sole: BodyReference,
+    /// The right sole frame.
+    pub right_sole: BodyReference,
+}
+
+/// The whole-body state of one sample failed.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum StateError {
+    /// A leg cannot reach its sole reference.
+    #[error(transparent)]
+    Ik(#[from] IkError),
+    /// The state has no ZMP, or the multibody algorithms refused it.
+    #[error(transparent)]
+    Multibody(#[from] MultibodyError),
+    /// A reference with NaN or infinite entries.
+    #[error("the {what} reference is not finite")]
+    NotFinite {
+        /// `"waist"`, `"left sole"` or `"right sole"`.
+        what: &'static str,
+    },
+    /// The leg Jacobian is singular (a stretched knee): no joint rates for the sole velocity.
+    #[error("{leg} leg Jacobian is singular (stretched knee?): joint rates undefined")]
+    Singular {
+        /// The leg.
+        leg: Side,
+    },
+}
+
+/// A trajectory of whole-body states failed.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum TrajectoryError {
+    /// An output buffer of the wrong length.
+    #[error(transparent)]
+    Size(#[from] SizeError),
+    /// One sample failed.
+    #[error("sample {sample} (t = {time} s): {error}")]
+    AtSample {
+        /// Index of the sample.
+        sample: usize,
+        /// Its time (s), `sample * dt`.
+        time: f64,
+        /// What went wrong.
+        error: StateError,
+    },
+}
+
+/// The whole-body configuration: the two legs and the nominal posture. Immutable, like a
+/// [`Model`]; pair it with a [`WholeBodyData`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct WholeBody {
+    legs: [LegChain; 2],
+    /// Nominal joint angles (`q[7..]`), legs included (their entries seed the first IK).
+    nominal: Vec<f64>,
+}
+
+impl WholeBody {
+    /// From the two legs and the nominal joint angles (length [`Model::njoints`]).
+    pub fn new(
+        model: &Model,
+        left: LegChain,
+        right: LegChain,
+        nominal_joints: &[f64],
+    ) -> Result<Self, MultibodyError> {
+        super::kinematics::check_vector("nominal_joints", nominal_joints, model.njoints())?;
+        Ok(WholeBody {
+            legs: [left, right],
+            nominal: nominal_joints.to_vec(),
+        })
+    }
+
+    /// The leg on `side`.
+    pub fn leg(&self, side: Side) -> &LegChain {
+        match side {
+            Side::Left => &self.legs[0],
+            Side::Right => &self.legs[1],
+        }
+    }
+
+    /// The nominal joint angles.
+    pub fn nominal(&self) -> &[f64] {
+        &self.nominal
+    }
+
+    fn seeds(&self) -> [[f64; 6]; 2] {
+        let mut seeds = [[0.0; 6]; 2];
+        for (seed, leg) in seeds.iter_mut().zip(&self.legs) {
+            for (s, &j) in seed.iter_mut().zip(leg.joints()) {
+                *s = self.nominal[j];
+            }
+        }
+        seeds
+    }
+}
+
+/// Buffers of [`whole_body_state`]: sized once, never resized.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WholeBodyData {
+    /// Multibody workspace for the ZMP.
+    data: Data,
+    /// The configuration of the last sample.
+    q: Vec<f64>,
+    /// Its velocity.
+    v: Vec<f64>,
+    /// Its acceleration.
+    a: Vec<f64>,
+    /// IK seeds (left, right): the last solution.
+    seeds: [[f64; 6]; 2],
+}
+
+impl WholeBodyData {
+    /// Buffers for `model` and `whole_body`, the IK seeds at the nominal posture.
+    pub fn new(model: &Model, whole_body: &WholeBody) -> Self {
+        let mut q = vec![0.0; model.nq()];
+        q[6] = 1.0;
+        q[7..].copy_from_slice(&whole_body.nominal);
+        WholeBodyData {
+            data: Data::new(model),
+            q,
+            v: vec![0.0; model.nv()],
+            a: vec![0.0; model.nv()],
+            seeds: whole_body.seeds(),
+        }
+    }
+
+    /// The multibody workspace (placements etc. of the last sample).
+    pub fn data(&self) -> &Data {
+        &self.data
+    }
+
+    /// Resets the IK seeds to the nominal posture.
+    pub fn reset_seeds(&mut self, whole_body: &WholeBody) {
+        self.seeds = whole_body.seeds();
+    }
+}
+
+/// Views of the last whole-body state.
+#[derive(Debug, Clone, Copy)]
+pub struct WholeBodyState<'a> {
+    /// Configuration (`nq`).
+    pub q: &'a [f64],
+    /// Velocity (`nv`), Pinocchio's convention.
+    pub v: &'a [f64],
+    /// Acceleration (`nv`).
+    pub a: &'a [f64],
+    /// Its multibody ZMP.
+    pub zmp: &'a Zmp,
+}
+
+fn to_vector6(lin: &Vec3, ang: &Vec3) -> Vector6<f64> {
+    Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z)
+}
+
+/// The state `(q, v, a)` matching the references `refs` and its multibody ZMP (module doc).
+pub fn whole_body_state<'d>(
+    model: &Model,
+    whole_body: &WholeBody,
+    wd: &'d mut WholeBodyData,
+    refs: &WholeBodyReference,
+) -> Result<WholeBodyState<'d>, StateError> {
+    debug_assert!(
+        wd.data.fits(model),
+        "WholeBodyData was made for another model"
+    );
+    for (r, what) in [
+        (&refs.waist, "waist"),
+        (&refs.left_sole, "left sole"),
+        (&refs.right_sole, "right sole"),
+    ] {
+        if !r.is_finite() {
+            return Err(StateError::NotFinite { what });
+        }
+    }
+    let waist = &refs.waist;
+    let world_from_base: Pose3 = nalgebra::convert(waist.pose);
+    let rt = world_from_base.rotation.matrix().transpose();
+    let (wb, vb) = (waist.angular_velocity, waist.linear_velocity);
+
+    // Base.
+    let p = waist.pose.translation.vector;
+    let quat = waist.pose.rotation.coords; // x y z w
+    wd.q[..3].copy_from_slice(p.as_slice());
+    wd.q[3..7].copy_from_slice(quat.as_slice());
+    let v_lin = rt * vb;
+    let v_ang = rt * wb;
+    let a_lin = rt * waist.linear_acceleration - v_ang.cross(&v_lin);
+    let a_ang = rt * waist.angular_acceleration;
+    wd.v[..3].copy_from_slice(v_lin.as_slice());
+    wd.v[3..6].copy_from_slice(v_ang.as_slice());
+    wd.a[..3].copy_from_slice(a_lin.as_slice());
+    wd.a[3..6].copy_from_slice(a_ang.as_slice());
+    // Everything but the legs: nominal and still.
+    wd.q[7..].copy_from_slice(&whole_body.nominal);
+    wd.v[6..].fill(0.0);
+    wd.a[6..].fill(0.0);
+
+    for (k, (leg, sole)) in whole_body
+        .legs
+        .iter()
+        .zip([&refs.left_sole, &refs.right_sole])
+        .enumerate()
+    {
+        let q_leg = leg.solve(model, &waist.pose, &sole.pose, &wd.seeds[k])?;
+        let (_, jac) = leg.jacobian(&q_leg);
+        let lu = jac.lu();
+        let r = sole.pose.translation.vector - p;
+        let r_dot = sole.linear_velocity - vb;
+        let x = r_dot - wb.cross(&r);
+        let w_rel_world = sole.angular_velocity - wb;
+        let twist = to_vector6(&(rt * x), &(rt * w_rel_world));
+        let qd = lu
+            .solve(&twist)
+            .ok_or(StateError::Singular { leg: leg.side() })?;
+        let acc_lin = rt
+            * (sole.linear_acceleration
+                - waist.linear_acceleration
+                - waist.angular_acceleration.cross(&r)
+                - wb.cross(&r_dot)
+                - wb.cross(&x));
+        let acc_ang =
+            rt * (sole.angular_acceleration - waist.angular_acceleration - wb.cross(&w_rel_world));
+        let qd_arr = [qd[0], qd[1], qd[2], qd[3], qd[4], qd[5]];
+        let bias = leg.bias_acceleration(&q_leg, &qd_arr);
+        let qdd = lu
+            .solve(&(to_vector6(&acc_lin, &acc_ang) - bias))
+            .ok_or(StateError::Singular { leg: leg.side() })?;
+        for (i, &j) in leg.joints().iter().enumerate() {
+            wd.q[7 + j] = q_leg[i];
+            wd.v[6 + j] = qd[i];
+            wd.a[6 + j] = qdd[i];
+        }
+        wd.seeds[k] = q_leg;
+    }
+    let zmp = multibody_zmp(model, &mut wd.data, &wd.q, &wd.v, &wd.a)?;
+    Ok(WholeBodyState {
+        q: &wd.q,
+        v: &wd.v,
+        a: &wd.a,
+        zmp,
+    })
+}
+
+/// [`whole_body_state`] for `refs.len()` samples `dt` seconds apart, into caller buffers:
+/// `q_out` (`N nq`, row-major), `v_out` and `a_out` (`N nv`), `zmp_out` (`N 2`, the ZMP's
+/// `x, y`). The IK seeds start at the nominal posture and follow the solution. Allocates
+/// nothing.
+#[allow(clippy::too_many_arguments)]
+pub fn whole_body_trajectory(
+    model: &Model,
+    whole_body: &WholeBody,
+    wd: &mut WholeBodyData,
+    refs: &[WholeBodyReference],
+    dt: f64,
+    q_out: &mut [f64],
+    v_out: &mut [f64],
+    a_out: &mut [f64],
+    zmp_out: &mut [f64],
+) -> Result<(), TrajectoryError> {
+    let n = refs.len();
+    let (nq, nv) = (model.nq(), model.nv());
+    for (name, buf, width) in [
+        ("q_out", &*q_out, nq),
+        ("v_out", &*v_out, nv),
+        ("a_out", &*a_out, nv),
+        ("zmp_out", &*zmp_out, 2),
+    ] {
+        if buf.len() != n * width {
+            return Err(SizeError {
+                name,
+                expected: n * width,
+                got: buf.len(),
+            }
+            .into());
+        }
+    }
+    wd.reset_seeds(whole_body);
+    for (k, r) in refs.iter().enumerate() {
+        let s = whole_body_state(model, whole_body, wd, r).map_err(|error| {
+            TrajectoryError::AtSample {
+                sample: k,
+                time: k as f64 * dt,
+                error,
+            }
+        })?;
+        q_out[k * nq..(k + 1) * nq].copy_from_slice(s.q);
+        v_out[k * nv..(k + 1) * nv].copy_from_slice(s.v);
+        a_out[k * nv..(k + 1) * nv].copy_from_slice(s.a);
+        zmp_out[2 * k] = s.zmp.point.x;
+        zmp_out[2 * k + 1] = s.zmp.point.y;
+    }
+    Ok(())
+}
+
+impl LegChain {
+    /// `J' q'`: the sole's acceleration relative to the base with `q'' = 0` (rows: classical
+    /// linear acceleration of the sole origin, angular acceleration; base coordinates). The
+    /// leg's forward pass (see [`super::kinematics`]) from a base at rest.
+    pub fn bias_acceleration(&self, q: &[f64; 6], qd: &[f64; 6]) -> Vector6<f64> {
+        use super::kinematics::Motion;
+        let mut vel = Motion::zero();
+        let mut acc = Motion::zero();
+        let mut base_r_last = nalgebra::Rotation3::identity();
+        for k in 0..6 {
+            let parent_from_body = self.local_placement(k, q[k]);
+            base_r_last *= parent_from_body.rotation;
+            let s_qd = Motion {
+                linear: Vec3::zeros(),
+                angular: self.axis(k) * qd[k],
+            };
+            let vp = vel.to_child(&parent_from_body);
+            vel = Motion {
+                linear: vp.linear,
+                angular: vp.angular + s_qd.angular,
+            };
+            let ap = acc.to_child(&parent_from_body);
+            let bias = vel.cross(&s_qd);
+            acc = Motion {
+                linear: ap.linear + bias.linear,
+                angular: ap.angular + bias.angular,
+            };
+        }
+        let last_from_sole = self.last_from_sole();
+        let vs = vel.to_child(last_from_sole);
+        let as_ = acc.to_child(last_from_sole);
+        let base_r_sole = base_r_last * last_from_sole.rotation;
+        let classical = as_.linear + vs.angular.cross(&vs.linear);
+        to_vector6(&(base_r_sole * classical), &(base_r_sole * as_.angular))
+    }
+}
