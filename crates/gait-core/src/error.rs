@@ -48,4 +48,7 @@ pub enum Error {
     /// A vector of the wrong length.
     #[error(transparent)]
     Size(#[from] SizeError),
+    /// The dynamics filter failed.
+    #[error(transparent)]
+    Filter(#[from] crate::filter::FilterError),
 }

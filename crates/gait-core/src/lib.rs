@@ -21,6 +21,7 @@
 #![deny(missing_docs)]
 
 pub mod error;
+pub mod filter;
 pub mod math;
 pub mod multibody;
 pub mod preview;

@@ -1,0 +1,569 @@
+//! Stage 2: the dynamics filter (paper section 4, Fig. 4).
+//!
+//! Kajita's ZMP preview control ([`crate::preview`]) with the multibody robot in the loop.
+//! The cart-table state of each horizontal axis is the CoM-equivalent position of the waist:
+//! `waist = c + offset`, with `offset` the waist's horizontal offset from the CoM in the nominal
+//! posture, at the nominal waist height. Every sample's whole-body state comes from
+//! [`crate::multibody::whole_body_state`] (legs by IK, velocities and accelerations exact), and
+//! its multibody ZMP is compared with the reference.
+//!
+//! - **Pass 0** (reported, not a filter pass): the waist on the LIPM CoM of stage 1.
+//! - **Pass 1** (paper eq. 13): per sample `k`,
+//!   `u(k) = -G_i sum_{j<=k} e(j) - G_x x(k) - sum_j G_p(j) p_ref(k+j)` with
+//!   `e(j) = p_mb(j) - p_ref(j)`, the *multibody* ZMP error at the current sample (Kajita's
+//!   sign: output minus reference; the paper writes the opposite sign with its own gain
+//!   signs).
+//! - **Pass p >= 2** (paper eq. 14): the previous pass left the error
+//!   `p_ref - p_mb,p-1`. A preview servo of the cart-table model tracks that ZMP shift and gives
+//!   a waist correction `Δx(k)` (position, velocity, acceleration), added to the previous
+//!   pass's waist; the whole pattern is then evaluated again. This is Kajita's dynamics filter
+//!   iterated; it converges while the cart-table model predicts the direction and size of the
+//!   multibody ZMP's response to a waist shift.
+//!
+//! The passes stop at the first whose largest error is below [`FilterConfig::tolerance`] or
+//! after [`FilterConfig::max_passes`]. Every pass's largest and RMS error are kept.
+
+use crate::math::{Iso3, Vec3};
+use crate::multibody::{
+    whole_body_state, BodyReference, Model, StateError, WholeBody, WholeBodyData,
+    WholeBodyReference,
+};
+use crate::preview::{
+    preview_feedforward_into, preview_track_into, CartState, PreviewConfig, PreviewError,
+    PreviewGains, PreviewState, PreviewSum,
+};
+use crate::SizeError;
+use nalgebra::{Translation3, UnitQuaternion, Vector3};
+use thiserror::Error;
+
+/// Parameters of the dynamics filter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilterConfig {
+    /// Weight of the squared ZMP error (Kajita 2003). Default 1.
+    pub qe: f64,
+    /// Weight of the squared state increments, times the identity. Default 0.
+    pub qx: f64,
+    /// Weight of the squared jerk increment. Default 1e-6.
+    pub r: f64,
+    /// Preview horizon (s). Default 1.6.
+    pub horizon: f64,
+    /// Largest multibody ZMP error (m) at which the passes stop. Default 1e-3.
+    pub tolerance: f64,
+    /// Most filter passes (pass 0, the unfiltered pattern, not counted). Default 5.
+    pub max_passes: usize,
+    /// How the preview sum is evaluated. Default [`PreviewSum::Recursive`] (cost independent
+    /// of the horizon; equal to the windowed form within the gains' tail, see
+    /// [`PreviewGains::tail_abs_sum`]).
+    pub preview_sum: PreviewSum,
+}
+
+impl Default for FilterConfig {
+    fn default() -> Self {
+        FilterConfig {
+            qe: 1.0,
+            qx: 0.0,
+            r: 1e-6,
+            horizon: 1.6,
+            tolerance: 1e-3,
+            max_passes: 5,
+            preview_sum: PreviewSum::Recursive,
+        }
+    }
+}
+
+/// The largest and RMS multibody ZMP error of one pass (m), over both horizontal axes
+/// (the error of a sample is the distance between the multibody ZMP and the reference).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PassStats {
+    /// Largest error (m).
+    pub max_error: f64,
+    /// Root mean square of the error (m).
+    pub rms_error: f64,
+}
+
+/// The filter failed.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum FilterError {
+    /// Invalid preview parameters.
+    #[error(transparent)]
+    Preview(#[from] PreviewError),
+    /// A buffer of the wrong length.
+    #[error(transparent)]
+    Size(#[from] SizeError),
+    /// A sample's whole-body state failed (an unreachable leg pose, no ZMP).
+    #[error("pass {pass}, sample {sample} (t = {time:.3} s): {error}")]
+    AtSample {
+        /// The pass (0 is the unfiltered pattern).
+        pass: usize,
+        /// The sample.
+        sample: usize,
+        /// Its time (s).
+        time: f64,
+        /// What went wrong.
+        error: StateError,
+    },
+    /// A filter parameter out of range.
+    #[error("{name} = {value} is invalid: {expected}")]
+    Parameter {
+        /// The parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What was expected.
+        expected: &'static str,
+    },
+}
+
+/// The per-sample references the filter reads (from stage 1).
+#[derive(Debug, Clone, Copy)]
+pub struct FilterInput<'a> {
+    /// Time of sample 0 (s).
+    pub t0: f64,
+    /// ZMP reference `x, y` (m).
+    pub zmp_reference: &'a [[f64; 2]],
+    /// The LIPM CoM position (world, m): the waist of pass 0.
+    pub com: &'a [Vec3],
+    /// Its velocity.
+    pub com_velocity: &'a [Vec3],
+    /// Its acceleration.
+    pub com_acceleration: &'a [Vec3],
+    /// Left sole references.
+    pub left_sole: &'a [BodyReference],
+    /// Right sole references.
+    pub right_sole: &'a [BodyReference],
+}
+
+/// The cart states a filter starts from (for a regeneration, those of the old pattern at the
+/// connection point; paper 5.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilterStart {
+    /// Pass-1 controller state of the x axis.
+    pub x: PreviewState,
+    /// Pass-1 controller state of the y axis.
+    pub y: PreviewState,
+}
+
+/// The filter's output buffers, sized once for `capacity` samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilterOutput {
+    /// Waist cart state per sample, x axis `[c, c', c'']` (the CoM-equivalent position).
+    pub cart_x: Vec<Vector3<f64>>,
+    /// Same, y axis.
+    pub cart_y: Vec<Vector3<f64>>,
+    /// Pass-1 controller state per sample (for regeneration), x axis.
+    pub start_x: Vec<PreviewState>,
+    /// Same, y axis.
+    pub start_y: Vec<PreviewState>,
+    /// Multibody ZMP of every pass, `[pass * capacity + k]`.
+    pub zmp_passes: Vec<[f64; 2]>,
+    /// Statistics of every pass run (pass 0 first).
+    pub passes: Vec<PassStats>,
+    /// Whether the last pass met the tolerance.
+    pub converged: bool,
+    /// Samples filled.
+    pub len: usize,
+    capacity: usize,
+}
+
+impl FilterOutput {
+    /// Buffers for patterns of up to `capacity` samples and `max_passes` passes.
+    pub fn new(capacity: usize, max_passes: usize) -> Self {
+        FilterOutput {
+            cart_x: vec![Vector3::zeros(); capacity],
+            cart_y: vec![Vector3::zeros(); capacity],
+            start_x: vec![PreviewState::default(); capacity],
+            start_y: vec![PreviewState::default(); capacity],
+            zmp_passes: vec![[0.0; 2]; capacity * (max_passes + 1)],
+            passes: Vec::with_capacity(max_passes + 1),
+            converged: false,
+            len: 0,
+            capacity,
+        }
+    }
+
+    /// Samples the buffers hold at most.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// The multibody ZMP of pass `pass` (`len` samples).
+    pub fn zmp_of_pass(&self, pass: usize) -> &[[f64; 2]] {
+        let start = pass * self.capacity;
+        &self.zmp_passes[start..start + self.len]
+    }
+
+    /// The multibody ZMP of the last pass.
+    pub fn zmp_final(&self) -> &[[f64; 2]] {
+        self.zmp_of_pass(self.passes.len().saturating_sub(1))
+    }
+}
+
+/// Scratch of the filter, sized once.
+#[derive(Debug, Clone, PartialEq)]
+struct Scratch {
+    /// Reference (pass 1) or ZMP shift (later passes), x axis.
+    reference_x: Vec<f64>,
+    /// Same, y axis.
+    reference_y: Vec<f64>,
+    /// Multibody ZMP of the previous pass, one axis at a time.
+    achieved: Vec<f64>,
+    /// Preview feed-forward, x axis.
+    feedforward_x: Vec<f64>,
+    /// Preview feed-forward, y axis.
+    feedforward_y: Vec<f64>,
+    /// Cart-table correction of a pass >= 2, x axis.
+    correction_x: Vec<CartState>,
+    /// Same, y axis.
+    correction_y: Vec<CartState>,
+}
+
+/// The dynamics filter: preview gains computed once, buffers sized once.
+#[derive(Debug, Clone)]
+pub struct DynamicsFilter {
+    config: FilterConfig,
+    gains: PreviewGains,
+    /// Waist position minus CoM position in the nominal posture (world axes), and the nominal
+    /// waist height in `z`.
+    waist_offset: Vec3,
+    scratch: Scratch,
+    capacity: usize,
+}
+
+fn waist_reference(cart_x: &Vector3<f64>, cart_y: &Vector3<f64>, offset: &Vec3) -> BodyReference {
+    BodyReference {
+        pose: Iso3::from_parts(
+            Translation3::new(cart_x[0] + offset.x, cart_y[0] + offset.y, offset.z),
+            UnitQuaternion::identity(),
+        ),
+        linear_velocity: Vec3::new(cart_x[1], cart_y[1], 0.0),
+        angular_velocity: Vec3::zeros(),
+        linear_acceleration: Vec3::new(cart_x[2], cart_y[2], 0.0),
+        angular_acceleration: Vec3::zeros(),
+    }
+}
+
+fn check(name: &'static str, expected: usize, got: usize) -> Result<(), SizeError> {
+    if expected == got {
+        Ok(())
+    } else {
+        Err(SizeError {
+            name,
+            expected,
+            got,
+        })
+    }
+}
+
+impl DynamicsFilter {
+    /// A filter for sampling period `dt` (s) and LIPM height `com_height` (m), for patterns of
+    /// up to `capacity` samples. `waist_offset` is the waist's position relative to the CoM in
+    /// the nominal posture, horizontal part, with the nominal waist height above the ground as
+    /// its `z`. Allocates.
+    pub fn new(
+        config: FilterConfig,
+        dt: f64,
+        com_height: f64,
+        waist_offset: Vec3,
+        capacity: usize,
+    ) -> Result<Self, FilterError> {
+        if !(config.tolerance.is_finite() && config.tolerance > 0.0) {
+            return Err(FilterError::Parameter {
+                name: "tolerance",
+                value: config.tolerance,
+                expected: "a finite number > 0 (m)",
+            });
+        }
+        if config.max_passes == 0 || config.max_passes > 50 {
+            return Err(FilterError::Parameter {
+                name: "max_passes",
+                value: config.max_passes as f64,
+                expected: "between 1 and 50",
+            });
+        }
+        if !waist_offset.iter().all(|x| x.is_finite()) {
+            return Err(FilterError::Parameter {
+                name: "waist_offset",
+                value: f64::NAN,
+                expected: "finite",
+            });
+        }
+        let qx = config.qx;
+        let preview = PreviewConfig {
+            dt,
+            com_height,
+            qe: config.qe,
+            r: config.r,
+            horizon: config.horizon,
+            ..PreviewConfig::default()
+        }
+        .with_qx_scalar(qx);
+        let gains = PreviewGains::new(&preview)?;
+        let scratch = Scratch {
+            reference_x: vec![0.0; capacity],
+            reference_y: vec![0.0; capacity],
+            achieved: vec![0.0; capacity],
+            feedforward_x: vec![0.0; capacity],
+            feedforward_y: vec![0.0; capacity],
+            correction_x: vec![CartState::default(); capacity],
+            correction_y: vec![CartState::default(); capacity],
+        };
+        Ok(DynamicsFilter {
+            config,
+            gains,
+            waist_offset,
+            scratch,
+            capacity,
+        })
+    }
+
+    /// The filter's parameters.
+    pub fn config(&self) -> &FilterConfig {
+        &self.config
+    }
+
+    /// The preview gains.
+    pub fn gains(&self) -> &PreviewGains {
+        &self.gains
+    }
+
+    /// The waist offset from the CoM (with the waist height as `z`).
+    pub fn waist_offset(&self) -> &Vec3 {
+        &self.waist_offset
+    }
+
+    /// Samples the filter's buffers hold at most.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// The pass-1 start of a pattern that begins at rest with its CoM at `com` (m).
+    pub fn start_at_rest(&self, com: &Vec3) -> FilterStart {
+        FilterStart {
+            x: PreviewState::at_rest(&self.gains, com.x, self.config.preview_sum),
+            y: PreviewState::at_rest(&self.gains, com.y, self.config.preview_sum),
+        }
+    }
+
+    /// Runs the filter over `input` from `start`, filling `out`. `on_state(k, wd)` is called
+    /// after every sample of every pass (pass 0 included), in order, with the sample's
+    /// whole-body state in `wd`; the last call for each `k` is the final pattern's, so a caller
+    /// that records `q`, `v`, `a`, CoM and frames there needs no further evaluation. Allocates
+    /// nothing.
+    #[allow(clippy::too_many_arguments)]
+    pub fn run_into(
+        &mut self,
+        model: &Model,
+        whole_body: &WholeBody,
+        wd: &mut WholeBodyData,
+        input: &FilterInput<'_>,
+        start: FilterStart,
+        out: &mut FilterOutput,
+        mut on_state: impl FnMut(usize, &WholeBodyData),
+    ) -> Result<(), FilterError> {
+        let n = input.zmp_reference.len();
+        let capacity = self.capacity.min(out.capacity);
+        if n == 0 || n > capacity {
+            return Err(SizeError {
+                name: "pattern samples (at most the filter's capacity)",
+                expected: capacity,
+                got: n,
+            }
+            .into());
+        }
+        for (name, len) in [
+            ("com", input.com.len()),
+            ("com_velocity", input.com_velocity.len()),
+            ("com_acceleration", input.com_acceleration.len()),
+            ("left_sole", input.left_sole.len()),
+            ("right_sole", input.right_sole.len()),
+        ] {
+            check(name, n, len)?;
+        }
+        out.len = n;
+        out.passes.clear();
+        out.converged = false;
+        let sum = self.config.preview_sum;
+
+        // Pass 0: the waist on the LIPM CoM.
+        for k in 0..n {
+            let (c, v, a) = (
+                input.com[k],
+                input.com_velocity[k],
+                input.com_acceleration[k],
+            );
+            out.cart_x[k] = Vector3::new(c.x, v.x, a.x);
+            out.cart_y[k] = Vector3::new(c.y, v.y, a.y);
+        }
+        let stats = self.evaluate(model, whole_body, wd, input, out, 0, &mut on_state)?;
+        out.passes.push(stats);
+
+        // Pass 1 (eq. 13): the multibody ZMP error of the current sample in the integral.
+        let sc = &mut self.scratch;
+        for (k, r) in input.zmp_reference.iter().enumerate() {
+            sc.reference_x[k] = r[0];
+            sc.reference_y[k] = r[1];
+        }
+        preview_feedforward_into(
+            &self.gains,
+            &sc.reference_x[..n],
+            sum,
+            &mut sc.feedforward_x[..n],
+        )?;
+        preview_feedforward_into(
+            &self.gains,
+            &sc.reference_y[..n],
+            sum,
+            &mut sc.feedforward_y[..n],
+        )?;
+        let (mut sx, mut sy) = (start.x, start.y);
+        wd.reset_seeds(whole_body);
+        let base = out.capacity;
+        let mut acc = ErrorAccumulator::default();
+        for k in 0..n {
+            out.start_x[k] = sx;
+            out.start_y[k] = sy;
+            out.cart_x[k] = sx.x;
+            out.cart_y[k] = sy.x;
+            let p = self.zmp_at(model, whole_body, wd, input, &sx.x, &sy.x, 1, k)?;
+            out.zmp_passes[base + k] = p;
+            let r = input.zmp_reference[k];
+            let (ex, ey) = (p[0] - r[0], p[1] - r[1]);
+            acc.add(ex, ey);
+            on_state(k, wd);
+            sx.step_feedforward(&self.gains, self.scratch.feedforward_x[k], ex);
+            sy.step_feedforward(&self.gains, self.scratch.feedforward_y[k], ey);
+        }
+        out.passes.push(acc.stats(n));
+        if out.passes[1].max_error <= self.config.tolerance {
+            out.converged = true;
+            return Ok(());
+        }
+
+        // Passes >= 2 (eq. 14): a cart-table correction of the previous pass's error.
+        for pass in 2..=self.config.max_passes {
+            let prev = (pass - 1) * out.capacity;
+            let sc = &mut self.scratch;
+            for k in 0..n {
+                let (r, p) = (input.zmp_reference[k], out.zmp_passes[prev + k]);
+                sc.reference_x[k] = r[0] - p[0];
+                sc.reference_y[k] = r[1] - p[1];
+            }
+            let zero = PreviewState::default();
+            preview_track_into(
+                &self.gains,
+                &sc.reference_x[..n],
+                zero,
+                sum,
+                &mut sc.correction_x[..n],
+            )?;
+            preview_track_into(
+                &self.gains,
+                &sc.reference_y[..n],
+                zero,
+                sum,
+                &mut sc.correction_y[..n],
+            )?;
+            for k in 0..n {
+                out.cart_x[k] += sc.correction_x[k].x;
+                out.cart_y[k] += sc.correction_y[k].x;
+            }
+            let stats = self.evaluate(model, whole_body, wd, input, out, pass, &mut on_state)?;
+            out.passes.push(stats);
+            if stats.max_error <= self.config.tolerance {
+                out.converged = true;
+                return Ok(());
+            }
+        }
+        Ok(())
+    }
+
+    /// The multibody ZMP of sample `k` with the waist cart states `cx`, `cy`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn zmp_at(
+        &self,
+        model: &Model,
+        whole_body: &WholeBody,
+        wd: &mut WholeBodyData,
+        input: &FilterInput<'_>,
+        cx: &Vector3<f64>,
+        cy: &Vector3<f64>,
+        pass: usize,
+        k: usize,
+    ) -> Result<[f64; 2], FilterError> {
+        let refs = WholeBodyReference {
+            waist: waist_reference(cx, cy, &self.waist_offset),
+            left_sole: input.left_sole[k],
+            right_sole: input.right_sole[k],
+        };
+        let state = whole_body_state(model, whole_body, wd, &refs).map_err(|error| {
+            FilterError::AtSample {
+                pass,
+                sample: k,
+                time: input.t0 + k as f64 * self.gains.config().dt,
+                error,
+            }
+        })?;
+        Ok([state.zmp.point.x, state.zmp.point.y])
+    }
+
+    /// Evaluates the waist in `out.cart_*` over all samples as pass `pass`: records its
+    /// multibody ZMP and returns its statistics.
+    #[allow(clippy::too_many_arguments)]
+    fn evaluate(
+        &self,
+        model: &Model,
+        whole_body: &WholeBody,
+        wd: &mut WholeBodyData,
+        input: &FilterInput<'_>,
+        out: &mut FilterOutput,
+        pass: usize,
+        on_state: &mut impl FnMut(usize, &WholeBodyData),
+    ) -> Result<PassStats, FilterError> {
+        let n = out.len;
+        let base = pass * out.capacity;
+        wd.reset_seeds(whole_body);
+        let mut acc = ErrorAccumulator::default();
+        for k in 0..n {
+            let p = self.zmp_at(
+                model,
+                whole_body,
+                wd,
+                input,
+                &out.cart_x[k],
+                &out.cart_y[k],
+                pass,
+                k,
+            )?;
+            out.zmp_passes[base + k] = p;
+            let r = input.zmp_reference[k];
+            acc.add(p[0] - r[0], p[1] - r[1]);
+            on_state(k, wd);
+        }
+        Ok(acc.stats(n))
+    }
+}
+
+/// Running largest and squared-sum ZMP error of a pass.
+#[derive(Debug, Clone, Copy, Default)]
+struct ErrorAccumulator {
+    sum_sq: f64,
+    max: f64,
+}
+
+impl ErrorAccumulator {
+    #[inline]
+    fn add(&mut self, ex: f64, ey: f64) {
+        let e2 = ex * ex + ey * ey;
+        self.sum_sq += e2;
+        self.max = self.max.max(e2.sqrt());
+    }
+
+    fn stats(&self, n: usize) -> PassStats {
+        PassStats {
+            max_error: self.max,
+            rms_error: (self.sum_sq / n.max(1) as f64).sqrt(),
+        }
+    }
+}
