@@ -103,6 +103,16 @@ pub enum FilterError {
         /// What went wrong.
         error: StateError,
     },
+    /// The filter missed its tolerance and the caller asked for strict convergence.
+    #[error("the filter did not converge: {passes} passes left a ZMP error of {max_error} m, tolerance {tolerance} m")]
+    NotConverged {
+        /// Filter passes run.
+        passes: usize,
+        /// Largest ZMP error of the last pass (m).
+        max_error: f64,
+        /// The tolerance (m).
+        tolerance: f64,
+    },
     /// A filter parameter out of range.
     #[error("{name} = {value} is invalid: {expected}")]
     Parameter {

@@ -22,6 +22,7 @@
 
 pub mod error;
 pub mod filter;
+pub mod generator;
 pub mod math;
 pub mod multibody;
 pub mod preview;

@@ -211,6 +211,21 @@ impl WholeBodyData {
         &self.data
     }
 
+    /// The configuration of the last sample (`nq`).
+    pub fn q(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// The velocity of the last sample (`nv`).
+    pub fn v(&self) -> &[f64] {
+        &self.v
+    }
+
+    /// The acceleration of the last sample (`nv`).
+    pub fn a(&self) -> &[f64] {
+        &self.a
+    }
+
     /// Resets the IK seeds to the nominal posture.
     pub fn reset_seeds(&mut self, whole_body: &WholeBody) {
         self.seeds = whole_body.seeds();
