@@ -40,5 +40,44 @@ fn main() -> Result<(), gait_core::Error> {
         );
     }
     println!("converged: {}", pattern.converged);
+    if let Some(path) = std::env::var_os("GAIT_CSV") {
+        use std::io::Write;
+        let mut f = std::fs::File::create(path).map_err(|e| gait_core::robot::ModelError::Io {
+            path: "csv".into(),
+            reason: e.to_string(),
+        })?;
+        for k in 0..pattern.len() {
+            let r = pattern.zmp_reference[k];
+            let c = pattern.stage1.com[k];
+            let mut line = format!("{},{},{},{},{}", pattern.t[k], r[0], r[1], c.x, c.y);
+            for pass in 0..pattern.passes.len() {
+                let z = pattern.zmp_of_pass(pass)[k];
+                line += &format!(",{},{}", z[0], z[1]);
+            }
+            let _ = writeln!(f, "{line}");
+        }
+    }
+    if std::env::var_os("GAIT_DEBUG").is_some() {
+        for pass in 0..pattern.passes.len() {
+            let z = pattern.zmp_of_pass(pass);
+            let (mut worst, mut at) = (0.0f64, 0);
+            for (k, (p, r)) in z.iter().zip(&pattern.zmp_reference).enumerate() {
+                let e = ((p[0] - r[0]).powi(2) + (p[1] - r[1]).powi(2)).sqrt();
+                if e > worst {
+                    worst = e;
+                    at = k;
+                }
+            }
+            let r = pattern.zmp_reference[at];
+            println!(
+                "pass {pass}: worst {:.2} mm at t = {:.2} s ({:?}), mb {:?} ref {:?}",
+                1e3 * worst,
+                pattern.t[at],
+                pattern.phase()[at],
+                z[at],
+                r
+            );
+        }
+    }
     Ok(())
 }

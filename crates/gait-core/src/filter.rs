@@ -222,6 +222,10 @@ struct Scratch {
     feedforward_x: Vec<f64>,
     /// Preview feed-forward, y axis.
     feedforward_y: Vec<f64>,
+    /// Cart-table ZMP change of the last waist update, x axis (for the gain estimate).
+    dzmp_cart_x: Vec<f64>,
+    /// Same, y axis.
+    dzmp_cart_y: Vec<f64>,
     /// Cart-table correction of a pass >= 2, x axis.
     correction_x: Vec<CartState>,
     /// Same, y axis.
@@ -315,6 +319,8 @@ impl DynamicsFilter {
             achieved: vec![0.0; capacity],
             feedforward_x: vec![0.0; capacity],
             feedforward_y: vec![0.0; capacity],
+            dzmp_cart_x: vec![0.0; capacity],
+            dzmp_cart_y: vec![0.0; capacity],
             correction_x: vec![CartState::default(); capacity],
             correction_y: vec![CartState::default(); capacity],
         };
@@ -426,6 +432,11 @@ impl DynamicsFilter {
             sum,
             &mut sc.feedforward_y[..n],
         )?;
+        let cart = *self.gains.model();
+        for k in 0..n {
+            sc.dzmp_cart_x[k] = -cart.zmp(&out.cart_x[k]);
+            sc.dzmp_cart_y[k] = -cart.zmp(&out.cart_y[k]);
+        }
         let (mut sx, mut sy) = (start.x, start.y);
         wd.reset_seeds(whole_body);
         let base = out.capacity;
@@ -435,6 +446,8 @@ impl DynamicsFilter {
             out.start_y[k] = sy;
             out.cart_x[k] = sx.x;
             out.cart_y[k] = sy.x;
+            self.scratch.dzmp_cart_x[k] += cart.zmp(&sx.x);
+            self.scratch.dzmp_cart_y[k] += cart.zmp(&sy.x);
             let p = self.zmp_at(model, whole_body, wd, input, &sx.x, &sy.x, 1, k)?;
             out.zmp_passes[base + k] = p;
             let r = input.zmp_reference[k];
@@ -454,10 +467,14 @@ impl DynamicsFilter {
         for pass in 2..=self.config.max_passes {
             let prev = (pass - 1) * out.capacity;
             let sc = &mut self.scratch;
+            let before = &out.zmp_passes[prev - out.capacity..prev];
+            let after = &out.zmp_passes[prev..prev + n];
+            let gain_x = response_gain(&sc.dzmp_cart_x[..n], before, after, 0);
+            let gain_y = response_gain(&sc.dzmp_cart_y[..n], before, after, 1);
             for k in 0..n {
                 let (r, p) = (input.zmp_reference[k], out.zmp_passes[prev + k]);
-                sc.reference_x[k] = r[0] - p[0];
-                sc.reference_y[k] = r[1] - p[1];
+                sc.reference_x[k] = (r[0] - p[0]) / gain_x;
+                sc.reference_y[k] = (r[1] - p[1]) / gain_y;
             }
             let zero = PreviewState::default();
             preview_track_into(
@@ -477,6 +494,8 @@ impl DynamicsFilter {
             for k in 0..n {
                 out.cart_x[k] += sc.correction_x[k].x;
                 out.cart_y[k] += sc.correction_y[k].x;
+                sc.dzmp_cart_x[k] = sc.correction_x[k].zmp;
+                sc.dzmp_cart_y[k] = sc.correction_y[k].zmp;
             }
             let stats = self.evaluate(model, whole_body, wd, input, out, pass, &mut on_state)?;
             out.passes.push(stats);
@@ -553,6 +572,25 @@ impl DynamicsFilter {
         }
         Ok(acc.stats(n))
     }
+}
+
+/// The multibody ZMP's response to a waist update, relative to the cart-table model's, on one
+/// axis: the least-squares gain `a` of `Δp_mb ≈ a Δp_cart` between two passes. The
+/// cart-table model takes the whole mass to move with the waist; in the robot the stance
+/// leg's links move less, so a waist shift moves the multibody ZMP less than the model says
+/// (`a < 1`). Dividing the next correction's target by `a` is a secant step: with `a = 1` it is
+/// Kajita's plain correction. Clamped to `[0.25, 2]`; 1 when the update was too small to tell.
+fn response_gain(dzmp_cart: &[f64], before: &[[f64; 2]], after: &[[f64; 2]], axis: usize) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for ((dc, b), a) in dzmp_cart.iter().zip(before).zip(after) {
+        num += dc * (a[axis] - b[axis]);
+        den += dc * dc;
+    }
+    let n = dzmp_cart.len().max(1) as f64;
+    if den / n <= 1e-12 || !den.is_finite() || !num.is_finite() {
+        return 1.0;
+    }
+    (num / den).clamp(0.25, 2.0)
 }
 
 /// Running largest and squared-sum ZMP error of a pass.

@@ -42,8 +42,10 @@ pub struct GeneratorConfig {
     /// Width of the ZMP reference's low-pass filter (s), at most `double_support`.
     /// Default 0.1.
     pub zmp_filter_window: f64,
-    /// Standing time before the first and after the last step (s). Default 1.0: the preview
-    /// controller needs to see the first step coming (its gains decay over about a second).
+    /// Standing time before the first and after the last step (s). Default 1.6, the preview
+    /// horizon: a filter pass starts at rest, and whatever of the walk lies within its horizon
+    /// of sample 0 it would start to answer with a jerk at sample 0, which no later pass can
+    /// undo (with 1.0 s the regular walk kept a 3 to 5 mm error at t = 0.01 s).
     pub rest_time: f64,
     /// The dynamics filter.
     pub filter: FilterConfig,
@@ -63,7 +65,7 @@ impl Default for GeneratorConfig {
             swing_height: 0.05,
             double_support: 0.1,
             zmp_filter_window: 0.1,
-            rest_time: 1.0,
+            rest_time: 1.6,
             filter: FilterConfig::default(),
             max_duration: 40.0,
             max_steps: 64,
