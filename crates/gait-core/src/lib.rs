@@ -21,6 +21,8 @@
 #![deny(missing_docs)]
 
 pub mod error;
+pub mod filter;
+pub mod generator;
 pub mod math;
 pub mod multibody;
 pub mod preview;
