@@ -1,6 +1,7 @@
 //! Generates the regular walk (paper 6.1) on a robot description and prints the filter passes.
 //!
-//! `cargo run --release -p gait-core --example generate -- [models/gaitbot.toml]`
+//! `cargo run --release -p gait-core --example generate -- [DESCRIPTION.toml [URDF]]`
+//! (the URDF only for a description without an `urdf` key, e.g. `models/talos.toml`).
 use gait_core::generator::{Generator, GeneratorConfig};
 use gait_core::robot::Robot;
 use gait_core::stage1::WalkCommand;
@@ -10,7 +11,12 @@ fn main() -> Result<(), gait_core::Error> {
     let path = std::env::args()
         .nth(1)
         .unwrap_or_else(|| "models/gaitbot.toml".into());
-    let robot = Robot::load(&path)?;
+    let robot = match std::env::args().nth(2) {
+        Some(urdf) => {
+            Robot::from_urdf(urdf, gait_core::robot::RobotDescription::from_file(&path)?)?
+        }
+        None => Robot::load(&path)?,
+    };
     let mut generator = Generator::new(&robot, GeneratorConfig::default())?;
     let mut pattern = generator.new_pattern();
     let command = WalkCommand::uniform(14, 0.15, 0.19, 0.082);

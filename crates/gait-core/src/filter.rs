@@ -152,6 +152,12 @@ pub struct FilterStart {
     pub x: PreviewState,
     /// Pass-1 controller state of the y axis.
     pub y: PreviewState,
+    /// Whether the pattern starts at rest, free to choose its first posture. Then each
+    /// correction of passes >= 2 starts at rest at its first target (a standing robot whose
+    /// multibody ZMP is off the reference by `e` starts with its waist shifted to cancel `e`);
+    /// otherwise (a regeneration, joined to an old pattern) corrections start at zero so the
+    /// waist stays continuous.
+    pub from_rest: bool,
 }
 
 /// The filter's output buffers, sized once for `capacity` samples.
@@ -358,6 +364,7 @@ impl DynamicsFilter {
         FilterStart {
             x: PreviewState::at_rest(&self.gains, com.x, self.config.preview_sum),
             y: PreviewState::at_rest(&self.gains, com.y, self.config.preview_sum),
+            from_rest: true,
         }
     }
 
@@ -476,18 +483,25 @@ impl DynamicsFilter {
                 sc.reference_x[k] = (r[0] - p[0]) / gain_x;
                 sc.reference_y[k] = (r[1] - p[1]) / gain_y;
             }
-            let zero = PreviewState::default();
+            let initial = |target: f64| {
+                if start.from_rest {
+                    PreviewState::at_rest(&self.gains, target, sum)
+                } else {
+                    PreviewState::default()
+                }
+            };
+            let (ix, iy) = (initial(sc.reference_x[0]), initial(sc.reference_y[0]));
             preview_track_into(
                 &self.gains,
                 &sc.reference_x[..n],
-                zero,
+                ix,
                 sum,
                 &mut sc.correction_x[..n],
             )?;
             preview_track_into(
                 &self.gains,
                 &sc.reference_y[..n],
-                zero,
+                iy,
                 sum,
                 &mut sc.correction_y[..n],
             )?;
