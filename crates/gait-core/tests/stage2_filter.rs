@@ -1,0 +1,346 @@
+//! Stage 2 end to end: the dynamics filter on the regular walk of the paper (sec. 6.1) on the
+//! bundled humanoid and on TALOS, its convergence, the support polygon, and its failures.
+
+use std::path::{Path, PathBuf};
+
+use gait_core::filter::FilterError;
+use gait_core::generator::{Generator, GeneratorConfig, Pattern};
+use gait_core::multibody::StateError;
+use gait_core::robot::{Robot, RobotDescription};
+use gait_core::stage1::{Phase, PlanError, WalkCommand};
+use gait_core::Error;
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn gaitbot() -> Robot {
+    Robot::load(repo().join("models/gaitbot.toml")).expect("bundled model loads")
+}
+
+/// TALOS from example-robot-data (a test dependency, installed by the test command); the test
+/// command sets `GAIT_REQUIRE_TALOS` so that a missing package fails instead of skipping.
+fn talos() -> Option<Robot> {
+    let out = std::process::Command::new("python3")
+        .args(["-c", "import sys; print('\\n'.join(sys.path))"])
+        .output()
+        .ok()?;
+    let paths = String::from_utf8(out.stdout).ok()?;
+    let urdf = paths
+        .lines()
+        .map(|p| {
+            Path::new(p).join(
+                "cmeel.prefix/share/example-robot-data/robots/talos_data/robots/talos_reduced.urdf",
+            )
+        })
+        .find(|p| p.is_file());
+    let Some(urdf) = urdf else {
+        assert!(
+            std::env::var_os("GAIT_REQUIRE_TALOS").is_none(),
+            "TALOS URDF (example-robot-data) not found"
+        );
+        eprintln!("skipped: example-robot-data's TALOS not installed");
+        return None;
+    };
+    let description = RobotDescription::from_file(repo().join("models/talos.toml")).ok()?;
+    Some(Robot::from_urdf(urdf, description).expect("TALOS loads with its description"))
+}
+
+/// The regular command of the paper: apex velocity 0.082 m/s, 0.15 m steps, 0.19 m width,
+/// 14 steps.
+fn regular() -> WalkCommand {
+    WalkCommand::uniform(14, 0.15, 0.19, 0.082)
+}
+
+fn print_passes(name: &str, pattern: &Pattern) {
+    for (k, p) in pattern.passes.iter().enumerate() {
+        eprintln!(
+            "{name} pass {k}: max {:.3} mm, rms {:.3} mm",
+            1e3 * p.max_error,
+            1e3 * p.rms_error
+        );
+    }
+}
+
+/// The paper's result (two iterations bring the error below 3 mm) and ours (below 1 mm within
+/// five), with the unfiltered error reported beside them. The tolerances are the issue's.
+fn check_convergence(name: &str, robot: &Robot) -> Pattern {
+    let mut generator = Generator::new(robot, GeneratorConfig::default()).expect("generator");
+    let pattern = generator.generate(&regular()).expect("regular walk");
+    print_passes(name, &pattern);
+    let passes = &pattern.passes;
+    assert!(
+        passes.len() >= 3,
+        "{name}: stopped before pass 2: {passes:?}"
+    );
+    assert!(
+        passes[2].max_error < 3e-3,
+        "{name}: pass 2 max error {} m",
+        passes[2].max_error
+    );
+    let best = passes
+        .iter()
+        .skip(1)
+        .take(5)
+        .map(|p| p.max_error)
+        .fold(f64::INFINITY, f64::min);
+    assert!(best < 1e-3, "{name}: best of 5 passes {best} m");
+    assert!(pattern.converged);
+    // The filter is worth running: the unfiltered pattern is an order of magnitude worse.
+    assert!(passes[0].max_error > 10.0 * passes[2].max_error);
+    pattern
+}
+
+/// Support polygon of sample `k`: the sole (single support) or the hull of both soles (double
+/// support). Returns the signed distance of `p` inside it (negative outside).
+fn support_margin(pattern: &Pattern, robot: &Robot, k: usize, p: [f64; 2]) -> f64 {
+    let feet = &robot.description().feet;
+    let (hl, hw) = (0.5 * feet.sole_length, 0.5 * feet.sole_width);
+    let rect = |c: &gait_core::math::Vec3| {
+        [
+            [c.x - hl, c.y - hw],
+            [c.x + hl, c.y - hw],
+            [c.x + hl, c.y + hw],
+            [c.x - hl, c.y + hw],
+        ]
+    };
+    let mut pts: Vec<[f64; 2]> = Vec::new();
+    match pattern.phase()[k] {
+        Phase::LeftSupport => pts.extend(rect(&pattern.left_foot[k])),
+        Phase::RightSupport => pts.extend(rect(&pattern.right_foot[k])),
+        Phase::DoubleSupport => {
+            pts.extend(rect(&pattern.left_foot[k]));
+            pts.extend(rect(&pattern.right_foot[k]));
+        }
+    }
+    hull_margin(&pts, p)
+}
+
+/// Signed distance of `p` inside the convex hull of `pts` (negative outside): the minimum
+/// over the hull's edges of the distance to the edge line, counter-clockwise.
+fn hull_margin(pts: &[[f64; 2]], p: [f64; 2]) -> f64 {
+    let mut s: Vec<[f64; 2]> = pts.to_vec();
+    s.sort_by(|a, b| a.partial_cmp(b).expect("finite"));
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
+    let mut hull: Vec<[f64; 2]> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
+            Box::new(s.iter())
+        } else {
+            Box::new(s.iter().rev())
+        };
+        for &q in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], q) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(q);
+        }
+        hull.pop();
+    }
+    let mut margin = f64::INFINITY;
+    for i in 0..hull.len() {
+        let (a, b) = (hull[i], hull[(i + 1) % hull.len()]);
+        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        margin = margin.min(cross(a, b, p) / len);
+    }
+    margin
+}
+
+#[test]
+fn regular_walk_converges_on_gaitbot() {
+    let robot = gaitbot();
+    let pattern = check_convergence("gaitbot", &robot);
+    // The multibody ZMP of the final pattern stays inside the support polygon everywhere.
+    let worst = (0..pattern.len())
+        .map(|k| support_margin(&pattern, &robot, k, pattern.zmp_multibody[k]))
+        .fold(f64::INFINITY, f64::min);
+    eprintln!("gaitbot: smallest support margin {:.2} mm", 1e3 * worst);
+    assert!(
+        worst > 0.0,
+        "multibody ZMP leaves the support polygon by {worst} m"
+    );
+}
+
+#[test]
+fn regular_walk_converges_on_talos() {
+    let Some(robot) = talos() else { return };
+    let pattern = check_convergence("talos", &robot);
+    let worst = (0..pattern.len())
+        .map(|k| support_margin(&pattern, &robot, k, pattern.zmp_multibody[k]))
+        .fold(f64::INFINITY, f64::min);
+    eprintln!("talos: smallest support margin {:.2} mm", 1e3 * worst);
+    assert!(
+        worst > 0.0,
+        "multibody ZMP leaves the support polygon by {worst} m"
+    );
+}
+
+/// The joint trajectories are those the filter evaluated: the multibody ZMP recomputed from
+/// the stored `(q, v, a)` equals the stored one (to round-off).
+#[test]
+fn stored_state_reproduces_the_multibody_zmp() {
+    let robot = gaitbot();
+    let mut generator = Generator::new(&robot, GeneratorConfig::default()).expect("generator");
+    let pattern = generator
+        .generate(&WalkCommand::uniform(4, 0.15, 0.19, 0.082))
+        .expect("short walk");
+    let model = robot.model();
+    let mut data = gait_core::multibody::Data::new(model);
+    for k in (0..pattern.len()).step_by(7) {
+        let zmp = gait_core::multibody::multibody_zmp(
+            model,
+            &mut data,
+            pattern.q_at(k),
+            pattern.v_at(k),
+            pattern.a_at(k),
+        )
+        .expect("zmp");
+        let stored = pattern.zmp_multibody[k];
+        assert!((zmp.point.x - stored[0]).abs() < 1e-12 && (zmp.point.y - stored[1]).abs() < 1e-12);
+    }
+    // `v` and `a` are the time derivatives of `q`: the Hermite rule
+    // `q(k+1) - q(k) = dt/2 (v(k) + v(k+1)) + dt^2/12 (a(k) - a(k+1))` is exact for a quartic
+    // and errs by O(dt^5) otherwise. Within a sample the waist is the cart's cubic and the feet
+    // are quintics, so the joint angles are smooth there, except where a foot's polynomial
+    // piece changes inside a sample (lift-off, apex, touchdown): the largest gap seen there is
+    // 2.8e-6 rad. 1e-5 rad is ~4x that and far below what a wrong sign or a missing term gives
+    // (~1e-3 rad).
+    let (nq, nv, dt) = (pattern.nq, pattern.nv, pattern.dt);
+    let mut worst: f64 = 0.0;
+    for k in 0..pattern.len() - 1 {
+        for j in 0..nq - 7 {
+            let dq = pattern.q[(k + 1) * nq + 7 + j] - pattern.q[k * nq + 7 + j];
+            let (v0, v1) = (pattern.v[k * nv + 6 + j], pattern.v[(k + 1) * nv + 6 + j]);
+            let (a0, a1) = (pattern.a[k * nv + 6 + j], pattern.a[(k + 1) * nv + 6 + j]);
+            let hermite = 0.5 * dt * (v0 + v1) + dt * dt / 12.0 * (a0 - a1);
+            worst = worst.max((dq - hermite).abs());
+        }
+    }
+    eprintln!("largest Hermite gap between q and (v, a): {worst:.3e} rad");
+    assert!(worst < 1e-5, "q, v and a disagree by {worst} rad");
+}
+
+#[test]
+fn a_missed_tolerance_returns_the_pattern_or_an_error_when_strict() {
+    let robot = gaitbot();
+    let mut config = GeneratorConfig::default();
+    config.filter.tolerance = 1e-9;
+    config.filter.max_passes = 2;
+    let mut generator = Generator::new(&robot, config).expect("generator");
+    let command = WalkCommand::uniform(3, 0.15, 0.19, 0.082);
+    let pattern = generator
+        .generate(&command)
+        .expect("a pattern, not converged");
+    assert!(!pattern.converged);
+    assert_eq!(pattern.passes.len(), 3, "pass 0 and two filter passes");
+    config.strict = true;
+    let mut strict = Generator::new(&robot, config).expect("generator");
+    match strict.generate(&command) {
+        Err(Error::Filter(FilterError::NotConverged {
+            passes, tolerance, ..
+        })) => {
+            assert_eq!(passes, 2);
+            assert_eq!(tolerance, 1e-9);
+        }
+        other => panic!("expected NotConverged, got {other:?}"),
+    }
+    // The generator stays usable after the error.
+    assert!(strict.generate(&command).is_err());
+    config.strict = false;
+    assert!(Generator::new(&robot, config)
+        .expect("generator")
+        .generate(&command)
+        .is_ok());
+}
+
+#[test]
+fn an_unreachable_leg_pose_names_the_time_and_the_leg() {
+    let robot = gaitbot();
+    // A swing apex of 0.9 m lifts the foot above the hip: no leg reaches it.
+    let config = GeneratorConfig {
+        swing_height: 0.9,
+        ..GeneratorConfig::default()
+    };
+    let mut generator = Generator::new(&robot, config).expect("generator");
+    let err = generator
+        .generate(&WalkCommand::uniform(2, 0.15, 0.19, 0.082))
+        .expect_err("unreachable");
+    match err {
+        Error::Filter(FilterError::AtSample {
+            time,
+            error: StateError::Ik(ik),
+            ..
+        }) => {
+            let msg = err.to_string();
+            assert!(time > 1.6, "during the first swing, after the rest: {time}");
+            assert!(msg.contains("left") || msg.contains("right"), "{msg}");
+            assert!(msg.contains("t = "), "{msg}");
+            eprintln!("{msg} ({ik:?})");
+        }
+        other => panic!("expected an IK failure, got {other:?}"),
+    }
+}
+
+#[test]
+fn nan_anywhere_is_refused() {
+    let robot = gaitbot();
+    for config in [
+        GeneratorConfig {
+            dt: f64::NAN,
+            ..GeneratorConfig::default()
+        },
+        GeneratorConfig {
+            dt: -0.01,
+            ..GeneratorConfig::default()
+        },
+        GeneratorConfig {
+            swing_height: f64::NAN,
+            ..GeneratorConfig::default()
+        },
+        GeneratorConfig {
+            max_duration: f64::INFINITY,
+            ..GeneratorConfig::default()
+        },
+    ] {
+        assert!(Generator::new(&robot, config).is_err(), "{config:?}");
+    }
+    let mut config = GeneratorConfig::default();
+    config.filter.tolerance = f64::NAN;
+    assert!(Generator::new(&robot, config).is_err());
+    config.filter.tolerance = 1e-3;
+    config.filter.r = f64::NAN;
+    assert!(Generator::new(&robot, config).is_err());
+
+    let mut generator = Generator::new(&robot, GeneratorConfig::default()).expect("generator");
+    let mut command = WalkCommand::uniform(3, 0.15, 0.19, 0.082);
+    command.steps[1].apex_velocity = f64::NAN;
+    assert!(matches!(generator.generate(&command), Err(Error::Plan(_))));
+    command.steps[1].apex_velocity = 0.082;
+    command.steps[2].width = f64::INFINITY;
+    assert!(matches!(generator.generate(&command), Err(Error::Plan(_))));
+    let empty = WalkCommand::uniform(0, 0.15, 0.19, 0.082);
+    assert!(matches!(
+        generator.generate(&empty),
+        Err(Error::Plan(PlanError::NoSteps))
+    ));
+}
+
+#[test]
+fn a_pattern_longer_than_the_buffers_is_a_size_error() {
+    let robot = gaitbot();
+    let config = GeneratorConfig {
+        max_duration: 5.0,
+        ..GeneratorConfig::default()
+    };
+    let mut generator = Generator::new(&robot, config).expect("generator");
+    let err = generator
+        .generate(&regular())
+        .expect_err("20 s in 5 s of buffers");
+    assert!(matches!(err, Error::Size(_)), "{err:?}");
+    assert!(err.to_string().contains("max_duration"), "{err}");
+}
