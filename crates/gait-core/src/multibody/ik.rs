@@ -307,6 +307,15 @@ impl LegChain {
         Ok(chain)
     }
 
+    /// The leg on `side` of `robot` (its description's leg joints and sole frame).
+    pub fn from_robot(robot: &crate::robot::Robot, side: Side) -> Result<LegChain, IkError> {
+        let (joints, sole) = match side {
+            Side::Left => (robot.left_leg_joints(), robot.left_sole_frame()),
+            Side::Right => (robot.right_leg_joints(), robot.right_sole_frame()),
+        };
+        LegChain::new(robot.model(), side, joints, sole)
+    }
+
     /// The hip and ankle intersection points, when the axes meet.
     fn find_spherical(&self) -> Option<Spherical> {
         const TOL: f64 = 1e-9;

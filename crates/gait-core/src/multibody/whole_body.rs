@@ -152,6 +152,17 @@ impl WholeBody {
         })
     }
 
+    /// Both legs of `robot` and its nominal posture.
+    pub fn from_robot(robot: &crate::robot::Robot) -> Result<Self, IkError> {
+        Ok(WholeBody {
+            legs: [
+                LegChain::from_robot(robot, Side::Left)?,
+                LegChain::from_robot(robot, Side::Right)?,
+            ],
+            nominal: robot.nominal_joint_positions(),
+        })
+    }
+
     /// The leg on `side`.
     pub fn leg(&self, side: Side) -> &LegChain {
         match side {

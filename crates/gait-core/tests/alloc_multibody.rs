@@ -1,0 +1,136 @@
+//! The multibody hot paths allocate nothing after construction: forward kinematics, frame
+//! placements, the centroidal algorithms, the ZMP, leg IK and the whole-body state and
+//! trajectory. A counting global allocator counts allocation calls (not live bytes, which
+//! would hide an allocate-then-free); the count must stay zero on the first call after
+//! construction and on repeated calls.
+//!
+//! One test function only: the counter is global, and parallel tests would count each other.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use gait_core::math::Iso3;
+use gait_core::multibody::{
+    center_of_mass, centroidal_momentum, centroidal_momentum_rate, forward_kinematics,
+    forward_kinematics_motion, frame_placement, frame_placements, multibody_zmp, whole_body_state,
+    whole_body_trajectory, BodyReference, LegChain, Side, WholeBody, WholeBodyData,
+    WholeBodyReference,
+};
+use gait_core::robot::Robot;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocation calls made by `f`.
+fn count<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let r = f();
+    (ALLOCATIONS.load(Ordering::SeqCst) - before, r)
+}
+
+#[test]
+fn multibody_hot_paths_do_not_allocate() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/gaitbot.toml");
+    let robot = Robot::load(path).expect("bundled model loads");
+    let model = robot.model();
+    let mut data = model.create_data();
+    let nominal = robot.nominal_joint_positions();
+    let mut q = vec![0.0; model.nq()];
+    q[2] = 0.8;
+    q[6] = 1.0;
+    q[7..].copy_from_slice(&nominal);
+    let v: Vec<f64> = (0..model.nv()).map(|i| 0.01 * i as f64).collect();
+    let a: Vec<f64> = (0..model.nv()).map(|i| 0.02 * i as f64 - 0.1).collect();
+    let sole = robot.left_sole_frame();
+    let chain = LegChain::from_robot(&robot, Side::Left).expect("leg");
+    let wb = WholeBody::from_robot(&robot).expect("legs");
+    let mut wd = WholeBodyData::new(model, &wb);
+    let base = Iso3::translation(0.0, 0.0, 0.8);
+    let target: Iso3 = {
+        let t = frame_placement(model, &mut data, &q, sole).expect("fk");
+        nalgebra::convert(t)
+    };
+    let seed = [0.0; 6];
+    let right: Iso3 = {
+        let t = frame_placement(model, &mut data, &q, robot.right_sole_frame()).expect("fk");
+        nalgebra::convert(t)
+    };
+    let refs = WholeBodyReference {
+        waist: BodyReference::at_rest(base),
+        left_sole: BodyReference::at_rest(target),
+        right_sole: BodyReference::at_rest(right),
+    };
+    let traj = vec![refs; 20];
+    let (nq, nv) = (model.nq(), model.nv());
+    let mut q_out = vec![0.0; 20 * nq];
+    let mut v_out = vec![0.0; 20 * nv];
+    let mut a_out = vec![0.0; 20 * nv];
+    let mut zmp_out = vec![0.0; 40];
+    // Fresh buffers, not yet used by any algorithm.
+    let mut fresh = model.create_data();
+    let mut fresh_wd = WholeBodyData::new(model, &wb);
+
+    for round in 0..3 {
+        let d = if round == 0 { &mut fresh } else { &mut data };
+        let (n, r) = count(|| forward_kinematics(model, d, &q).map(|_| ()));
+        assert_eq!((n, r), (0, Ok(())), "forward_kinematics, round {round}");
+        let (n, r) = count(|| forward_kinematics_motion(model, d, &q, &v, &a).map(|_| ()));
+        assert_eq!((n, r), (0, Ok(())), "forward_kinematics_motion");
+        let (n, r) = count(|| frame_placements(model, d, &q).map(|_| ()));
+        assert_eq!((n, r), (0, Ok(())), "frame_placements");
+        let (n, r) = count(|| frame_placement(model, d, &q, sole).map(|_| ()));
+        assert_eq!((n, r), (0, Ok(())), "frame_placement");
+        let (n, r) = count(|| center_of_mass(model, d, &q, &v, &a).map(|_| ()));
+        assert_eq!((n, r), (0, Ok(())), "center_of_mass");
+        let (n, r) = count(|| centroidal_momentum(model, d, &q, &v).map(|_| ()));
+        assert_eq!((n, r), (0, Ok(())), "centroidal_momentum");
+        let (n, r) = count(|| centroidal_momentum_rate(model, d, &q, &v, &a).map(|_| ()));
+        assert_eq!((n, r), (0, Ok(())), "centroidal_momentum_rate");
+        let (n, r) = count(|| multibody_zmp(model, d, &q, &v, &a).map(|_| ()));
+        assert_eq!((n, r), (0, Ok(())), "multibody_zmp");
+        // Errors are Copy: refusing bad input allocates nothing either.
+        let (n, r) = count(|| multibody_zmp(model, d, &q[1..], &v, &a).is_err());
+        assert_eq!((n, r), (0, true), "multibody_zmp error");
+        let (n, r) = count(|| chain.solve(model, &base, &target, &seed).map(|_| ()));
+        assert_eq!((n, r), (0, Ok(())), "LegChain::solve");
+        let w = if round == 0 { &mut fresh_wd } else { &mut wd };
+        let (n, r) = count(|| whole_body_state(model, &wb, w, &refs).map(|_| ()));
+        assert_eq!((n, r), (0, Ok(())), "whole_body_state");
+        let (n, r) = count(|| {
+            whole_body_trajectory(
+                model,
+                &wb,
+                w,
+                &traj,
+                0.01,
+                &mut q_out,
+                &mut v_out,
+                &mut a_out,
+                &mut zmp_out,
+            )
+        });
+        assert_eq!((n, r), (0, Ok(())), "whole_body_trajectory");
+    }
+}
