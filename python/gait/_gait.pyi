@@ -2,6 +2,9 @@
 import os
 from typing import Dict, List, Optional, Sequence, Tuple, Union, final
 
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
 __all__ = [
     "__version__",
     "GaitError",
@@ -108,3 +111,33 @@ class Robot:
     @property
     def foot_separation(self) -> float:
         """Nominal lateral distance between the sole centres (m)."""
+    @property
+    def frame_names(self) -> List[str]:
+        """Frame names (every URDF link), in ``frame_placements`` order."""
+    def com(self, q: ArrayLike) -> NDArray[np.float64]:
+        """CoM position (m, world): ``q`` of shape ``(nq,)`` gives ``(3,)``, ``(N, nq)`` gives
+        ``(N, 3)``. State convention of Pinocchio's free-flyer: ``q = [base position,
+        quaternion x y z w, joints]``; the quaternion must have unit norm within 1e-6.
+
+        Raises ParameterError for a wrong shape or dtype, NaN/inf, or an unnormalised
+        quaternion.
+        """
+    def frame_placement(self, q: ArrayLike, name: str) -> NDArray[np.float64]:
+        """World placement of frame ``name`` as a 4x4 homogeneous matrix (``(N, 4, 4)`` for a
+        batch). Raises ParameterError for an unknown frame or a bad ``q``."""
+    def frame_placements(self, q: ArrayLike) -> NDArray[np.float64]:
+        """World placements of all frames, ``(nframes, 4, 4)``, at one configuration."""
+    def centroidal_momentum_rate(
+        self, q: ArrayLike, v: ArrayLike, a: ArrayLike
+    ) -> NDArray[np.float64]:
+        """Rate of the centroidal momentum ``[m c'', dL_G/dt]`` (world axes, angular part about
+        the CoM; Pinocchio's ``data.dhg``): ``(6,)`` or ``(N, 6)``. ``v = [base linear, base
+        angular velocity (both in the base frame), joint rates]``, ``a = dv/dt``."""
+    def multibody_zmp(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> NDArray[np.float64]:
+        """The multibody ZMP ``(x, y)`` (m) on the ground ``z = 0``: ``(2,)`` or ``(N, 2)``.
+        From the total contact wrench ``f = dP/dt - m g``, ``n_O = dL_O/dt - c x m g``:
+        ``x = -n_y / f_z``, ``y = n_x / f_z``. Batches run without the GIL.
+
+        Raises ParameterError for bad input, and when ``f_z <= 0`` (falling: no ZMP); in a
+        batch the message names the sample.
+        """

@@ -91,6 +91,12 @@ fn class_of(e: &gait_core::Error) -> &'static str {
         E::Model(_) => "InvalidModelError",
         E::Plan(_) => "PlanError",
         E::Ik(_) => "IkError",
+        E::State(gait_core::multibody::StateError::Ik(_)) => "IkError",
+        E::Trajectory(gait_core::multibody::TrajectoryError::AtSample {
+            error: gait_core::multibody::StateError::Ik(_),
+            ..
+        }) => "IkError",
+        E::Multibody(_) | E::State(_) | E::Trajectory(_) => "ParameterError",
         E::Preview(_) | E::Size(_) => "ParameterError",
         _ => "GaitError",
     }

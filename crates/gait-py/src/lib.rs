@@ -4,6 +4,7 @@
 use pyo3::prelude::*;
 
 mod errors;
+mod multibody;
 mod robot;
 
 /// The compiled module `gait._gait`.

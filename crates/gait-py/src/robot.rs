@@ -13,6 +13,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::{parameter_error, GaitPyError};
+use crate::multibody;
+use numpy::PyArrayDyn;
 
 /// The keyword arguments of `Robot.from_urdf`: (name, required).
 const DESCRIPTION_KEYWORDS: &[(&str, bool)] = &[
@@ -177,6 +179,78 @@ impl Robot {
     #[getter]
     fn foot_separation(&self) -> f64 {
         self.inner.description().nominal.foot_separation
+    }
+
+    // Multibody algorithms: conversions in `crate::multibody`.
+
+    /// CoM position(s): `q` `(nq,)` -> `(3,)`, `(N, nq)` -> `(N, 3)`.
+    fn com<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        multibody::com_state(py, &self.inner, q)
+    }
+
+    /// World placement of frame `name` as a 4x4 matrix (`(N, 4, 4)` for a batch).
+    fn frame_placement<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        name: &str,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        multibody::frame_placement_state(py, &self.inner, q, name)
+    }
+
+    /// World placements of all frames, `(nframes, 4, 4)` in `frame_names` order, at one
+    /// configuration.
+    fn frame_placements<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        multibody::frame_placements_state(py, &self.inner, q)
+    }
+
+    /// Frame names (every URDF link), in `frame_placements` order.
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.inner
+            .model()
+            .frames
+            .iter()
+            .map(|f| f.name.clone())
+            .collect()
+    }
+
+    /// Rate of the centroidal momentum `[m c'', dL_G/dt]` (`(6,)` or `(N, 6)`), world axes,
+    /// angular part about the CoM (Pinocchio's `data.dhg`).
+    fn centroidal_momentum_rate<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        multibody::qva_state(
+            py,
+            &self.inner,
+            q,
+            v,
+            a,
+            multibody::StateOutput::MomentumRate,
+        )
+    }
+
+    /// The multibody ZMP `(x, y)` on the ground `z = 0` (`(2,)` or `(N, 2)`).
+    fn multibody_zmp<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        multibody::qva_state(py, &self.inner, q, v, a, multibody::StateOutput::Zmp)
     }
 
     fn __repr__(&self) -> String {
