@@ -1,1 +1,3 @@
 //! Shared helpers of the criterion benches (seeded inputs).
+
+pub mod multibody;

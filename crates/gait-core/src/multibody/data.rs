@@ -1,7 +1,7 @@
 //! [`Data`]: every buffer the multibody algorithms write, sized once from a [`Model`].
 
 use super::centroidal::{Centroidal, Com, Momentum, Zmp};
-use super::kinematics::Motion;
+use super::kinematics::{FastJoint, Motion};
 use super::{Model, Pose3};
 use crate::math::Vec3;
 
@@ -32,6 +32,8 @@ pub struct Data {
     pub(crate) parent_from_joint: Vec<Pose3>,
     /// The frames' `body_from_frame` in rotation-matrix form, cached for frame placements.
     pub(crate) body_from_frame: Vec<Pose3>,
+    /// Each body's joint classified for the forward pass's fast path.
+    pub(crate) fast_joints: Vec<FastJoint>,
 }
 
 impl Data {
@@ -43,6 +45,24 @@ impl Data {
             linear: Vec3::zeros(),
             angular: Vec3::zeros(),
         };
+        let parent_from_joint: Vec<Pose3> = model
+            .parent_from_joint
+            .iter()
+            .map(|x| nalgebra::convert(*x))
+            .collect();
+        let fast_joints = model
+            .joint_kinds
+            .iter()
+            .zip(&parent_from_joint)
+            .enumerate()
+            .map(|(i, (kind, placement))| {
+                if i < 2 {
+                    FastJoint::General
+                } else {
+                    FastJoint::of(kind, placement)
+                }
+            })
+            .collect();
         Data {
             world_from_body: vec![Pose3::identity(); nb],
             velocity: vec![zero; nb],
@@ -56,11 +76,8 @@ impl Data {
             },
             zmp: Zmp::default(),
             mass: model.mass(),
-            parent_from_joint: model
-                .parent_from_joint
-                .iter()
-                .map(|x| nalgebra::convert(*x))
-                .collect(),
+            parent_from_joint,
+            fast_joints,
             body_from_frame: model
                 .frames
                 .iter()

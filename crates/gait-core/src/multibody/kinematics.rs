@@ -77,6 +77,73 @@ pub struct BodyMotions<'a> {
     pub acceleration: &'a [Motion],
 }
 
+/// A revolute joint about a coordinate axis of its joint frame, whose joint frame is not
+/// rotated relative to the parent (the common URDF case): the recursion then skips the 3x3
+/// products. Classified once per model in [`Data::new`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum FastJoint {
+    /// Rotation about coordinate axis `axis` (0, 1, 2) with direction `sign` (+1 or -1), and
+    /// `parent_from_joint` a pure translation.
+    Axis {
+        /// Which coordinate axis.
+        axis: usize,
+        /// `+1` or `-1`.
+        sign: f64,
+    },
+    /// Anything else: the general path.
+    General,
+}
+
+impl FastJoint {
+    /// Classifies the joint of body `i`.
+    pub(crate) fn of(kind: &JointKind, parent_from_joint: &Pose3) -> FastJoint {
+        let JointKind::Revolute { axis } = kind else {
+            return FastJoint::General;
+        };
+        if parent_from_joint.rotation.matrix() != &Mat3::identity() {
+            return FastJoint::General;
+        }
+        for k in 0..3 {
+            let others_zero = (0..3).all(|j| j == k || axis[j] == 0.0);
+            if others_zero && axis[k].abs() == 1.0 {
+                return FastJoint::Axis {
+                    axis: k,
+                    sign: axis[k],
+                };
+            }
+        }
+        FastJoint::General
+    }
+}
+
+/// `R^T x` for `R` the rotation by the angle with cosine `c` and sine `s` about coordinate axis
+/// `k`.
+#[inline(always)]
+fn axis_rt(k: usize, c: f64, s: f64, x: &Vec3) -> Vec3 {
+    match k {
+        0 => Vec3::new(x.x, c * x.y + s * x.z, -s * x.y + c * x.z),
+        1 => Vec3::new(c * x.x - s * x.z, x.y, s * x.x + c * x.z),
+        _ => Vec3::new(c * x.x + s * x.y, -s * x.x + c * x.y, x.z),
+    }
+}
+
+/// `m R` for `R` as in [`axis_rt`]: only two columns change.
+#[inline(always)]
+fn axis_right_multiply(k: usize, c: f64, s: f64, m: &Mat3) -> Mat3 {
+    let (c0, c1, c2) = (m.column(0), m.column(1), m.column(2));
+    let (a, b, keep) = match k {
+        0 => (c1 * c + c2 * s, c2 * c - c1 * s, 0),
+        1 => (c2 * c + c0 * s, c0 * c - c2 * s, 1),
+        _ => (c0 * c + c1 * s, c1 * c - c0 * s, 2),
+    };
+    // Axis x: columns (keep, a, b); y: (b, keep, a); z: (a, b, keep).
+    match keep {
+        0 => Mat3::from_columns(&[c0.into_owned(), a, b]),
+        1 => Mat3::from_columns(&[b, c1.into_owned(), a]),
+        _ => Mat3::from_columns(&[a, b, c2.into_owned()]),
+    }
+}
+
 /// Rotation by `angle` about the unit `axis` (Rodrigues' formula).
 #[inline(always)]
 pub(crate) fn axis_rotation(axis: &Vec3, angle: f64) -> Mat3 {
@@ -230,6 +297,36 @@ pub(crate) fn motions(
             continue;
         }
         let kind = &model.joint_kinds[i];
+        if let FastJoint::Axis { axis: k, sign } = data.fast_joints[i] {
+            let (s, c) = (sign * q[5 + i]).sin_cos();
+            let p = data.parent_from_joint[i].translation.vector;
+            let world_from_parent = data.world_from_body[parent];
+            let rot = axis_right_multiply(k, c, s, world_from_parent.rotation.matrix());
+            let trans = world_from_parent.translation.vector + world_from_parent.rotation * p;
+            data.world_from_body[i] =
+                Pose3::from_parts(trans.into(), Rotation3::from_matrix_unchecked(rot));
+            let (qd, qdd) = (sign * v[4 + i], sign * a[4 + i]);
+            let vp = data.velocity[parent];
+            let mut vi = Motion {
+                linear: axis_rt(k, c, s, &(vp.linear + vp.angular.cross(&p))),
+                angular: axis_rt(k, c, s, &vp.angular),
+            };
+            vi.angular[k] += qd;
+            let ap = data.acceleration[parent];
+            let mut ai = Motion {
+                linear: axis_rt(k, c, s, &(ap.linear + ap.angular.cross(&p))),
+                angular: axis_rt(k, c, s, &ap.angular),
+            };
+            ai.angular[k] += qdd;
+            // v_i x (e_k qd): angular part w x e_k qd, linear part v x e_k qd.
+            let mut e = Vec3::zeros();
+            e[k] = qd;
+            ai.linear += vi.linear.cross(&e);
+            ai.angular += vi.angular.cross(&e);
+            data.velocity[i] = vi;
+            data.acceleration[i] = ai;
+            continue;
+        }
         let parent_from_body = joint_placement(&data.parent_from_joint[i], kind, q[5 + i]);
         data.world_from_body[i] = data.world_from_body[parent] * parent_from_body;
         let (qd, qdd) = (v[4 + i], a[4 + i]);
