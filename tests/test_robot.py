@@ -4,8 +4,6 @@ gait errors (never a PanicException)."""
 from __future__ import annotations
 
 import math
-import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -284,22 +282,14 @@ def test_robot_is_frozen() -> None:
         robot.mass = 1.0  # type: ignore[misc]
 
 
-def test_stubs_match_the_module() -> None:
-    if shutil.which("stubtest") is None and not _has_module("mypy.stubtest"):
-        pytest.skip("mypy is not installed")
+def test_stubs_match_the_module(tmp_path: Path) -> None:
+    # mypy is a test extra. Run from an empty folder: from site-packages itself mypy would take
+    # its neighbours (typing_extensions.py, ...) for user modules shadowing the library.
     out = subprocess.run(
         [sys.executable, "-m", "mypy.stubtest", "gait._gait"],
         capture_output=True,
         text=True,
-        cwd=os.path.dirname(gait.__file__) + "/..",
+        cwd=tmp_path,
     )
     assert out.returncode == 0, out.stdout + out.stderr
 
-
-def _has_module(name: str) -> bool:
-    import importlib.util
-
-    try:
-        return importlib.util.find_spec(name) is not None
-    except ModuleNotFoundError:
-        return False
