@@ -106,6 +106,9 @@ class Robot:
     def com_height(self) -> float:
         """Nominal CoM height above the ground (m), the LIPM height."""
     @property
+    def nominal_configuration(self) -> NDArray[np.float64]:
+        """Nominal standing configuration (nq,): base upright, sole midpoint at the origin."""
+    @property
     def sole_size(self) -> Tuple[float, float]:
         """Sole (length, width) in metres."""
     @property

@@ -14,7 +14,7 @@ use pyo3::types::PyDict;
 
 use crate::errors::{parameter_error, GaitPyError};
 use crate::multibody;
-use numpy::PyArrayDyn;
+use numpy::{PyArray1, PyArrayDyn};
 
 /// The keyword arguments of `Robot.from_urdf`: (name, required).
 const DESCRIPTION_KEYWORDS: &[(&str, bool)] = &[
@@ -179,6 +179,17 @@ impl Robot {
     #[getter]
     fn foot_separation(&self) -> f64 {
         self.inner.description().nominal.foot_separation
+    }
+
+    /// The nominal standing configuration `(nq,)`: nominal joint angles, base upright, the
+    /// midpoint of the soles at the world origin.
+    #[getter]
+    fn nominal_configuration<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = self
+            .inner
+            .nominal_configuration()
+            .map_err(|e| PyErr::from(GaitPyError::from(e)))?;
+        Ok(PyArray1::from_vec(py, q))
     }
 
     // Multibody algorithms: conversions in `crate::multibody`.

@@ -212,6 +212,25 @@ impl Robot {
     pub fn nominal_joint_positions(&self) -> Vec<f64> {
         self.nominal.clone()
     }
+
+    /// The nominal standing configuration `q` (free-flyer convention): the nominal joint
+    /// angles, the base upright and placed so that the midpoint of the two sole frames is the
+    /// world origin (the soles on the ground `z = 0`, flat when the posture keeps them flat).
+    pub fn nominal_configuration(&self) -> Result<Vec<f64>, crate::multibody::MultibodyError> {
+        let model = &self.model;
+        let mut q = vec![0.0; model.nq()];
+        q[6] = 1.0;
+        q[7..].copy_from_slice(&self.nominal);
+        let mut data = crate::multibody::Data::new(model);
+        let frames = crate::multibody::frame_placements(model, &mut data, &q)?;
+        let mid = 0.5
+            * (frames[self.left_sole].translation.vector
+                + frames[self.right_sole].translation.vector);
+        for (qi, m) in q[..3].iter_mut().zip(mid.iter()) {
+            *qi = -m;
+        }
+        Ok(q)
+    }
 }
 
 /// Index of frame `name`, named in description field `context`.
