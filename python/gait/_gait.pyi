@@ -1,6 +1,12 @@
 """Type stubs of the compiled module ``gait._gait`` (re-exported by ``gait``)."""
 import os
-from typing import Dict, List, Optional, Sequence, Tuple, Union, final
+from typing import Any, Dict, Iterable, List, Literal, Optional, Sequence, Tuple, Union, final
+
+import numpy as np
+import numpy.typing as npt
+
+_F64 = npt.NDArray[np.float64]
+_Side = Literal["left", "right"]
 
 __all__ = [
     "__version__",
@@ -12,7 +18,14 @@ __all__ = [
     "PlanError",
     "IkError",
     "ConvergenceError",
+    "OutputError",
     "Robot",
+    "Step",
+    "WalkCommand",
+    "Generator",
+    "Pattern",
+    "Footstep",
+    "PassStats",
 ]
 
 __version__: str
@@ -41,6 +54,9 @@ class IkError(PlanError):
 
 class ConvergenceError(GaitError):
     """The filter missed its tolerance (strict mode only)."""
+
+class OutputError(GaitError, OSError):
+    """A file (MCAP) cannot be written."""
 
 @final
 class Robot:
@@ -108,3 +124,222 @@ class Robot:
     @property
     def foot_separation(self) -> float:
         """Nominal lateral distance between the sole centres (m)."""
+
+@final
+class Step:
+    """One step of a walking command: the swing that places a foot and the CoM apex over it.
+    Immutable; compares by value."""
+
+    def __new__(
+        cls,
+        *,
+        length: float,
+        width: float,
+        apex_velocity: float,
+        apex_offset: float = 0.0,
+        lateral_target: Optional[float] = None,
+    ) -> "Step":
+        """``length``: distance along x from the previous foot (m, >= 0); ``width``: lateral
+        distance from the previous foot (m); ``apex_velocity``: CoM velocity at the apex over
+        this foot (m/s, signed; 0 makes a turn-around step, which needs an ``apex_offset``);
+        ``apex_offset``: x of the apex relative to the foot (m); ``lateral_target``: world y
+        of the CoM at the exchange onto this foot (m), None for the walking line.
+
+        Raises ParameterError for a value that is not a finite real number. Ranges are
+        checked when the command is generated (they depend on the robot).
+        """
+    @property
+    def length(self) -> float: ...
+    @property
+    def width(self) -> float: ...
+    @property
+    def apex_velocity(self) -> float: ...
+    @property
+    def apex_offset(self) -> float: ...
+    @property
+    def lateral_target(self) -> Optional[float]: ...
+
+@final
+class WalkCommand:
+    """A walk from standing to standing: the steps in order and the foot that swings first.
+    The planner appends a capture step and a closing step. Immutable; compares by value."""
+
+    def __new__(cls, steps: Iterable[Step], *, first_swing: _Side = "right") -> "WalkCommand":
+        """Raises ParameterError if an item is not a ``Step`` or ``first_swing`` is not
+        ``'left'`` or ``'right'``."""
+    @staticmethod
+    def uniform(
+        *,
+        steps: int,
+        step_length: float,
+        step_width: float,
+        apex_velocity: float,
+        first_swing: _Side = "right",
+    ) -> "WalkCommand":
+        """``steps`` identical steps on the walking line (the paper's regular walk:
+        ``steps=14, step_length=0.15, step_width=0.19, apex_velocity=0.082``)."""
+    @property
+    def steps(self) -> List[Step]: ...
+    @property
+    def first_swing(self) -> _Side: ...
+    def __len__(self) -> int: ...
+
+@final
+class Generator:
+    """The two-stage generator for one robot: LIPM stepping, then the dynamics filter
+    (ZMP preview control with the multibody ZMP in the loop).
+
+    Construction computes the preview gains and sizes every buffer; ``generate`` releases the
+    GIL. Calls on one generator run one at a time; use one generator per thread to run in
+    parallel. A failed call leaves the generator usable.
+    """
+
+    def __new__(
+        cls,
+        robot: Robot,
+        *,
+        dt: float = 0.01,
+        swing_height: float = 0.05,
+        double_support: float = 0.1,
+        zmp_filter_window: float = 0.1,
+        rest_time: float = 1.6,
+        preview_horizon: float = 1.6,
+        qe: float = 1.0,
+        qx: float = 0.0,
+        r: float = 1e-6,
+        tolerance: float = 1e-3,
+        max_passes: int = 5,
+        max_duration: float = 40.0,
+        max_steps: int = 64,
+        strict: bool = False,
+    ) -> "Generator":
+        """Times in seconds, lengths in metres. ``qe``, ``qx``, ``r``: preview-control
+        weights (Kajita 2003); ``tolerance``: largest multibody ZMP error (m) at which the
+        filter stops; ``max_passes``: most filter passes (1 to 100); ``max_duration``,
+        ``max_steps``: the longest pattern and command the buffers are sized for;
+        ``strict``: raise ConvergenceError instead of returning an unconverged pattern.
+
+        Raises ParameterError for an invalid value.
+        """
+    def generate(self, command: WalkCommand) -> "Pattern":
+        """The pattern of ``command``.
+
+        Raises ParameterError (a command value out of range, too many steps or samples),
+        PlanError (the command cannot be walked), IkError (a pose the legs cannot reach) and,
+        with ``strict=True``, ConvergenceError.
+        """
+    @property
+    def robot(self) -> Robot: ...
+    @property
+    def dt(self) -> float:
+        """Sampling period (s)."""
+    @property
+    def config(self) -> Dict[str, Any]:
+        """The keyword arguments: ``Generator(robot, **g.config)`` builds an equal one."""
+
+@final
+class PassStats:
+    """Largest and RMS multibody ZMP error of one filter pass (m)."""
+
+    @property
+    def max_error(self) -> float: ...
+    @property
+    def rms_error(self) -> float: ...
+
+@final
+class Footstep:
+    """One foot placement."""
+
+    @property
+    def side(self) -> _Side: ...
+    @property
+    def position(self) -> _F64:
+        """Sole centre on the ground, ``(3,)`` (m, world)."""
+    @property
+    def touchdown(self) -> float:
+        """When the foot lands (s); 0 for the standing feet."""
+    @property
+    def liftoff(self) -> float:
+        """When it lifts off (s); the pattern's end for the final feet."""
+
+@final
+class Pattern:
+    """A walking pattern. Immutable: every array is a read-only copy made once
+    (``numpy.array(p.q)`` gives a writeable one). World frame, SI units; ``N = len(p)``."""
+
+    @property
+    def dt(self) -> float: ...
+    @property
+    def t(self) -> _F64:
+        """``(N,)`` sample times (s)."""
+    @property
+    def q(self) -> _F64:
+        """``(N, nq)`` configurations: base position, base quaternion (x, y, z, w), joints in
+        ``joint_names`` order (Pinocchio's free-flyer convention)."""
+    @property
+    def v(self) -> _F64:
+        """``(N, nv)`` velocities: base linear and angular (base frame), joints."""
+    @property
+    def a(self) -> _F64:
+        """``(N, nv)`` accelerations."""
+    @property
+    def com(self) -> _F64:
+        """``(N, 3)`` multibody centre of mass."""
+    @property
+    def waist(self) -> _F64:
+        """``(N, 3)`` waist (base) position; its orientation stays the identity."""
+    @property
+    def waist_velocity(self) -> _F64: ...
+    @property
+    def waist_acceleration(self) -> _F64: ...
+    @property
+    def left_foot(self) -> _F64:
+        """``(N, 3)`` left sole centre."""
+    @property
+    def right_foot(self) -> _F64: ...
+    @property
+    def left_hand(self) -> _F64:
+        """``(N, 3)`` left hand frame (the waist if the robot has no hands)."""
+    @property
+    def right_hand(self) -> _F64: ...
+    @property
+    def zmp_reference(self) -> _F64:
+        """``(N, 2)`` ZMP reference."""
+    @property
+    def zmp_multibody(self) -> _F64:
+        """``(N, 2)`` multibody ZMP of the final pattern."""
+    @property
+    def zmp_passes(self) -> _F64:
+        """``(P, N, 2)`` multibody ZMP of every pass; pass 0 is unfiltered."""
+    @property
+    def phase(self) -> npt.NDArray[np.str_]:
+        """``(N,)`` support phase: ``'left'``, ``'right'`` or ``'double'``."""
+    @property
+    def footsteps(self) -> List[Footstep]:
+        """The footsteps in order, the two standing feet first."""
+    @property
+    def passes(self) -> List[PassStats]:
+        """Errors of every pass; pass 0 is the unfiltered pattern."""
+    @property
+    def converged(self) -> bool: ...
+    @property
+    def sole_size(self) -> Tuple[float, float]: ...
+    @property
+    def robot(self) -> Robot: ...
+    @property
+    def robot_name(self) -> str: ...
+    @property
+    def joint_names(self) -> List[str]: ...
+    def save_mcap(
+        self, path: Union[str, "os.PathLike[str]"], *, robot: Optional[Robot] = None
+    ) -> None:
+        """Write the pattern as MCAP for Foxglove: ``/tf`` (foxglove.FrameTransforms),
+        ``/joint_states`` (foxglove.JointStates), ``/scene`` (foxglove.SceneUpdate:
+        footprints, support polygon, CoM and ZMP), ``/com``, ``/zmp``, ``/zmp_reference``
+        (gait.Point3) with one message per sample, ``/robot_description``
+        (foxglove.RobotDescription) once, and the URDF as an attachment.
+
+        Raises OutputError if the file cannot be written, ParameterError if ``robot`` is
+        not the pattern's robot.
+        """
+    def __len__(self) -> int: ...

@@ -4,20 +4,51 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from typing import List, Optional, Sequence
+from typing import Dict, List, Optional, Sequence
 
 
-def _summary(name: str, patterns, seconds: float) -> str:
-    lines = [f"scenario {name}: {len(patterns)} pattern(s), generated in {1e3 * seconds:.2f} ms"]
+def _table(rows: List[List[str]], right: Sequence[bool]) -> List[str]:
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    out = []
+    for r in rows:
+        cells = [c.rjust(w) if ra else c.ljust(w) for c, w, ra in zip(r, widths, right)]
+        out.append("  " + "  ".join(cells).rstrip())
+    return out
+
+
+def summary(name: str, patterns: Dict[str, object], seconds: float, commanded: Optional[int]) -> str:
+    """The summary printed by ``gait generate``: one row per pattern, then every pass."""
+    lines = [f"scenario {name}: {len(patterns)} pattern(s) in {1e3 * seconds:.1f} ms"]
+    rows = [["pattern", "steps", "footsteps", "duration", "samples", "passes", "max ZMP error", "converged"]]
     for label, pat in patterns.items():
-        lines.append(
-            f"  {label}: {len(pat.footsteps)} footsteps, {pat.t[-1] - pat.t[0]:.2f} s, "
-            f"{len(pat.t)} samples at {1e3 * pat.dt:.0f} ms, converged={pat.converged}"
+        steps = str(commanded) if commanded is not None else "-"
+        rows.append(
+            [
+                label,
+                steps,
+                str(len(pat.footsteps)),
+                f"{pat.t[-1] - pat.t[0]:.2f} s",
+                f"{len(pat)} x {1e3 * pat.dt:g} ms",
+                str(len(pat.passes) - 1),
+                f"{1e3 * pat.passes[-1].max_error:.3f} mm",
+                "yes" if pat.converged else "NO",
+            ]
         )
-        lines.append("    pass   max ZMP error   RMS ZMP error")
+    lines += _table(rows, [False, True, True, True, True, True, True, False])
+    for label, pat in patterns.items():
+        lines.append("")
+        lines.append(f"  {label}: multibody ZMP error per pass")
+        rows = [["pass", "max", "rms", ""]]
         for k, p in enumerate(pat.passes):
-            tag = " (unfiltered)" if k == 0 else ""
-            lines.append(f"    {k:>4}   {1e3 * p.max_error:9.3f} mm   {1e3 * p.rms_error:9.3f} mm{tag}")
+            rows.append(
+                [
+                    str(k),
+                    f"{1e3 * p.max_error:.3f} mm",
+                    f"{1e3 * p.rms_error:.3f} mm",
+                    "unfiltered (LIPM waist)" if k == 0 else "",
+                ]
+            )
+        lines += _table(rows, [True, True, True, False])
     return "\n".join(lines)
 
 
@@ -25,12 +56,13 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     import gait
 
     robot = gait.Robot.load(args.robot)
-    scenario = gait.Scenario.load(args.scenario)
-    gen = gait.Generator(robot, dt=args.dt)
+    scenario = gait.load_scenario(args.scenario)
+    generator = gait.Generator(robot, dt=args.dt)
     t0 = time.perf_counter()
-    patterns = scenario.run(gen)
+    patterns = scenario.run(generator)
     seconds = time.perf_counter() - t0
-    print(_summary(scenario.name, patterns, seconds))
+    command = getattr(scenario, "command", None)
+    print(summary(scenario.name, patterns, seconds, len(command) if command is not None else None))
     final = list(patterns.values())[-1]
     if args.output:
         final.save_mcap(args.output, robot=robot)
@@ -38,7 +70,7 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     if args.plot:
         from . import plot
 
-        plot.top_view(list(patterns.values()), labels=list(patterns.keys()), path=args.plot)
+        plot.overview(list(patterns.values()), labels=list(patterns.keys()), path=args.plot)
         print(f"wrote {args.plot}")
     return 0
 
@@ -46,9 +78,8 @@ def _cmd_generate(args: argparse.Namespace) -> int:
 def _cmd_scenarios(args: argparse.Namespace) -> int:
     import gait
 
-    for name in gait.Scenario.bundled():
-        sc = gait.Scenario.load(name)
-        print(f"{name:14s} {sc.description}")
+    for name in gait.bundled_scenarios():
+        print(f"{name:14s} {gait.load_scenario(name).description}")
     return 0
 
 
@@ -57,11 +88,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="gait", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     g = sub.add_parser("generate", help="generate a scenario's patterns")
-    g.add_argument("scenario", help="a bundled scenario name or a scenario TOML file")
-    g.add_argument("--robot", default="gaitbot", help="robot description (name or TOML path)")
+    g.add_argument("scenario", help="a bundled scenario name (see `gait scenarios`)")
+    g.add_argument("--robot", default="gaitbot", help="robot description (bundled name or TOML path)")
     g.add_argument("--dt", type=float, default=0.01, help="sampling period (s)")
     g.add_argument("-o", "--output", help="write the final pattern as MCAP (for Foxglove)")
-    g.add_argument("--plot", help="write a top-view figure (PNG)")
+    g.add_argument("--plot", help="write an overview figure (PNG, PDF, SVG)")
     g.set_defaults(func=_cmd_generate)
     s = sub.add_parser("scenarios", help="list the bundled scenarios")
     s.set_defaults(func=_cmd_scenarios)
@@ -71,6 +102,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         return int(args.func(args))
     except gait.GaitError as exc:
+        print(f"gait: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
         print(f"gait: {exc}", file=sys.stderr)
         return 2
 

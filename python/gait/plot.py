@@ -15,7 +15,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from . import Pattern
 
-__all__ = ["top_view", "zmp_passes", "time_plot"]
+__all__ = ["overview", "top_view", "zmp_passes", "time_plot"]
 
 
 def _pyplot():
@@ -134,4 +134,98 @@ def time_plot(pattern: "Pattern", *, path: Optional[str] = None) -> "Figure":
         ax.grid(True, lw=0.3)
         ax.legend(fontsize=8)
     axes[-1].set_xlabel("t (s)")
+    return _finish(fig, path)
+
+
+_SIDE_COLOURS = {"left": "#3b6fd4", "right": "#d4533b"}
+
+
+def _draw_top(ax, pat, colour: str, label: str, first: bool) -> None:
+    from matplotlib.patches import Rectangle
+
+    length, width = pat.sole_size
+    for i, step in enumerate(pat.footsteps):
+        x, y = float(step.position[0]), float(step.position[1])
+        c = _SIDE_COLOURS[step.side]
+        ax.add_patch(
+            Rectangle(
+                (x - length / 2, y - width / 2), length, width,
+                facecolor=c, edgecolor=c, alpha=0.18, lw=1.0,
+                label=(f"{step.side} footprint" if first and i < 2 else None),
+            )
+        )
+    com = np.asarray(pat.com)
+    ref = np.asarray(pat.zmp_reference)
+    mb = np.asarray(pat.zmp_multibody)
+    ax.plot(ref[:, 0], ref[:, 1], color="k", lw=1.0, ls="--", label=f"{label}: ZMP reference")
+    ax.plot(mb[:, 0], mb[:, 1], color="#8e2bbf", lw=0.8, alpha=0.8, label=f"{label}: ZMP multibody")
+    ax.plot(com[:, 0], com[:, 1], color=colour, lw=2.0, label=f"{label}: CoM")
+
+
+def overview(
+    patterns: "Pattern | Sequence[Pattern]",
+    *,
+    labels: Optional[Sequence[str]] = None,
+    path: Optional[str] = None,
+    title: Optional[str] = None,
+) -> "Figure":
+    """One figure to judge a walk by: the top view (footprints, CoM, ZMP reference and
+    multibody ZMP), the lateral and sagittal ZMP against time, and the ZMP error of every
+    filter pass."""
+    plt = _pyplot()
+    if not isinstance(patterns, (list, tuple)):
+        patterns = [patterns]
+    labels = list(labels) if labels is not None else [f"pattern {i}" for i in range(len(patterns))]
+    fig = plt.figure(figsize=(12, 8.2), constrained_layout=True)
+    grid = fig.add_gridspec(3, 3, height_ratios=[1.25, 1, 1])
+    ax_top = fig.add_subplot(grid[0, :])
+    ax_x = fig.add_subplot(grid[1, :2])
+    ax_y = fig.add_subplot(grid[2, :2], sharex=ax_x)
+    ax_err = fig.add_subplot(grid[1:, 2])
+    colours = ["#f0a30a", "#2a9d8f", "#e76f51", "#264653"]
+    for k, (pat, label) in enumerate(zip(patterns, labels)):
+        c = colours[k % len(colours)]
+        _draw_top(ax_top, pat, c, label, k == 0)
+        t = np.asarray(pat.t)
+        com = np.asarray(pat.com)
+        ref = np.asarray(pat.zmp_reference)
+        mb = np.asarray(pat.zmp_multibody)
+        for i, ax in ((0, ax_x), (1, ax_y)):
+            ax.plot(t, ref[:, i], "k--", lw=1.0, label="ZMP reference" if k == 0 else None)
+            ax.plot(t, mb[:, i], color="#8e2bbf", lw=0.8, label="ZMP multibody" if k == 0 else None)
+            ax.plot(t, com[:, i], color=c, lw=1.8, label=f"{label}: CoM")
+        passes = np.arange(len(pat.passes))
+        mx = np.array([1e3 * p.max_error for p in pat.passes])
+        rms = np.array([1e3 * p.rms_error for p in pat.passes])
+        w = 0.8 / (2 * len(patterns))
+        off = (2 * k) * w - 0.4 + w / 2
+        ax_err.bar(passes + off, mx, w, color=c, label=f"{label}: max")
+        ax_err.bar(passes + off + w, rms, w, color=c, alpha=0.45, label=f"{label}: RMS")
+    last = patterns[-1]
+    ax_top.set_aspect("equal", adjustable="datalim")
+    ax_top.set_xlabel("x (m)")
+    ax_top.set_ylabel("y (m)")
+    ax_top.grid(True, lw=0.3)
+    ax_top.legend(loc="upper left", fontsize=8, ncol=3, framealpha=0.9)
+    n_steps = len(last.footsteps)
+    duration = float(last.t[-1] - last.t[0])
+    ax_top.set_title(
+        title
+        or f"{last.robot_name}: {n_steps} footsteps, {duration:.2f} s — top view"
+    )
+    ax_x.set_ylabel("x (m)")
+    ax_x.set_title("sagittal: CoM and ZMP against time", fontsize=10)
+    ax_y.set_ylabel("y (m)")
+    ax_y.set_xlabel("t (s)")
+    ax_y.set_title("lateral", fontsize=10)
+    for ax in (ax_x, ax_y):
+        ax.grid(True, lw=0.3)
+        ax.legend(fontsize=7, loc="upper left")
+    ax_err.set_yscale("log")
+    ax_err.set_xlabel("filter pass (0 = unfiltered)")
+    ax_err.set_ylabel("multibody ZMP error (mm)")
+    ax_err.set_xticks(np.arange(max(len(p.passes) for p in patterns)))
+    ax_err.grid(True, which="both", axis="y", lw=0.3)
+    ax_err.legend(fontsize=7)
+    ax_err.set_title("ZMP error per pass", fontsize=10)
     return _finish(fig, path)

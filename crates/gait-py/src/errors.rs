@@ -8,14 +8,18 @@
 //! ├── ParameterError(ValueError)      a parameter, shape, dtype or value passed in
 //! ├── PlanError(ValueError)           the walking command cannot be planned
 //! │   └── IkError                     a pose the legs cannot reach
-//! └── ConvergenceError                the filter missed its tolerance (strict mode only)
+//! ├── ConvergenceError                the filter missed its tolerance (strict mode only)
+//! └── OutputError(OSError)            a file (MCAP) cannot be written
 //! ```
 //!
 //! The classes are made once at import with `type(name, bases, {})`, so that they can derive
 //! from both `GaitError` and the matching built-in exception.
 
+use gait_core::filter::FilterError;
+use gait_core::multibody::StateError;
 use gait_core::robot::ModelError;
-use pyo3::exceptions::{PyException, PyFileNotFoundError, PyValueError};
+use gait_core::stage1::PlanError;
+use pyo3::exceptions::{PyException, PyFileNotFoundError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
 
@@ -29,6 +33,7 @@ const HIERARCHY: &[(&str, &[&str])] = &[
     ("PlanError", &["GaitError", "ValueError"]),
     ("IkError", &["PlanError"]),
     ("ConvergenceError", &["GaitError"]),
+    ("OutputError", &["GaitError", "OSError"]),
 ];
 
 /// Creates the exception classes and adds them to the module.
@@ -43,6 +48,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
                 "Exception" => py.get_type::<PyException>().into_any(),
                 "ValueError" => py.get_type::<PyValueError>().into_any(),
                 "FileNotFoundError" => py.get_type::<PyFileNotFoundError>().into_any(),
+                "OSError" => py.get_type::<PyOSError>().into_any(),
                 local => m.getattr(local)?,
             };
             base_objs.push(obj);
@@ -89,11 +95,34 @@ fn class_of(e: &gait_core::Error) -> &'static str {
     match e {
         E::Model(ModelError::Io { .. }) => "ModelNotFoundError",
         E::Model(_) => "InvalidModelError",
+        // A command field out of its range (or not finite) is a parameter error; a command whose
+        // values are each fine but that cannot be walked is a plan error.
+        E::Plan(
+            PlanError::NotFinite { .. }
+            | PlanError::Parameter { .. }
+            | PlanError::StepParameter { .. }
+            | PlanError::NoSteps
+            | PlanError::TooManySamples { .. },
+        ) => "ParameterError",
         E::Plan(_) => "PlanError",
         E::Ik(_) => "IkError",
         E::Preview(_) | E::Size(_) => "ParameterError",
+        E::Filter(FilterError::AtSample {
+            error: StateError::Ik(_) | StateError::Singular { .. },
+            ..
+        }) => "IkError",
+        E::Filter(FilterError::AtSample { .. }) => "PlanError",
+        E::Filter(FilterError::NotConverged { .. }) => "ConvergenceError",
+        E::Filter(
+            FilterError::Parameter { .. } | FilterError::Preview(_) | FilterError::Size(_),
+        ) => "ParameterError",
         _ => "GaitError",
     }
+}
+
+/// An exception of class `name` with `message` (for errors raised by the binding itself).
+pub fn error(name: &str, message: impl Into<String>) -> PyErr {
+    Python::attach(|py| raise(py, name, message.into()))
 }
 
 /// A `ParameterError` with `message`.

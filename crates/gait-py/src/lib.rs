@@ -3,7 +3,11 @@
 //! API.
 use pyo3::prelude::*;
 
+mod command;
+mod convert;
 mod errors;
+mod generator;
+mod pattern;
 mod robot;
 
 /// The compiled module `gait._gait`.
@@ -12,5 +16,11 @@ fn _gait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     m.add_class::<robot::Robot>()?;
+    m.add_class::<command::Step>()?;
+    m.add_class::<command::WalkCommand>()?;
+    m.add_class::<generator::Generator>()?;
+    m.add_class::<pattern::Pattern>()?;
+    m.add_class::<pattern::Footstep>()?;
+    m.add_class::<pattern::PassStats>()?;
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `gait.Robot`: a loaded, validated robot (a frozen wrapper of `gait_core::robot::Robot`).
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use gait_core::robot::description::{
@@ -41,6 +41,18 @@ const DESCRIPTION_KEYWORDS: &[(&str, bool)] = &[
 pub struct Robot {
     /// The core robot, shared with the planners that use it.
     pub inner: Arc<CoreRobot>,
+    /// The URDF text it was loaded from (for the MCAP writer).
+    pub urdf: Arc<str>,
+}
+
+/// Reads the URDF text at `path` (already parsed once by the loader).
+fn read_urdf(path: &Path) -> Result<Arc<str>, GaitPyError> {
+    std::fs::read_to_string(path).map(Arc::from).map_err(|e| {
+        GaitPyError::from(gait_core::robot::ModelError::Io {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })
+    })
 }
 
 #[pymethods]
@@ -54,11 +66,15 @@ impl Robot {
             .getattr("resolve_description")?
             .call1((path,))?
             .extract()?;
-        let robot = py
-            .detach(|| CoreRobot::load(&resolved))
-            .map_err(GaitPyError::from)?;
+        let (robot, urdf) = py.detach(|| -> Result<_, GaitPyError> {
+            let robot = CoreRobot::load(&resolved)?;
+            let relative = robot.description().urdf.clone().unwrap_or_default();
+            let urdf = read_urdf(&resolved.parent().unwrap_or(Path::new("")).join(relative))?;
+            Ok((robot, urdf))
+        })?;
         Ok(Robot {
             inner: Arc::new(robot),
+            urdf,
         })
     }
 
@@ -122,11 +138,13 @@ impl Robot {
                 max_step_width: kwargs.required("max_step_width")?,
             },
         };
-        let robot = py
-            .detach(|| CoreRobot::from_urdf(&urdf_path, description))
-            .map_err(GaitPyError::from)?;
+        let (robot, urdf) = py.detach(|| -> Result<_, GaitPyError> {
+            let robot = CoreRobot::from_urdf(&urdf_path, description)?;
+            Ok((robot, read_urdf(&urdf_path)?))
+        })?;
         Ok(Robot {
             inner: Arc::new(robot),
+            urdf,
         })
     }
 

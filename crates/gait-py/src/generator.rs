@@ -1,0 +1,204 @@
+//! `gait.Generator`: the two-stage generator for one robot.
+//!
+//! The core generator holds its buffers, so it sits behind a mutex: calls on one `Generator`
+//! run one at a time, calls on different generators run in parallel (the GIL is released
+//! while generating). A failed call leaves the core generator ready for the next one; should
+//! a call ever panic (a bug), the poisoned generator is rebuilt from its configuration.
+
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use gait_core::filter::FilterConfig;
+use gait_core::generator::{Generator as CoreGenerator, GeneratorConfig};
+use gait_core::robot::Robot as CoreRobot;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::command::WalkCommand;
+use crate::convert::{boolean_or, count_or, describe, real_or};
+use crate::errors::{parameter_error, GaitPyError};
+use crate::pattern::Pattern;
+use crate::robot::Robot;
+
+/// The generator of walking patterns for one robot.
+#[pyclass(frozen, module = "gait", name = "Generator")]
+pub struct Generator {
+    robot: Py<Robot>,
+    config: GeneratorConfig,
+    inner: Mutex<CoreGenerator>,
+}
+
+/// Locks `inner`, rebuilding the generator if a panic poisoned it.
+fn lock<'a>(
+    inner: &'a Mutex<CoreGenerator>,
+    robot: &Arc<CoreRobot>,
+    config: GeneratorConfig,
+) -> Result<MutexGuard<'a, CoreGenerator>, GaitPyError> {
+    match inner.lock() {
+        Ok(guard) => Ok(guard),
+        Err(poisoned) => {
+            let mut guard = poisoned.into_inner();
+            *guard = CoreGenerator::with_shared(Arc::clone(robot), config)?;
+            inner.clear_poison();
+            Ok(guard)
+        }
+    }
+}
+
+#[pymethods]
+impl Generator {
+    #[new]
+    #[pyo3(signature = (
+        robot, *, dt = None, swing_height = None, double_support = None,
+        zmp_filter_window = None, rest_time = None, preview_horizon = None, qe = None,
+        qx = None, r = None, tolerance = None, max_passes = None, max_duration = None,
+        max_steps = None, strict = None,
+    ),
+    text_signature = "(robot, *, dt=0.01, swing_height=0.05, double_support=0.1, \
+        zmp_filter_window=0.1, rest_time=1.6, preview_horizon=1.6, qe=1.0, qx=0.0, r=1e-06, \
+        tolerance=0.001, max_passes=5, max_duration=40.0, max_steps=64, strict=False)")]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        robot: &Bound<'_, PyAny>,
+        dt: Option<&Bound<'_, PyAny>>,
+        swing_height: Option<&Bound<'_, PyAny>>,
+        double_support: Option<&Bound<'_, PyAny>>,
+        zmp_filter_window: Option<&Bound<'_, PyAny>>,
+        rest_time: Option<&Bound<'_, PyAny>>,
+        preview_horizon: Option<&Bound<'_, PyAny>>,
+        qe: Option<&Bound<'_, PyAny>>,
+        qx: Option<&Bound<'_, PyAny>>,
+        r: Option<&Bound<'_, PyAny>>,
+        tolerance: Option<&Bound<'_, PyAny>>,
+        max_passes: Option<&Bound<'_, PyAny>>,
+        max_duration: Option<&Bound<'_, PyAny>>,
+        max_steps: Option<&Bound<'_, PyAny>>,
+        strict: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        const C: &str = "Generator";
+        let robot = robot.cast::<Robot>().map_err(|_| {
+            parameter_error(format!(
+                "{C}: robot must be a gait.Robot (gait.Robot.load(...)), got {}",
+                describe(robot)
+            ))
+        })?;
+        let d = GeneratorConfig::default();
+        let f = d.filter;
+        let config = GeneratorConfig {
+            dt: real_or(C, "dt", dt, "s", d.dt)?,
+            swing_height: real_or(C, "swing_height", swing_height, "m", d.swing_height)?,
+            double_support: real_or(C, "double_support", double_support, "s", d.double_support)?,
+            zmp_filter_window: real_or(
+                C,
+                "zmp_filter_window",
+                zmp_filter_window,
+                "s",
+                d.zmp_filter_window,
+            )?,
+            rest_time: real_or(C, "rest_time", rest_time, "s", d.rest_time)?,
+            filter: FilterConfig {
+                horizon: real_or(C, "preview_horizon", preview_horizon, "s", f.horizon)?,
+                qe: real_or(C, "qe", qe, "weight", f.qe)?,
+                qx: real_or(C, "qx", qx, "weight", f.qx)?,
+                r: real_or(C, "r", r, "weight", f.r)?,
+                tolerance: real_or(C, "tolerance", tolerance, "m", f.tolerance)?,
+                max_passes: count_or(C, "max_passes", max_passes, f.max_passes)?,
+                preview_sum: f.preview_sum,
+            },
+            max_duration: real_or(C, "max_duration", max_duration, "s", d.max_duration)?,
+            max_steps: count_or(C, "max_steps", max_steps, d.max_steps)?,
+            strict: boolean_or(C, "strict", strict, d.strict)?,
+        };
+        if config.filter.max_passes == 0 || config.filter.max_passes > 100 {
+            return Err(parameter_error(format!(
+                "{C}: max_passes = {} is invalid; expected 1 to 100 filter passes",
+                config.filter.max_passes
+            )));
+        }
+        if config.max_steps > 100_000 {
+            return Err(parameter_error(format!(
+                "{C}: max_steps = {} is invalid; expected at most 100000",
+                config.max_steps
+            )));
+        }
+        let shared = Arc::clone(&robot.get().inner);
+        let inner = py
+            .detach(move || CoreGenerator::with_shared(shared, config))
+            .map_err(GaitPyError::from)?;
+        Ok(Generator {
+            robot: robot.clone().unbind(),
+            config,
+            inner: Mutex::new(inner),
+        })
+    }
+
+    /// Generates the pattern of `command` (stage 1, then the dynamics filter). The GIL is
+    /// released while it runs.
+    fn generate(&self, py: Python<'_>, command: &Bound<'_, PyAny>) -> PyResult<Pattern> {
+        let command = command
+            .cast::<WalkCommand>()
+            .map_err(|_| {
+                parameter_error(format!(
+                    "Generator.generate: command must be a gait.WalkCommand, got {}",
+                    describe(command)
+                ))
+            })?
+            .get()
+            .inner
+            .clone();
+        let robot = Arc::clone(&self.robot.get().inner);
+        let config = self.config;
+        let inner = &self.inner;
+        let pattern = py.detach(move || -> Result<_, GaitPyError> {
+            let mut generator = lock(inner, &robot, config)?;
+            Ok(generator.generate(&command)?)
+        })?;
+        Pattern::new(py, pattern, self.robot.clone_ref(py))
+    }
+
+    /// The robot.
+    #[getter]
+    fn robot(&self, py: Python<'_>) -> Py<Robot> {
+        self.robot.clone_ref(py)
+    }
+
+    /// The configuration as keyword arguments: `Generator(robot, **g.config)` is a copy.
+    #[getter]
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = &self.config;
+        let d = PyDict::new(py);
+        d.set_item("dt", c.dt)?;
+        d.set_item("swing_height", c.swing_height)?;
+        d.set_item("double_support", c.double_support)?;
+        d.set_item("zmp_filter_window", c.zmp_filter_window)?;
+        d.set_item("rest_time", c.rest_time)?;
+        d.set_item("preview_horizon", c.filter.horizon)?;
+        d.set_item("qe", c.filter.qe)?;
+        d.set_item("qx", c.filter.qx)?;
+        d.set_item("r", c.filter.r)?;
+        d.set_item("tolerance", c.filter.tolerance)?;
+        d.set_item("max_passes", c.filter.max_passes)?;
+        d.set_item("max_duration", c.max_duration)?;
+        d.set_item("max_steps", c.max_steps)?;
+        d.set_item("strict", c.strict)?;
+        Ok(d)
+    }
+
+    /// Sampling period (s).
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.config.dt
+    }
+
+    fn __repr__(&self) -> String {
+        let c = &self.config;
+        format!(
+            "Generator('{}', dt={}, tolerance={}, max_passes={}, strict={})",
+            self.robot.get().inner.description().name,
+            c.dt,
+            c.filter.tolerance,
+            c.filter.max_passes,
+            if c.strict { "True" } else { "False" }
+        )
+    }
+}
