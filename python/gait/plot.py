@@ -140,7 +140,7 @@ def time_plot(pattern: "Pattern", *, path: Optional[str] = None) -> "Figure":
 _SIDE_COLOURS = {"left": "#3b6fd4", "right": "#d4533b"}
 
 
-def _draw_top(ax, pat, colour: str, label: str, first: bool) -> None:
+def _draw_top(ax, pat, colour: str, prefix: str, first: bool) -> None:
     from matplotlib.patches import Rectangle
 
     length, width = pat.sole_size
@@ -150,16 +150,19 @@ def _draw_top(ax, pat, colour: str, label: str, first: bool) -> None:
         ax.add_patch(
             Rectangle(
                 (x - length / 2, y - width / 2), length, width,
-                facecolor=c, edgecolor=c, alpha=0.18, lw=1.0,
+                facecolor=c, edgecolor=c, alpha=0.16, lw=1.0,
                 label=(f"{step.side} footprint" if first and i < 2 else None),
             )
         )
+        if first:
+            ax.text(x, y + np.sign(y) * (width / 2 + 0.012), str(i), ha="center",
+                    va="bottom" if y > 0 else "top", fontsize=7, color=c)
     com = np.asarray(pat.com)
     ref = np.asarray(pat.zmp_reference)
     mb = np.asarray(pat.zmp_multibody)
-    ax.plot(ref[:, 0], ref[:, 1], color="k", lw=1.0, ls="--", label=f"{label}: ZMP reference")
-    ax.plot(mb[:, 0], mb[:, 1], color="#8e2bbf", lw=0.8, alpha=0.8, label=f"{label}: ZMP multibody")
-    ax.plot(com[:, 0], com[:, 1], color=colour, lw=2.0, label=f"{label}: CoM")
+    ax.plot(ref[:, 0], ref[:, 1], color="k", lw=1.0, ls="--", label=f"{prefix}ZMP reference")
+    ax.plot(mb[:, 0], mb[:, 1], color="#8e2bbf", lw=0.8, alpha=0.8, label=f"{prefix}ZMP multibody")
+    ax.plot(com[:, 0], com[:, 1], color=colour, lw=2.0, label=f"{prefix}CoM")
 
 
 def overview(
@@ -169,9 +172,9 @@ def overview(
     path: Optional[str] = None,
     title: Optional[str] = None,
 ) -> "Figure":
-    """One figure to judge a walk by: the top view (footprints, CoM, ZMP reference and
-    multibody ZMP), the lateral and sagittal ZMP against time, and the ZMP error of every
-    filter pass."""
+    """One figure to judge a walk by: the top view (numbered footprints, CoM, ZMP reference
+    and multibody ZMP), the lateral CoM and ZMP against time, the multibody ZMP error of the
+    unfiltered and the final pattern against time, and every filter pass's error."""
     plt = _pyplot()
     if not isinstance(patterns, (list, tuple)):
         patterns = [patterns]
@@ -179,48 +182,59 @@ def overview(
     fig = plt.figure(figsize=(12, 8.2), constrained_layout=True)
     grid = fig.add_gridspec(3, 3, height_ratios=[1.25, 1, 1])
     ax_top = fig.add_subplot(grid[0, :])
-    ax_x = fig.add_subplot(grid[1, :2])
-    ax_y = fig.add_subplot(grid[2, :2], sharex=ax_x)
+    ax_y = fig.add_subplot(grid[1, :2])
+    ax_e = fig.add_subplot(grid[2, :2], sharex=ax_y)
     ax_err = fig.add_subplot(grid[1:, 2])
     colours = ["#f0a30a", "#2a9d8f", "#e76f51", "#264653"]
+    single = len(patterns) == 1
     for k, (pat, label) in enumerate(zip(patterns, labels)):
         c = colours[k % len(colours)]
-        _draw_top(ax_top, pat, c, label, k == 0)
+        prefix = "" if single else f"{label}: "
+        _draw_top(ax_top, pat, c, prefix, k == 0)
         t = np.asarray(pat.t)
         com = np.asarray(pat.com)
         ref = np.asarray(pat.zmp_reference)
         mb = np.asarray(pat.zmp_multibody)
-        for i, ax in ((0, ax_x), (1, ax_y)):
-            ax.plot(t, ref[:, i], "k--", lw=1.0, label="ZMP reference" if k == 0 else None)
-            ax.plot(t, mb[:, i], color="#8e2bbf", lw=0.8, label="ZMP multibody" if k == 0 else None)
-            ax.plot(t, com[:, i], color=c, lw=1.8, label=f"{label}: CoM")
+        ax_y.plot(t, ref[:, 1], "k--", lw=1.0, label="ZMP reference" if k == 0 else None)
+        ax_y.plot(t, mb[:, 1], color="#8e2bbf", lw=0.8, label="ZMP multibody" if k == 0 else None)
+        ax_y.plot(t, com[:, 1], color=c, lw=1.8, label=f"{prefix}CoM")
+        per_pass = np.asarray(pat.zmp_passes)
+        e0 = 1e3 * np.linalg.norm(per_pass[0] - ref, axis=1)
+        e_final = 1e3 * np.linalg.norm(mb - ref, axis=1)
+        ax_e.plot(t, e0, color=c, lw=0.8, alpha=0.5, label=f"{prefix}pass 0 (unfiltered)")
+        ax_e.plot(t, e_final, color=c, lw=1.2, label=f"{prefix}pass {len(pat.passes) - 1} (final)")
         passes = np.arange(len(pat.passes))
         mx = np.array([1e3 * p.max_error for p in pat.passes])
         rms = np.array([1e3 * p.rms_error for p in pat.passes])
         w = 0.8 / (2 * len(patterns))
         off = (2 * k) * w - 0.4 + w / 2
-        ax_err.bar(passes + off, mx, w, color=c, label=f"{label}: max")
-        ax_err.bar(passes + off + w, rms, w, color=c, alpha=0.45, label=f"{label}: RMS")
+        ax_err.bar(passes + off, mx, w, color=c, label=f"{prefix}max")
+        ax_err.bar(passes + off + w, rms, w, color=c, alpha=0.45, label=f"{prefix}RMS")
     last = patterns[-1]
     ax_top.set_aspect("equal", adjustable="datalim")
     ax_top.set_xlabel("x (m)")
     ax_top.set_ylabel("y (m)")
     ax_top.grid(True, lw=0.3)
-    ax_top.legend(loc="upper left", fontsize=8, ncol=3, framealpha=0.9)
-    n_steps = len(last.footsteps)
+    ax_top.legend(loc="upper left", fontsize=8, ncol=5, framealpha=0.9)
     duration = float(last.t[-1] - last.t[0])
+    first_err, last_err = 1e3 * last.passes[0].max_error, 1e3 * last.passes[-1].max_error
     ax_top.set_title(
         title
-        or f"{last.robot_name}: {n_steps} footsteps, {duration:.2f} s — top view"
+        or (
+            f"{last.robot_name} — {labels[-1]}: {len(last.footsteps)} footsteps, {duration:.2f} s; "
+            f"largest multibody ZMP error {first_err:.1f} mm unfiltered, {last_err:.2f} mm filtered"
+        )
     )
-    ax_x.set_ylabel("x (m)")
-    ax_x.set_title("sagittal: CoM and ZMP against time", fontsize=10)
     ax_y.set_ylabel("y (m)")
-    ax_y.set_xlabel("t (s)")
-    ax_y.set_title("lateral", fontsize=10)
-    for ax in (ax_x, ax_y):
+    ax_y.set_title("lateral CoM and ZMP", fontsize=10)
+    ax_e.set_ylabel("|ZMP multibody - reference| (mm)")
+    ax_e.set_xlabel("t (s)")
+    ax_e.set_yscale("log")
+    ax_e.set_ylim(bottom=1e-3)
+    ax_e.set_title("multibody ZMP error against time", fontsize=10)
+    for ax in (ax_y, ax_e):
         ax.grid(True, lw=0.3)
-        ax.legend(fontsize=7, loc="upper left")
+        ax.legend(fontsize=7, loc="upper left", ncol=3)
     ax_err.set_yscale("log")
     ax_err.set_xlabel("filter pass (0 = unfiltered)")
     ax_err.set_ylabel("multibody ZMP error (mm)")

@@ -155,7 +155,7 @@ impl WalkCommand {
             real(C, "apex_velocity", apex_velocity, "m/s")?,
         );
         // The core caps a command far below this; refuse before allocating.
-        if n > 1_000_000 {
+        if n > 100_000 {
             return Err(parameter_error(format!(
                 "{C}: steps = {n} is unreasonably large"
             )));

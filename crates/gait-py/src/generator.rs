@@ -19,6 +19,12 @@ use crate::errors::{parameter_error, GaitPyError};
 use crate::pattern::Pattern;
 use crate::robot::Robot;
 
+/// Most samples a generator is sized for (`max_duration / dt`).
+const MAX_SAMPLES: usize = 100_000;
+
+/// Most steps of a command (`max_steps`).
+const MAX_STEPS: usize = 10_000;
+
 /// The generator of walking patterns for one robot.
 #[pyclass(frozen, module = "gait", name = "Generator")]
 pub struct Generator {
@@ -115,10 +121,19 @@ impl Generator {
                 config.filter.max_passes
             )));
         }
-        if config.max_steps > 100_000 {
+        if config.max_steps > MAX_STEPS {
             return Err(parameter_error(format!(
-                "{C}: max_steps = {} is invalid; expected at most 100000",
+                "{C}: max_steps = {} is invalid; expected at most {MAX_STEPS}",
                 config.max_steps
+            )));
+        }
+        // Buffers are sized for the longest pattern at construction (a few kB per sample); a
+        // size the allocator cannot serve would abort the interpreter, so refuse it here.
+        let samples = config.max_duration / config.dt;
+        if config.dt > 0.0 && config.max_duration > 0.0 && samples > MAX_SAMPLES as f64 {
+            return Err(parameter_error(format!(
+                "{C}: max_duration / dt = {samples:.0} samples is more than the {MAX_SAMPLES} \
+                 a generator holds; shorten max_duration or raise dt"
             )));
         }
         let shared = Arc::clone(&robot.get().inner);
