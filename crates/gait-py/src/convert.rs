@@ -29,6 +29,17 @@ pub fn describe(obj: &Bound<'_, PyAny>) -> String {
     }
 }
 
+/// `x` as Python prints it (`nan`, `inf`, `-inf` for the non-finite values).
+fn python_float(x: f64) -> String {
+    if x.is_nan() {
+        "nan".to_owned()
+    } else if x.is_infinite() {
+        if x > 0.0 { "inf" } else { "-inf" }.to_owned()
+    } else {
+        x.to_string()
+    }
+}
+
 /// A finite real number (`int` or `float`, not `bool`).
 pub fn real(context: &str, name: &str, obj: &Bound<'_, PyAny>, unit: &str) -> PyResult<f64> {
     let value = if obj.is_instance_of::<PyBool>() || obj.is_instance_of::<PyString>() {
@@ -39,7 +50,8 @@ pub fn real(context: &str, name: &str, obj: &Bound<'_, PyAny>, unit: &str) -> Py
     match value {
         Some(x) if x.is_finite() => Ok(x),
         Some(x) => Err(parameter_error(format!(
-            "{context}: {name} = {x} is not finite; expected a finite number ({unit})"
+            "{context}: {name} = {} is not finite; expected a finite number ({unit})",
+            python_float(x)
         ))),
         None => Err(parameter_error(format!(
             "{context}: {name} must be a real number ({unit}), got {}",
