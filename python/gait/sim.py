@@ -121,7 +121,8 @@ class SimSettings:
 
 DEFAULT = SimSettings()
 
-# Integer phase codes, should a pattern carry ints. TODO(bindings): align with gait.Pattern.
+# gait.Pattern.phase holds the strings 'left', 'right', 'double'; integer codes are accepted
+# from other producers of patterns.
 PHASE_CODES = {0: "double", 1: "left", 2: "right"}
 
 
