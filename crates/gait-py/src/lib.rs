@@ -3,8 +3,12 @@
 //! API.
 use pyo3::prelude::*;
 
+mod command;
+mod convert;
 mod errors;
+mod generator;
 mod multibody;
+mod pattern;
 mod robot;
 
 /// The compiled module `gait._gait`.
@@ -13,5 +17,11 @@ fn _gait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     m.add_class::<robot::Robot>()?;
+    m.add_class::<command::Step>()?;
+    m.add_class::<command::WalkCommand>()?;
+    m.add_class::<generator::Generator>()?;
+    m.add_class::<pattern::Pattern>()?;
+    m.add_class::<pattern::Footstep>()?;
+    m.add_class::<pattern::PassStats>()?;
     Ok(())
 }
