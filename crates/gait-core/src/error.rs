@@ -51,4 +51,7 @@ pub enum Error {
     /// The dynamics filter failed.
     #[error(transparent)]
     Filter(#[from] crate::filter::FilterError),
+    /// A regeneration is infeasible (connection, swing or the plan from the connection state).
+    #[error(transparent)]
+    Regen(#[from] crate::regen::RegenError),
 }

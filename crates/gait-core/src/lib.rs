@@ -26,6 +26,7 @@ pub mod generator;
 pub mod math;
 pub mod multibody;
 pub mod preview;
+pub mod regen;
 pub mod robot;
 pub mod stage1;
 

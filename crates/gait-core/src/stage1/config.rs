@@ -1,5 +1,6 @@
 //! Parameters of the stage-1 planner, independent of any robot model.
 
+use super::restart::SwingLimits;
 use super::PlanError;
 use crate::math::GRAVITY;
 use serde::{Deserialize, Serialize};
@@ -58,6 +59,10 @@ pub struct Stage1Config {
     pub rest_time: f64,
     /// Step limits.
     pub limits: StepLimits,
+    /// What a regenerated swing may ask of the swing foot
+    /// ([`super::Planner::plan_from_state_into`]).
+    #[serde(default)]
+    pub swing_limits: SwingLimits,
 }
 
 impl Default for Stage1Config {
@@ -74,6 +79,7 @@ impl Default for Stage1Config {
             zmp_filter_window: 0.1,
             rest_time: 0.5,
             limits: StepLimits::default(),
+            swing_limits: SwingLimits::default(),
         }
     }
 }
@@ -154,6 +160,6 @@ impl Stage1Config {
                 && c.foot_separation <= l.max_step_width,
             "> 0 and within [min_step_width, max_step_width]",
         )?;
-        Ok(())
+        c.swing_limits.validate()
     }
 }

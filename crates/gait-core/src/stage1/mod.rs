@@ -41,6 +41,7 @@ pub mod coronal;
 pub mod lipm;
 pub mod plan;
 pub mod references;
+pub mod restart;
 pub mod sagittal;
 pub mod start_stop;
 
@@ -50,6 +51,7 @@ pub use lipm::Lipm;
 pub use plan::{
     Clamp, ClampKind, Footstep, Phase, PivotSegment, Planner, Stage1Plan, StepInfo, StepKind,
 };
+pub use restart::{Stage1State, SwingLimits, SwingPolynomial};
 
 use thiserror::Error;
 

@@ -5,10 +5,12 @@ use super::config::Stage1Config;
 use super::coronal::{self, LateralTarget};
 use super::lipm::Lipm;
 use super::references;
+use super::restart::{Stage1State, SwingPolynomial};
 use super::sagittal::{self, ApexSpec, Transition};
 use super::start_stop;
 use super::PlanError;
 use crate::math::Vec3;
+use crate::regen::RegenError;
 
 /// Most samples a plan may have (a guard against absurd inputs, ~28 h at 10 ms).
 pub const MAX_SAMPLES: usize = 10_000_000;
@@ -119,6 +121,19 @@ struct SupportScratch {
     exchange: f64,
     w: f64,
     v: f64,
+}
+
+/// How support 0's motion starts.
+#[derive(Debug, Clone, Copy)]
+enum Origin<'a> {
+    /// Standing at rest with both feet at `x = 0`: a new walk ([`Planner::plan_into`]).
+    Standing,
+    /// A single support in progress, leaving its support in direction `exit_dir`
+    /// ([`Planner::plan_from_state_into`]).
+    Moving {
+        state: &'a Stage1State,
+        exit_dir: f64,
+    },
 }
 
 /// The output of stage 1. Buffers are reused by [`Planner::plan_into`]: once they have grown to
@@ -246,6 +261,76 @@ impl Stage1Plan {
     }
 }
 
+impl Stage1Plan {
+    /// Joins `old` (kept before sample `sample`) and `new` (a plan from the state at that
+    /// sample, [`Planner::plan_from_state_into`]) into `self`: the plan of the whole
+    /// regenerated walk. `support_footstep` is the index in `old.footsteps` of the support
+    /// foot at the connection and `step` the step in progress there (the first of `new`).
+    ///
+    /// Samples before `sample` and pivot segments starting before `new`'s first come from
+    /// `old`; footsteps up to the support foot (its lift-off from `new`) and steps before `step`
+    /// too; the rest from `new`, with its step indices shifted by `step`. Reuses the buffers.
+    pub(crate) fn join_from(
+        &mut self,
+        old: &Stage1Plan,
+        new: &Stage1Plan,
+        sample: usize,
+        support_footstep: usize,
+        step: usize,
+    ) {
+        self.clear();
+        self.footsteps
+            .extend_from_slice(&old.footsteps[..=support_footstep]);
+        if let (Some(last), Some(replanned)) = (self.footsteps.last_mut(), new.footsteps.get(1)) {
+            last.liftoff = replanned.liftoff;
+        }
+        self.footsteps
+            .extend_from_slice(new.footsteps.get(2..).unwrap_or(&[]));
+        self.steps
+            .extend_from_slice(&old.steps[..step.min(old.steps.len())]);
+        self.steps.extend_from_slice(&new.steps);
+        self.clamps
+            .extend(old.clamps.iter().filter(|c| c.step < step).copied());
+        self.clamps.extend(new.clamps.iter().map(|c| Clamp {
+            step: c.step + step,
+            ..*c
+        }));
+        self.start_zmp_shift = old.start_zmp_shift;
+        self.stop_zmp_shift = new.stop_zmp_shift;
+        self.duration = new.duration;
+        let k = sample.min(old.len());
+        macro_rules! join {
+            ($($field:ident),*) => {$(
+                self.$field.extend_from_slice(&old.$field[..k]);
+                self.$field.extend_from_slice(&new.$field);
+            )*};
+        }
+        join!(
+            t,
+            com,
+            com_vel,
+            com_acc,
+            left_foot,
+            left_foot_vel,
+            left_foot_acc,
+            right_foot,
+            right_foot_vel,
+            right_foot_acc,
+            zmp_ref,
+            phase,
+            zmp_raw
+        );
+        let t_c = new.pivots_x.first().map_or(f64::INFINITY, |p| p.start);
+        self.pivots_x
+            .extend(old.pivots_x.iter().filter(|p| p.start < t_c).copied());
+        self.pivots_x.extend_from_slice(&new.pivots_x);
+        let t_c = new.pivots_y.first().map_or(f64::INFINITY, |p| p.start);
+        self.pivots_y
+            .extend(old.pivots_y.iter().filter(|p| p.start < t_c).copied());
+        self.pivots_y.extend_from_slice(&new.pivots_y);
+    }
+}
+
 /// The stage-1 planner: a validated configuration. Immutable and `Sync`; one planner can fill
 /// many plans.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -315,9 +400,108 @@ impl Planner {
     pub fn plan_into(&self, command: &WalkCommand, plan: &mut Stage1Plan) -> Result<(), PlanError> {
         plan.clear();
         self.check_command(command)?;
-        self.plan_sagittal(command, plan)?;
-        self.plan_coronal(command, plan)?;
-        self.sample(plan)
+        self.plan_sagittal(command, Origin::Standing, plan)?;
+        self.plan_coronal(command, Origin::Standing, plan)?;
+        self.sample(plan, 0, None)
+    }
+
+    /// Plans `command` from a single support in progress (paper 5.1) into `plan`, reusing its
+    /// buffers; on error `plan` holds partial results.
+    ///
+    /// The command's first step is the step in progress: it places the swinging foot
+    /// (`command.first_swing` must be it), measured from the support foot. The support point
+    /// stays where it is, so the CoM keeps its position, velocity and acceleration at
+    /// `state.time`:
+    /// * sagittal: the exchange onto the first step's foot follows from eq. (15) with the CoM
+    ///   state relative to the support point; the ratio must put the exchange ahead of the
+    ///   CoM, `r >= x0 / x_sl` ([`PlanError::RatioOutOfRange`]; the paper's `r > |x0 / x_sl|`
+    ///   is this check for a CoM already past the support point). The CoM leaves the support
+    ///   in the direction of its divergent component `x0 + k x0'`. The remaining single
+    ///   support is the time to that exchange; later steps are planned apex to apex as in
+    ///   [`Planner::plan_into`], then the capture and closing steps.
+    /// * coronal: the lateral state at the coming exchange follows from eqs. (2)-(3) over the
+    ///   remaining single support, and the placements from it as in a new walk (paper 5.1 B),
+    ///   so the first foot's lateral position adapts by itself to the new timing.
+    /// * the swing foot follows a [`SwingPolynomial`] from its state to the new landing,
+    ///   refused when it would be too short, fast or abrupt ([`super::SwingLimits`]).
+    ///
+    /// The plan covers the samples from the first sample time at or after `state.time`
+    /// (`t[0]`, absolute times) to the end; `footsteps` starts with `state.swing_origin` and
+    /// `state.support` (its lift-off replaced), and step indices (in `steps`, `clamps` and
+    /// errors) count from the command's first step.
+    pub fn plan_from_state_into(
+        &self,
+        state: &Stage1State,
+        command: &WalkCommand,
+        plan: &mut Stage1Plan,
+    ) -> Result<(), RegenError> {
+        plan.clear();
+        self.check_command(command)?;
+        let values = [
+            state.time,
+            state.pivot[0],
+            state.pivot[1],
+            state.com[0],
+            state.com[1],
+            state.com_velocity[0],
+            state.com_velocity[1],
+            state.support.touchdown,
+            state.swing_origin.liftoff,
+        ];
+        let vectors = [
+            state.support.position,
+            state.swing_origin.position,
+            state.swing_position,
+            state.swing_velocity,
+            state.swing_acceleration,
+        ];
+        if !(values.iter().all(|v| v.is_finite())
+            && vectors.iter().all(|v| v.iter().all(|x| x.is_finite())))
+        {
+            return Err(PlanError::NotFinite { name: "state" }.into());
+        }
+        let swing = state.support.side.other();
+        if state.swing_origin.side != swing {
+            return Err(PlanError::Parameter {
+                name: "state.swing_origin.side",
+                value: f64::NAN,
+                expected: "the foot other than state.support.side",
+            }
+            .into());
+        }
+        if command.first_swing != swing {
+            return Err(RegenError::SwingSide {
+                expected: swing,
+                got: command.first_swing,
+            });
+        }
+        if !(state.swing_origin.liftoff < state.time && state.support.touchdown < state.time) {
+            return Err(RegenError::InDoubleSupport { time: state.time });
+        }
+        let k = self.lipm.time_constant();
+        let xi = state.com[0] - state.pivot[0] + k * state.com_velocity[0];
+        if !(xi.abs() > 1e-9) {
+            // The CoM comes to rest over the support point: it never leaves it.
+            return Err(PlanError::ApexUnreachable { step: 0 }.into());
+        }
+        let origin = Origin::Moving {
+            state,
+            exit_dir: xi.signum(),
+        };
+        self.plan_sagittal(command, origin, plan)?;
+        self.plan_coronal(command, origin, plan)?;
+        let landing = plan.footsteps[2];
+        let polynomial = SwingPolynomial::new(
+            &self.config.swing_limits,
+            state.time,
+            &state.swing_position,
+            &state.swing_velocity,
+            &state.swing_acceleration,
+            landing.touchdown,
+            &landing.position,
+        )?;
+        let k0 = (state.time / self.config.dt - 1e-9).ceil().max(0.0) as usize;
+        Ok(self.sample(plan, k0, Some(&polynomial))?)
     }
 
     fn check_command(&self, command: &WalkCommand) -> Result<(), PlanError> {
@@ -350,7 +534,12 @@ impl Planner {
     }
 
     /// Sagittal chain: foot `x`, support points, transitions and single-support times.
-    fn plan_sagittal(&self, command: &WalkCommand, plan: &mut Stage1Plan) -> Result<(), PlanError> {
+    fn plan_sagittal(
+        &self,
+        command: &WalkCommand,
+        origin: Origin<'_>,
+        plan: &mut Stage1Plan,
+    ) -> Result<(), PlanError> {
         let cfg = &self.config;
         let lipm = &self.lipm;
         let n = command.steps.len();
@@ -361,7 +550,10 @@ impl Planner {
 
         // Apexes of the command steps (supports 1..=n) and the feet along x.
         let mut first_dir = 0.0;
-        let mut x_prev = 0.0;
+        let mut x_prev = match origin {
+            Origin::Standing => 0.0,
+            Origin::Moving { state, .. } => state.support.position.x,
+        };
         let mut exit_prev = 0.0;
         sup.push(SupportScratch::default()); // support 0, filled below
         apexes.push(ApexSpec::turn_around(0.0, 0.0)); // placeholder for support 0
@@ -395,11 +587,21 @@ impl Planner {
                 .map_or(default_shift, |b| b.clamp(1e-3 * k, shift_cap))
         };
 
-        // Support 0: the standing foot, its ZMP shifted back by b0.
-        let a1 = apexes[1];
-        let b0 = choose_shift(first_dir * sup[1].pivot, &a1);
-        sup[0].pivot = -first_dir * b0;
-        plan.start_zmp_shift = b0;
+        // Support 0: the standing foot, its ZMP shifted back by b0; or the support in progress.
+        let b0 = match origin {
+            Origin::Standing => {
+                let a1 = apexes[1];
+                let b0 = choose_shift(first_dir * sup[1].pivot, &a1);
+                sup[0].pivot = -first_dir * b0;
+                plan.start_zmp_shift = b0;
+                b0
+            }
+            Origin::Moving { state, .. } => {
+                sup[0].x = state.support.position.x;
+                sup[0].pivot = state.pivot[0];
+                0.0
+            }
+        };
 
         // Capture support n + 1: foot one more step ahead, ZMP shifted forward by b1.
         let dir_c = exit_prev;
@@ -423,7 +625,14 @@ impl Planner {
         // Transitions s -> s + 1 for s = 0..=n; transition s targets step s.
         for s in 0..=n {
             let (x0, v0, exit) = if s == 0 {
-                (first_dir * b0, 0.0, first_dir)
+                match origin {
+                    Origin::Standing => (first_dir * b0, 0.0, first_dir),
+                    Origin::Moving { state, exit_dir } => (
+                        state.com[0] - state.pivot[0],
+                        state.com_velocity[0],
+                        exit_dir,
+                    ),
+                }
             } else {
                 let a = apexes[s];
                 (a.position, a.velocity, a.exit_dir)
@@ -440,7 +649,9 @@ impl Planner {
                 s if s == n + 1 => trs[n].time_to_apex,
                 s => trs[s - 1].time_to_apex + trs[s].time_to_exchange,
             };
-            if !(t > cfg.double_support) {
+            // The remaining single support of a support in progress is checked by its swing.
+            let in_progress = s == 0 && matches!(origin, Origin::Moving { .. });
+            if !(t > cfg.double_support || in_progress) {
                 return Err(PlanError::SingleSupportTooShort {
                     step: s,
                     t_ss: t,
@@ -453,7 +664,12 @@ impl Planner {
     }
 
     /// Lateral start, placements (with clamps), stop, footsteps and step infos.
-    fn plan_coronal(&self, command: &WalkCommand, plan: &mut Stage1Plan) -> Result<(), PlanError> {
+    fn plan_coronal(
+        &self,
+        command: &WalkCommand,
+        origin: Origin<'_>,
+        plan: &mut Stage1Plan,
+    ) -> Result<(), PlanError> {
         let cfg = &self.config;
         let lipm = &self.lipm;
         let n = command.steps.len();
@@ -478,43 +694,56 @@ impl Planner {
                 .unwrap_or(0.0)
         };
 
-        // Start: from rest on the walking line to the line with the limit-cycle velocity.
-        let t0 = sup[0].t_ss;
-        let v_star = coronal::limit_cycle_velocity(lipm, sigma0, c, t0);
-        let (ta, tb) = start_stop::two_pivot_to_rest(lipm, 0.0, -v_star, -sigma0 * c, sigma0 * c)
-            .ok_or(PlanError::StartStop {
-            step: 0,
-            which: "start",
-        })?;
-        let t_w = cfg.rest_time;
-        let (w_mid, v_mid) = lipm.propagate_about(sigma0 * c, 0.0, 0.0, tb);
-        let (w0, v0) = lipm.propagate_about(-sigma0 * c, w_mid, v_mid, ta);
-        sup[0].y = sigma0 * c;
-        sup[0].exchange = t_w + ta + tb;
-        sup[0].w = w0;
-        sup[0].v = v0;
+        match origin {
+            Origin::Standing => {
+                // Start: from rest on the walking line to the line with the limit-cycle
+                // velocity.
+                let t0 = sup[0].t_ss;
+                let v_star = coronal::limit_cycle_velocity(lipm, sigma0, c, t0);
+                let (ta, tb) =
+                    start_stop::two_pivot_to_rest(lipm, 0.0, -v_star, -sigma0 * c, sigma0 * c)
+                        .ok_or(PlanError::StartStop {
+                            step: 0,
+                            which: "start",
+                        })?;
+                let t_w = cfg.rest_time;
+                let (w_mid, v_mid) = lipm.propagate_about(sigma0 * c, 0.0, 0.0, tb);
+                let (w0, v0) = lipm.propagate_about(-sigma0 * c, w_mid, v_mid, ta);
+                sup[0].y = sigma0 * c;
+                sup[0].exchange = t_w + ta + tb;
+                sup[0].w = w0;
+                sup[0].v = v0;
+                plan.pivots_y.push(PivotSegment {
+                    start: 0.0,
+                    zmp: 0.0,
+                    position: 0.0,
+                    velocity: 0.0,
+                });
+                plan.pivots_y.push(PivotSegment {
+                    start: t_w,
+                    zmp: sigma0 * c,
+                    position: 0.0,
+                    velocity: 0.0,
+                });
+                plan.pivots_y.push(PivotSegment {
+                    start: t_w + tb,
+                    zmp: -sigma0 * c,
+                    position: w_mid,
+                    velocity: v_mid,
+                });
+            }
+            Origin::Moving { state, .. } => {
+                // The state now; its exchange is the connection (5.1 B).
+                sup[0].y = state.pivot[1];
+                sup[0].exchange = state.time;
+                sup[0].w = state.com[1];
+                sup[0].v = state.com_velocity[1];
+            }
+        }
         for s in 1..=n + 2 {
             sup[s].exchange = sup[s - 1].exchange + sup[s - 1].t_ss;
             finite_or(sup[s].exchange, s, "exchange time")?;
         }
-        plan.pivots_y.push(PivotSegment {
-            start: 0.0,
-            zmp: 0.0,
-            position: 0.0,
-            velocity: 0.0,
-        });
-        plan.pivots_y.push(PivotSegment {
-            start: t_w,
-            zmp: sigma0 * c,
-            position: 0.0,
-            velocity: 0.0,
-        });
-        plan.pivots_y.push(PivotSegment {
-            start: t_w + tb,
-            zmp: -sigma0 * c,
-            position: w_mid,
-            velocity: v_mid,
-        });
 
         // Placements: at each exchange the next two feet, the first of them committed.
         let t_f = sup[n + 1].t_ss;
@@ -637,18 +866,28 @@ impl Planner {
 
         // Sagittal pieces.
         let trs = &plan.transitions;
-        plan.pivots_x.push(PivotSegment {
-            start: 0.0,
-            zmp: 0.0,
-            position: 0.0,
-            velocity: 0.0,
-        });
-        plan.pivots_x.push(PivotSegment {
-            start: sup[0].exchange,
-            zmp: sup[0].pivot,
-            position: 0.0,
-            velocity: 0.0,
-        });
+        match origin {
+            Origin::Standing => {
+                plan.pivots_x.push(PivotSegment {
+                    start: 0.0,
+                    zmp: 0.0,
+                    position: 0.0,
+                    velocity: 0.0,
+                });
+                plan.pivots_x.push(PivotSegment {
+                    start: sup[0].exchange,
+                    zmp: sup[0].pivot,
+                    position: 0.0,
+                    velocity: 0.0,
+                });
+            }
+            Origin::Moving { state, .. } => plan.pivots_x.push(PivotSegment {
+                start: state.time,
+                zmp: sup[0].pivot,
+                position: state.com[0],
+                velocity: state.com_velocity[0],
+            }),
+        }
         for s in 1..=n + 1 {
             plan.pivots_x.push(PivotSegment {
                 start: sup[s].exchange,
@@ -667,18 +906,29 @@ impl Planner {
         // Footsteps and step infos.
         let half_ds = 0.5 * cfg.double_support;
         let swing_first = command.first_swing;
-        plan.footsteps.push(Footstep {
-            side: swing_first,
-            position: Vec3::new(0.0, -sigma0 * c, 0.0),
-            touchdown: 0.0,
-            liftoff: sup[0].exchange + half_ds,
-        });
-        plan.footsteps.push(Footstep {
-            side: first_support,
-            position: Vec3::new(0.0, sup[0].y, 0.0),
-            touchdown: 0.0,
-            liftoff: sup[1].exchange + half_ds,
-        });
+        match origin {
+            Origin::Standing => {
+                plan.footsteps.push(Footstep {
+                    side: swing_first,
+                    position: Vec3::new(0.0, -sigma0 * c, 0.0),
+                    touchdown: 0.0,
+                    liftoff: sup[0].exchange + half_ds,
+                });
+                plan.footsteps.push(Footstep {
+                    side: first_support,
+                    position: Vec3::new(0.0, sup[0].y, 0.0),
+                    touchdown: 0.0,
+                    liftoff: sup[1].exchange + half_ds,
+                });
+            }
+            Origin::Moving { state, .. } => {
+                plan.footsteps.push(state.swing_origin);
+                plan.footsteps.push(Footstep {
+                    liftoff: sup[1].exchange + half_ds,
+                    ..state.support
+                });
+            }
+        }
         for s in 1..=n + 2 {
             let side = if s % 2 == 1 {
                 swing_first
@@ -734,8 +984,14 @@ impl Planner {
         Ok(())
     }
 
-    /// Samples CoM, feet, phase and ZMP at `dt`.
-    fn sample(&self, plan: &mut Stage1Plan) -> Result<(), PlanError> {
+    /// Samples CoM, feet, phase and ZMP at `dt`, from sample `k0` (time `k0 dt`) to the end.
+    /// `first_swing` replaces the rest-to-rest swing from `footsteps[0]` to `footsteps[2]`.
+    fn sample(
+        &self,
+        plan: &mut Stage1Plan,
+        k0: usize,
+        first_swing: Option<&SwingPolynomial>,
+    ) -> Result<(), PlanError> {
         let cfg = &self.config;
         let lipm = &self.lipm;
         let k2 = lipm.time_constant().powi(2);
@@ -744,7 +1000,7 @@ impl Planner {
         // Per side: index of the footstep the foot stands on (same side = same parity).
         let mut foot_idx = [0usize, 1usize];
         let nf = plan.footsteps.len();
-        for i in 0..count {
+        for i in k0..count {
             let t = i as f64 * cfg.dt;
             while ix + 1 < plan.pivots_x.len() && plan.pivots_x[ix + 1].start <= t {
                 ix += 1;
@@ -774,14 +1030,17 @@ impl Planner {
                     }
                     let next = plan.footsteps[*idx + 2];
                     if t < next.touchdown {
-                        feet[f] = references::swing(
-                            &cur.position,
-                            &next.position,
-                            cfg.swing_height,
-                            cur.liftoff,
-                            next.touchdown,
-                            t,
-                        );
+                        feet[f] = match first_swing {
+                            Some(swing) if *idx == 0 => swing.at(t),
+                            _ => references::swing(
+                                &cur.position,
+                                &next.position,
+                                cfg.swing_height,
+                                cur.liftoff,
+                                next.touchdown,
+                                t,
+                            ),
+                        };
                         on_ground[f] = false;
                         break;
                     }
@@ -807,7 +1066,7 @@ impl Planner {
             });
         }
         let h = references::filter_half_width(cfg.zmp_filter_window, cfg.dt);
-        plan.zmp_ref.resize(count, [0.0; 2]);
+        plan.zmp_ref.resize(plan.zmp_raw.len(), [0.0; 2]);
         references::filter_zmp(&plan.zmp_raw, h, &mut plan.zmp_ref);
         Ok(())
     }

@@ -1,0 +1,314 @@
+//! Restarting stage 1 from a moving state (paper 5.1): the state, the swing limits, and the
+//! regenerated swing-foot polynomial.
+//!
+//! # Swing foot (paper 5.1 C)
+//! At the connection time `t0` the swing foot is at `p0` with velocity `v0` and acceleration
+//! `a0`; it must land at `p1` at rest at the new touchdown `t1`. With `σ = (t - t0) / T`,
+//! `T = t1 - t0`, every axis gets the unique quintic `Q(σ)` with those six end conditions
+//! (paper 3.4 and 5.1 C: "the initial condition of the polynomials equal to the foot position,
+//! velocity and acceleration at the pattern connection point").
+//!
+//! The height gets one more term: `z(σ) = Q_z(σ) + c B(σ)` with the bump
+//! `B(σ) = 64 σ³ (1 - σ)³` (`B(1/2) = 1`), which vanishes with its first two derivatives at both
+//! ends. Whatever `c`, the foot keeps the old position, velocity **and acceleration** at `t0`
+//! (C2, where the paper changes the initial `z` acceleration, which breaks C2) and lands at rest.
+//! `c >= 0` is the smallest value such that
+//! * the foot stays above the ground: `z(σ) >= 0` on a grid of `σ` in `(0, 1)`, and
+//! * if it must still travel more than [`SwingLimits::relift_distance`] horizontally, it rises
+//!   again to at least [`SwingLimits::relift_height`] at mid-swing (the paper's "in case the
+//!   foot needs to be raised again").
+//!
+//! # Feasibility
+//! The swing is refused ([`RegenError`]) when less than [`SwingLimits::min_remaining`] is left
+//! until the new touchdown, or when its peak speed or acceleration (checked on a grid of the
+//! remaining swing) exceeds [`SwingLimits::max_speed`] or [`SwingLimits::max_acceleration`].
+
+use super::plan::Footstep;
+use crate::math::Vec3;
+use crate::regen::RegenError;
+use serde::{Deserialize, Serialize};
+
+/// What a regenerated swing may ask of the swing foot.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SwingLimits {
+    /// Shortest time from the connection to the new touchdown (s). Default 0.1.
+    pub min_remaining: f64,
+    /// Largest speed of the swing foot (m/s). Default 1.5 (the paper's foot moved 0.11 m in
+    /// 230 ms: a rest-to-rest quintic peaks at 0.9 m/s for that).
+    pub max_speed: f64,
+    /// Largest acceleration of the swing foot (m/s^2). Default 25 (the same move peaks at
+    /// 12 m/s^2).
+    pub max_acceleration: f64,
+    /// Horizontal distance still to travel beyond which the foot rises again (m). Default 0.02.
+    pub relift_distance: f64,
+    /// Height the foot rises to at mid-swing when it must travel farther than
+    /// `relift_distance` (m). Default 0.02.
+    pub relift_height: f64,
+}
+
+impl Default for SwingLimits {
+    fn default() -> Self {
+        Self {
+            min_remaining: 0.1,
+            max_speed: 1.5,
+            max_acceleration: 25.0,
+            relift_distance: 0.02,
+            relift_height: 0.02,
+        }
+    }
+}
+
+impl SwingLimits {
+    /// Checks that every limit is finite and positive (the relift values may be zero).
+    pub fn validate(&self) -> Result<(), super::PlanError> {
+        let items = [
+            ("swing_limits.min_remaining", self.min_remaining, false),
+            ("swing_limits.max_speed", self.max_speed, false),
+            (
+                "swing_limits.max_acceleration",
+                self.max_acceleration,
+                false,
+            ),
+            ("swing_limits.relift_distance", self.relift_distance, true),
+            ("swing_limits.relift_height", self.relift_height, true),
+        ];
+        for (name, value, zero_ok) in items {
+            if !value.is_finite() {
+                return Err(super::PlanError::NotFinite { name });
+            }
+            if value < 0.0 || (!zero_ok && value == 0.0) {
+                return Err(super::PlanError::Parameter {
+                    name,
+                    value,
+                    expected: if zero_ok { ">= 0" } else { "> 0" },
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The state stage 1 restarts from (paper 5.1): a single support in progress.
+///
+/// Times are absolute (s), positions world (m). For a seamless join `time` should be a sample
+/// time of the plan being continued and the values those of its references there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stage1State {
+    /// Time of the state (s).
+    pub time: f64,
+    /// The support foot's footstep: side, sole centre, touchdown (its lift-off is replanned).
+    pub support: Footstep,
+    /// The swing foot's footstep before lift-off: where and when it lifted off.
+    pub swing_origin: Footstep,
+    /// The pendulum's support point (its ZMP) now, `[x, y]` (m): the sole centre, moved by the
+    /// apex offset of the step being walked along `x`.
+    pub pivot: [f64; 2],
+    /// CoM of the pendulum `[x, y]` (m).
+    pub com: [f64; 2],
+    /// Its velocity (m/s).
+    pub com_velocity: [f64; 2],
+    /// Swing sole centre now (m).
+    pub swing_position: Vec3,
+    /// Its velocity (m/s).
+    pub swing_velocity: Vec3,
+    /// Its acceleration (m/s^2).
+    pub swing_acceleration: Vec3,
+}
+
+/// Points of the grid on which a swing is checked (ground clearance, speed, acceleration).
+const GRID: usize = 64;
+
+/// The regenerated swing: a quintic per axis from the state at `t0` to rest at the landing at
+/// `t1`, plus the bump on `z` (see the [module docs](self)). Coefficients are in `σ`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwingPolynomial {
+    /// Start (the connection time, s).
+    pub t0: f64,
+    /// Touchdown (s).
+    pub t1: f64,
+    /// Amplitude `c` of the bump added to the height (m): 0 when the quintic clears the ground
+    /// and needs no relift.
+    pub lift: f64,
+    /// `p(σ) = sum_i coeffs[axis][i] σ^i`.
+    coeffs: [[f64; 7]; 3],
+}
+
+/// The quintic in `σ` with `p(0) = p0`, `p'(0) = d0`, `p''(0) = dd0`, `p(1) = p1`,
+/// `p'(1) = p''(1) = 0` (derivatives with respect to `σ`).
+fn quintic_to_rest(p0: f64, d0: f64, dd0: f64, p1: f64) -> [f64; 7] {
+    let h = p1 - p0;
+    [
+        p0,
+        d0,
+        0.5 * dd0,
+        10.0 * h - 6.0 * d0 - 1.5 * dd0,
+        -15.0 * h + 8.0 * d0 + 1.5 * dd0,
+        6.0 * h - 3.0 * d0 - 0.5 * dd0,
+        0.0,
+    ]
+}
+
+/// Value and first two derivatives (in `σ`) of a degree-6 polynomial.
+#[inline]
+fn eval(c: &[f64; 7], s: f64) -> (f64, f64, f64) {
+    let mut p = c[6];
+    let mut d = 6.0 * c[6];
+    let mut dd = 30.0 * c[6];
+    for i in (0..6).rev() {
+        p = p * s + c[i];
+        if i >= 1 {
+            d = d * s + i as f64 * c[i];
+        }
+        if i >= 2 {
+            dd = dd * s + (i * (i - 1)) as f64 * c[i];
+        }
+    }
+    (p, d, dd)
+}
+
+/// The bump `64 σ³ (1 - σ)³ = 64 (σ³ - 3σ⁴ + 3σ⁵ - σ⁶)`.
+const BUMP: [f64; 7] = [0.0, 0.0, 0.0, 64.0, -192.0, 192.0, -64.0];
+
+impl SwingPolynomial {
+    /// The swing from `(p0, v0, a0)` at `t0` to rest at `p1` (on the ground) at `t1`, checked
+    /// against `limits`.
+    pub fn new(
+        limits: &SwingLimits,
+        t0: f64,
+        p0: &Vec3,
+        v0: &Vec3,
+        a0: &Vec3,
+        t1: f64,
+        p1: &Vec3,
+    ) -> Result<Self, RegenError> {
+        let duration = t1 - t0;
+        if !(duration >= limits.min_remaining) {
+            return Err(RegenError::SwingTooShort {
+                remaining: duration,
+                minimum: limits.min_remaining,
+            });
+        }
+        let mut coeffs = [[0.0; 7]; 3];
+        for (axis, c) in coeffs.iter_mut().enumerate() {
+            *c = quintic_to_rest(
+                p0[axis],
+                v0[axis] * duration,
+                a0[axis] * duration * duration,
+                p1[axis],
+            );
+        }
+        // The bump amplitude: ground clearance on the grid, then the relift.
+        let mut lift: f64 = 0.0;
+        for i in 1..GRID {
+            let s = i as f64 / GRID as f64;
+            let (z, _, _) = eval(&coeffs[2], s);
+            let (b, _, _) = eval(&BUMP, s);
+            lift = lift.max(-z / b);
+        }
+        let travel = ((p1.x - p0.x).powi(2) + (p1.y - p0.y).powi(2)).sqrt();
+        if travel > limits.relift_distance {
+            let (z_mid, _, _) = eval(&coeffs[2], 0.5);
+            lift = lift.max(limits.relift_height - z_mid);
+        }
+        for (c, b) in coeffs[2].iter_mut().zip(BUMP) {
+            *c += lift * b;
+        }
+        let swing = Self {
+            t0,
+            t1,
+            lift,
+            coeffs,
+        };
+        let (mut speed, mut acceleration): (f64, f64) = (0.0, 0.0);
+        for i in 0..=GRID {
+            let (_, v, a) = swing.at(t0 + duration * i as f64 / GRID as f64);
+            speed = speed.max(v.norm());
+            acceleration = acceleration.max(a.norm());
+        }
+        if !(speed <= limits.max_speed) {
+            return Err(RegenError::SwingTooFast {
+                speed,
+                limit: limits.max_speed,
+            });
+        }
+        if !(acceleration <= limits.max_acceleration) {
+            return Err(RegenError::SwingTooAbrupt {
+                acceleration,
+                limit: limits.max_acceleration,
+            });
+        }
+        Ok(swing)
+    }
+
+    /// Position, velocity and acceleration at `t` (clamped to `[t0, t1]`).
+    pub fn at(&self, t: f64) -> (Vec3, Vec3, Vec3) {
+        let d = self.t1 - self.t0;
+        let s = ((t - self.t0) / d).clamp(0.0, 1.0);
+        let mut out = (Vec3::zeros(), Vec3::zeros(), Vec3::zeros());
+        for (axis, c) in self.coeffs.iter().enumerate() {
+            let (p, dp, ddp) = eval(c, s);
+            out.0[axis] = p;
+            out.1[axis] = dp / d;
+            out.2[axis] = ddp / (d * d);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn swing_keeps_its_start_state_and_lands_at_rest() {
+        let (p0, v0, a0) = (
+            Vec3::new(0.1, -0.09, 0.012),
+            Vec3::new(0.4, 0.02, -0.15),
+            Vec3::new(-2.0, 0.3, -1.1),
+        );
+        let p1 = Vec3::new(0.25, -0.1, 0.0);
+        let s = SwingPolynomial::new(&SwingLimits::default(), 1.0, &p0, &v0, &a0, 1.25, &p1)
+            .expect("feasible");
+        let (p, v, a) = s.at(1.0);
+        assert!((p - p0).norm() < 1e-14 && (v - v0).norm() < 1e-12 && (a - a0).norm() < 1e-10);
+        let (p, v, a) = s.at(1.25);
+        assert!((p - p1).norm() < 1e-14 && v.norm() < 1e-12 && a.norm() < 1e-10);
+        // Moves 0.15 m: it rises again, and never goes below the ground.
+        assert!(s.lift > 0.0);
+        let (pm, _, _) = s.at(1.125);
+        assert!(pm.z >= 0.02 - 1e-12, "{}", pm.z);
+        for i in 0..=1000 {
+            let (p, _, _) = s.at(1.0 + 0.25 * i as f64 / 1000.0);
+            assert!(p.z >= -1e-12, "{}", p.z);
+        }
+        // Derivatives agree with finite differences.
+        let h = 1e-6;
+        for &t in &[1.03, 1.11, 1.2] {
+            let (pp, vp, _) = s.at(t + h);
+            let (pm, vm, _) = s.at(t - h);
+            let (_, v, a) = s.at(t);
+            assert!(((pp - pm) / (2.0 * h) - v).norm() < 1e-6);
+            assert!(((vp - vm) / (2.0 * h) - a).norm() < 1e-4);
+        }
+    }
+
+    #[test]
+    fn swing_limits_refuse_with_reasons() {
+        let l = SwingLimits::default();
+        let (p0, z) = (Vec3::new(0.0, 0.0, 0.01), Vec3::zeros());
+        let far = Vec3::new(0.5, 0.0, 0.0);
+        assert!(matches!(
+            SwingPolynomial::new(&l, 0.0, &p0, &z, &z, 0.05, &far),
+            Err(RegenError::SwingTooShort { .. })
+        ));
+        assert!(matches!(
+            SwingPolynomial::new(&l, 0.0, &p0, &z, &z, 0.3, &far),
+            Err(RegenError::SwingTooFast { .. })
+        ));
+        let near = Vec3::new(0.06, 0.0, 0.0);
+        assert!(matches!(
+            SwingPolynomial::new(&l, 0.0, &p0, &z, &z, 0.1, &near),
+            Err(RegenError::SwingTooAbrupt { .. })
+        ));
+    }
+}
