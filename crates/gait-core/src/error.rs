@@ -54,4 +54,7 @@ pub enum Error {
     /// A regeneration is infeasible (connection, swing or the plan from the connection state).
     #[error(transparent)]
     Regen(#[from] crate::regen::RegenError),
+    /// A scenario file could not be read or is invalid.
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
 }

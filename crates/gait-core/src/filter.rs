@@ -144,14 +144,35 @@ pub struct FilterInput<'a> {
     pub right_sole: &'a [BodyReference],
 }
 
-/// The cart states a filter starts from (for a regeneration, those of the old pattern at the
-/// connection point; paper 5.2).
+/// The start of one correction pass (paper eq. 14) continued from an earlier pattern: the
+/// pass's controller states at the first sample and its response gains.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CorrectionStart {
+    /// Controller state of the x-axis correction (cart state and error integral).
+    pub x: PreviewState,
+    /// Same, y axis.
+    pub y: PreviewState,
+    /// The response gains `[x, y]` the pass divided its targets by (see [`FilterOutput`]).
+    pub gain: [f64; 2],
+}
+
+/// The states a filter starts from (for a regeneration, those of the old pattern at the
+/// connection sample; paper 5.2).
+///
+/// Pass 1 starts from `x`, `y`; correction pass `p >= 2` from `corrections[p - 2]` (with its
+/// gains, instead of estimating them) or, beyond the slice, from zero. A regeneration gives
+/// every pass of the old pattern its own state at the connection, so that each pass continues
+/// the old pass of the same rank and the final waist (pass 1 plus the corrections) keeps its
+/// position, velocity and acceleration there; the filter then runs at least
+/// `corrections.len()` correction passes.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FilterStart {
+pub struct FilterStart<'a> {
     /// Pass-1 controller state of the x axis.
     pub x: PreviewState,
     /// Pass-1 controller state of the y axis.
     pub y: PreviewState,
+    /// Starts of the first correction passes (pass 2 first); empty from rest.
+    pub corrections: &'a [CorrectionStart],
 }
 
 /// The filter's output buffers, sized once for `capacity` samples.
@@ -165,6 +186,14 @@ pub struct FilterOutput {
     pub start_x: Vec<PreviewState>,
     /// Same, y axis.
     pub start_y: Vec<PreviewState>,
+    /// Controller state of correction pass `p >= 2` at sample `k` (for regeneration), x axis,
+    /// at `[(p - 2) * capacity + k]`.
+    pub corrections_x: Vec<PreviewState>,
+    /// Same, y axis.
+    pub corrections_y: Vec<PreviewState>,
+    /// Response gains `[x, y]` of every correction pass run (pass 2 first): the multibody
+    /// ZMP's response to a waist update relative to the cart-table model's.
+    pub correction_gains: Vec<[f64; 2]>,
     /// Multibody ZMP of every pass, `[pass * capacity + k]`.
     pub zmp_passes: Vec<[f64; 2]>,
     /// Statistics of every pass run (pass 0 first).
@@ -184,6 +213,9 @@ impl FilterOutput {
             cart_y: vec![Vector3::zeros(); capacity],
             start_x: vec![PreviewState::default(); capacity],
             start_y: vec![PreviewState::default(); capacity],
+            corrections_x: vec![PreviewState::default(); capacity * max_passes.saturating_sub(1)],
+            corrections_y: vec![PreviewState::default(); capacity * max_passes.saturating_sub(1)],
+            correction_gains: Vec::with_capacity(max_passes),
             zmp_passes: vec![[0.0; 2]; capacity * (max_passes + 1)],
             passes: Vec::with_capacity(max_passes + 1),
             converged: false,
@@ -206,6 +238,15 @@ impl FilterOutput {
     /// The multibody ZMP of the last pass.
     pub fn zmp_final(&self) -> &[[f64; 2]] {
         self.zmp_of_pass(self.passes.len().saturating_sub(1))
+    }
+
+    /// The controller states `(x, y)` of correction pass `pass >= 2` (`len` samples).
+    pub fn corrections_of_pass(&self, pass: usize) -> (&[PreviewState], &[PreviewState]) {
+        let start = pass.saturating_sub(2) * self.capacity;
+        (
+            &self.corrections_x[start..start + self.len],
+            &self.corrections_y[start..start + self.len],
+        )
     }
 }
 
@@ -354,10 +395,11 @@ impl DynamicsFilter {
     }
 
     /// The pass-1 start of a pattern that begins at rest with its CoM at `com` (m).
-    pub fn start_at_rest(&self, com: &Vec3) -> FilterStart {
+    pub fn start_at_rest(&self, com: &Vec3) -> FilterStart<'static> {
         FilterStart {
             x: PreviewState::at_rest(&self.gains, com.x, self.config.preview_sum),
             y: PreviewState::at_rest(&self.gains, com.y, self.config.preview_sum),
+            corrections: &[],
         }
     }
 
@@ -373,7 +415,7 @@ impl DynamicsFilter {
         whole_body: &WholeBody,
         wd: &mut WholeBodyData,
         input: &FilterInput<'_>,
-        start: FilterStart,
+        start: FilterStart<'_>,
         out: &mut FilterOutput,
         mut on_state: impl FnMut(usize, &WholeBodyData),
     ) -> Result<(), FilterError> {
@@ -398,6 +440,9 @@ impl DynamicsFilter {
         }
         out.len = n;
         out.passes.clear();
+        out.correction_gains.clear();
+        // A continued start must keep the corrections it continues (module docs).
+        let min_passes = (start.corrections.len() + 1).min(self.config.max_passes);
         out.converged = false;
         let sum = self.config.preview_sum;
 
@@ -458,7 +503,7 @@ impl DynamicsFilter {
             sy.step_feedforward(&self.gains, self.scratch.feedforward_y[k], ey);
         }
         out.passes.push(acc.stats(n));
-        if out.passes[1].max_error <= self.config.tolerance {
+        if out.passes[1].max_error <= self.config.tolerance && min_passes <= 1 {
             out.converged = true;
             return Ok(());
         }
@@ -469,37 +514,51 @@ impl DynamicsFilter {
             let sc = &mut self.scratch;
             let before = &out.zmp_passes[prev - out.capacity..prev];
             let after = &out.zmp_passes[prev..prev + n];
-            let gain_x = response_gain(&sc.dzmp_cart_x[..n], before, after, 0);
-            let gain_y = response_gain(&sc.dzmp_cart_y[..n], before, after, 1);
+            let continued = start.corrections.get(pass - 2);
+            let (gain_x, gain_y) = match continued {
+                Some(c) => (c.gain[0], c.gain[1]),
+                None => (
+                    response_gain(&sc.dzmp_cart_x[..n], before, after, 0),
+                    response_gain(&sc.dzmp_cart_y[..n], before, after, 1),
+                ),
+            };
+            out.correction_gains.push([gain_x, gain_y]);
             for k in 0..n {
                 let (r, p) = (input.zmp_reference[k], out.zmp_passes[prev + k]);
                 sc.reference_x[k] = (r[0] - p[0]) / gain_x;
                 sc.reference_y[k] = (r[1] - p[1]) / gain_y;
             }
-            let zero = PreviewState::default();
+            let (init_x, init_y) = continued.map_or_else(Default::default, |c| (c.x, c.y));
             preview_track_into(
                 &self.gains,
                 &sc.reference_x[..n],
-                zero,
+                init_x,
                 sum,
                 &mut sc.correction_x[..n],
             )?;
             preview_track_into(
                 &self.gains,
                 &sc.reference_y[..n],
-                zero,
+                init_y,
                 sum,
                 &mut sc.correction_y[..n],
             )?;
+            let base = (pass - 2) * out.capacity;
+            let (mut sum_x, mut sum_y) = (init_x.error_sum, init_y.error_sum);
             for k in 0..n {
-                out.cart_x[k] += sc.correction_x[k].x;
-                out.cart_y[k] += sc.correction_y[k].x;
-                sc.dzmp_cart_x[k] = sc.correction_x[k].zmp;
-                sc.dzmp_cart_y[k] = sc.correction_y[k].zmp;
+                let (cx, cy) = (sc.correction_x[k], sc.correction_y[k]);
+                out.cart_x[k] += cx.x;
+                out.cart_y[k] += cy.x;
+                sc.dzmp_cart_x[k] = cx.zmp;
+                sc.dzmp_cart_y[k] = cy.zmp;
+                out.corrections_x[base + k] = PreviewState::new(cx.x, sum_x);
+                out.corrections_y[base + k] = PreviewState::new(cy.x, sum_y);
+                sum_x += cx.error;
+                sum_y += cy.error;
             }
             let stats = self.evaluate(model, whole_body, wd, input, out, pass, &mut on_state)?;
             out.passes.push(stats);
-            if stats.max_error <= self.config.tolerance {
+            if stats.max_error <= self.config.tolerance && pass >= min_passes {
                 out.converged = true;
                 return Ok(());
             }

@@ -25,10 +25,15 @@ use crate::multibody::{
     WholeBodyData,
 };
 use crate::preview::PreviewState;
+use crate::regen::ConnectionPoint;
 use crate::robot::{ModelError, Robot};
-use crate::stage1::{Footstep, Phase, Planner, Stage1Config, Stage1Plan, StepLimits, WalkCommand};
+use crate::stage1::{
+    Footstep, Phase, Planner, Stage1Config, Stage1Plan, StepLimits, SwingLimits, WalkCommand,
+};
 use crate::{Error, SizeError};
 use nalgebra::{Translation3, UnitQuaternion};
+
+mod regenerate;
 
 /// Parameters of the generator (both stages). SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,6 +61,8 @@ pub struct GeneratorConfig {
     /// Whether a filter that misses its tolerance is an error
     /// ([`FilterError::NotConverged`]) rather than a pattern with `converged == false`.
     pub strict: bool,
+    /// What a regenerated swing may ask of the swing foot ([`Generator::regenerate_into`]).
+    pub swing_limits: SwingLimits,
 }
 
 impl Default for GeneratorConfig {
@@ -70,6 +77,7 @@ impl Default for GeneratorConfig {
             max_duration: 40.0,
             max_steps: 64,
             strict: false,
+            swing_limits: SwingLimits::default(),
         }
     }
 }
@@ -127,6 +135,18 @@ pub struct Pattern {
     pub preview_x: Vec<PreviewState>,
     /// Same, y axis.
     pub preview_y: Vec<PreviewState>,
+    /// Controller state of correction pass `p >= 2` at sample `k`, x axis, at
+    /// `[(p - 2) * len + k]` (the start of a regeneration: each pass continues the old one).
+    pub corrections_x: Vec<PreviewState>,
+    /// Same, y axis.
+    pub corrections_y: Vec<PreviewState>,
+    /// Response gains `[x, y]` of every correction pass run, pass 2 first.
+    pub correction_gains: Vec<[f64; 2]>,
+    /// For a regenerated pattern ([`Generator::regenerate_into`]), where it joins the pattern
+    /// it was regenerated from: samples before `connection.sample` are that pattern's, and
+    /// [`Pattern::passes`] are the statistics of the regenerated samples only. `None` for a
+    /// pattern generated from standing.
+    pub connection: Option<ConnectionPoint>,
 }
 
 impl Pattern {
@@ -197,6 +217,10 @@ impl Pattern {
             stage1: Stage1Plan::with_capacity(capacity, steps),
             preview_x: Vec::with_capacity(capacity),
             preview_y: Vec::with_capacity(capacity),
+            corrections_x: Vec::with_capacity(capacity * passes),
+            corrections_y: Vec::with_capacity(capacity * passes),
+            correction_gains: Vec::with_capacity(passes),
+            connection: None,
         }
     }
 }
@@ -221,6 +245,8 @@ pub struct Generator {
     out: FilterOutput,
     /// Hand frames (left, right), if any.
     hands: Option<[usize; 2]>,
+    /// Starts of the correction passes of a regeneration.
+    corrections: Vec<crate::filter::CorrectionStart>,
     capacity: usize,
 }
 
@@ -276,6 +302,7 @@ impl Generator {
             double_support: config.double_support,
             zmp_filter_window: config.zmp_filter_window,
             rest_time: config.rest_time,
+            swing_limits: config.swing_limits,
             limits: StepLimits {
                 max_stride: desc.limits.max_stride,
                 min_step_width: desc.limits.min_step_width,
@@ -324,6 +351,7 @@ impl Generator {
             ],
             out: FilterOutput::new(capacity, config.filter.max_passes),
             hands,
+            corrections: Vec::with_capacity(config.filter.max_passes),
             capacity,
             robot,
         })
@@ -393,25 +421,34 @@ impl Generator {
         let result = self.planner.plan_into(command, &mut plan);
         let result = result.map_err(Error::from).and_then(|_| {
             let start = self.filter.start_at_rest(&plan.com[0]);
-            self.filter_plan(&plan, start, pattern)
+            self.filter_plan(&plan, start, pattern, None)
         });
         self.plan = plan;
         result
     }
 
     /// Stage 2 over a stage-1 plan, from the filter state `start`, into `pattern`.
+    ///
+    /// With `prefix = Some((old, k0))` the plan covers samples `k0..` of a regenerated walk:
+    /// samples `0..k0` of every array are copied from `old`, the filter runs over the plan's
+    /// samples only and fills samples `k0..`; [`Pattern::stage1`] is left to the caller (it
+    /// joins the two plans). [`Pattern::zmp_of_pass`]`(p)` before `k0` holds `old`'s pass `p`
+    /// (its last pass if it had fewer).
     pub(crate) fn filter_plan(
         &mut self,
         plan: &Stage1Plan,
-        start: crate::filter::FilterStart,
+        start: crate::filter::FilterStart<'_>,
         pattern: &mut Pattern,
+        prefix: Option<(&Pattern, usize)>,
     ) -> Result<(), Error> {
         let n = plan.len();
-        if n > self.capacity {
+        let k0 = prefix.map_or(0, |(_, k0)| k0);
+        let total = k0 + n;
+        if total > self.capacity {
             return Err(SizeError {
                 name: "pattern samples (GeneratorConfig::max_duration / dt)",
                 expected: self.capacity,
-                got: n,
+                got: total,
             }
             .into());
         }
@@ -432,12 +469,20 @@ impl Generator {
         pattern.dt = self.config.dt;
         pattern.nq = nq;
         pattern.nv = nv;
-        pattern.q.resize(n * nq, 0.0);
-        pattern.v.resize(n * nv, 0.0);
-        pattern.a.resize(n * nv, 0.0);
-        pattern.com.resize(n, Vec3::zeros());
-        pattern.left_hand.resize(n, Vec3::zeros());
-        pattern.right_hand.resize(n, Vec3::zeros());
+        pattern.q.resize(total * nq, 0.0);
+        pattern.v.resize(total * nv, 0.0);
+        pattern.a.resize(total * nv, 0.0);
+        pattern.com.resize(total, Vec3::zeros());
+        pattern.left_hand.resize(total, Vec3::zeros());
+        pattern.right_hand.resize(total, Vec3::zeros());
+        if let Some((old, k0)) = prefix {
+            pattern.q[..k0 * nq].copy_from_slice(&old.q[..k0 * nq]);
+            pattern.v[..k0 * nv].copy_from_slice(&old.v[..k0 * nv]);
+            pattern.a[..k0 * nv].copy_from_slice(&old.a[..k0 * nv]);
+            pattern.com[..k0].copy_from_slice(&old.com[..k0]);
+            pattern.left_hand[..k0].copy_from_slice(&old.left_hand[..k0]);
+            pattern.right_hand[..k0].copy_from_slice(&old.right_hand[..k0]);
+        }
         let input = FilterInput {
             t0: plan.t.first().copied().unwrap_or(0.0),
             zmp_reference: &plan.zmp_ref,
@@ -462,6 +507,7 @@ impl Generator {
             start,
             &mut self.out,
             |k, wd| {
+                let k = k0 + k;
                 q_out[k * nq..(k + 1) * nq].copy_from_slice(wd.q());
                 v_out[k * nv..(k + 1) * nv].copy_from_slice(wd.v());
                 a_out[k * nv..(k + 1) * nv].copy_from_slice(wd.a());
@@ -474,15 +520,39 @@ impl Generator {
             },
         )?;
         let out = &self.out;
+        let old = prefix.map(|(old, _)| old);
+        // The first `k0` entries of an `old` array (none without a prefix).
+        fn head<'a, T>(
+            old: Option<&'a Pattern>,
+            k0: usize,
+            f: impl Fn(&'a Pattern) -> &'a [T],
+        ) -> &'a [T] {
+            old.map_or(&[], |o| &f(o)[..k0])
+        }
         pattern.t.clear();
+        pattern.t.extend_from_slice(head(old, k0, |o| &o.t));
         pattern.t.extend_from_slice(&plan.t);
-        pattern.stage1.clone_from(plan);
+        if prefix.is_none() {
+            pattern.stage1.clone_from(plan);
+        }
         pattern.zmp_reference.clear();
+        pattern
+            .zmp_reference
+            .extend_from_slice(head(old, k0, |o| &o.zmp_reference));
         pattern.zmp_reference.extend_from_slice(&plan.zmp_ref);
         pattern.zmp_multibody.clear();
+        pattern
+            .zmp_multibody
+            .extend_from_slice(head(old, k0, |o| &o.zmp_multibody));
         pattern.zmp_multibody.extend_from_slice(out.zmp_final());
         pattern.zmp_passes.clear();
         for p in 0..out.passes.len() {
+            if let Some(o) = old {
+                let last = o.passes.len().saturating_sub(1);
+                pattern
+                    .zmp_passes
+                    .extend_from_slice(&o.zmp_of_pass(p.min(last))[..k0]);
+            }
             pattern.zmp_passes.extend_from_slice(out.zmp_of_pass(p));
         }
         pattern.passes.clear();
@@ -492,6 +562,13 @@ impl Generator {
         pattern.waist.clear();
         pattern.waist_velocity.clear();
         pattern.waist_acceleration.clear();
+        pattern.waist.extend_from_slice(head(old, k0, |o| &o.waist));
+        pattern
+            .waist_velocity
+            .extend_from_slice(head(old, k0, |o| &o.waist_velocity));
+        pattern
+            .waist_acceleration
+            .extend_from_slice(head(old, k0, |o| &o.waist_acceleration));
         for k in 0..n {
             let (cx, cy) = (out.cart_x[k], out.cart_y[k]);
             pattern
@@ -503,17 +580,56 @@ impl Generator {
                 .push(Vec3::new(cx[2], cy[2], 0.0));
         }
         pattern.left_foot.clear();
+        pattern
+            .left_foot
+            .extend_from_slice(head(old, k0, |o| &o.left_foot));
         pattern.left_foot.extend_from_slice(&plan.left_foot);
         pattern.right_foot.clear();
+        pattern
+            .right_foot
+            .extend_from_slice(head(old, k0, |o| &o.right_foot));
         pattern.right_foot.extend_from_slice(&plan.right_foot);
         if hands.is_none() {
             pattern.left_hand.copy_from_slice(&pattern.waist);
             pattern.right_hand.copy_from_slice(&pattern.waist);
         }
         pattern.preview_x.clear();
+        pattern
+            .preview_x
+            .extend_from_slice(head(old, k0, |o| &o.preview_x));
         pattern.preview_x.extend_from_slice(&out.start_x[..n]);
         pattern.preview_y.clear();
+        pattern
+            .preview_y
+            .extend_from_slice(head(old, k0, |o| &o.preview_y));
         pattern.preview_y.extend_from_slice(&out.start_y[..n]);
+        pattern.corrections_x.clear();
+        pattern.corrections_y.clear();
+        for q in 0..out.correction_gains.len() {
+            if let Some(o) = old {
+                // Before the connection: the old pass of this rank, zero if it had none.
+                let m = o.len();
+                if q < o.correction_gains.len() {
+                    let r = q * m..q * m + k0;
+                    pattern
+                        .corrections_x
+                        .extend_from_slice(&o.corrections_x[r.clone()]);
+                    pattern.corrections_y.extend_from_slice(&o.corrections_y[r]);
+                } else {
+                    let zero = std::iter::repeat(PreviewState::default()).take(k0);
+                    pattern.corrections_x.extend(zero.clone());
+                    pattern.corrections_y.extend(zero);
+                }
+            }
+            let (cx, cy) = out.corrections_of_pass(q + 2);
+            pattern.corrections_x.extend_from_slice(cx);
+            pattern.corrections_y.extend_from_slice(cy);
+        }
+        pattern.correction_gains.clear();
+        pattern
+            .correction_gains
+            .extend_from_slice(&out.correction_gains);
+        pattern.connection = None;
         let _ = &mut self.data;
         if self.config.strict && !out.converged {
             let last = out.passes.last().copied().unwrap_or_default();

@@ -28,6 +28,7 @@ pub mod multibody;
 pub mod preview;
 pub mod regen;
 pub mod robot;
+pub mod scenario;
 pub mod stage1;
 
 pub use error::{Error, SizeError};

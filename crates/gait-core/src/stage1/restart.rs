@@ -14,9 +14,13 @@
 //! (C2, where the paper changes the initial `z` acceleration, which breaks C2) and lands at rest.
 //! `c >= 0` is the smallest value such that
 //! * the foot stays above the ground: `z(σ) >= 0` on a grid of `σ` in `(0, 1)`, and
-//! * if it must still travel more than [`SwingLimits::relift_distance`] horizontally, it rises
-//!   again to at least [`SwingLimits::relift_height`] at mid-swing (the paper's "in case the
-//!   foot needs to be raised again").
+//! * if it must still travel more than [`SwingLimits::relift_distance`] horizontally and the
+//!   quintic stays below [`SwingLimits::relift_height`], it rises again to that height at
+//!   mid-swing (the paper's "in case the foot needs to be raised again").
+//!
+//! A foot that is high enough keeps the quintic: regenerating with the old landing point and
+//! time then reproduces the old swing exactly (the old quintic restricted to `[t0, t1]` is the
+//! quintic of these end conditions).
 //!
 //! # Feasibility
 //! The swing is refused ([`RegenError`]) when less than [`SwingLimits::min_remaining`] is left
@@ -199,14 +203,16 @@ impl SwingPolynomial {
         }
         // The bump amplitude: ground clearance on the grid, then the relift.
         let mut lift: f64 = 0.0;
+        let mut highest = p0.z;
         for i in 1..GRID {
             let s = i as f64 / GRID as f64;
             let (z, _, _) = eval(&coeffs[2], s);
             let (b, _, _) = eval(&BUMP, s);
             lift = lift.max(-z / b);
+            highest = highest.max(z);
         }
         let travel = ((p1.x - p0.x).powi(2) + (p1.y - p0.y).powi(2)).sqrt();
-        if travel > limits.relift_distance {
+        if travel > limits.relift_distance && highest < limits.relift_height {
             let (z_mid, _, _) = eval(&coeffs[2], 0.5);
             lift = lift.max(limits.relift_height - z_mid);
         }

@@ -1,0 +1,232 @@
+//! [`Generator::regenerate_into`]: a new pattern joined to an old one at a connection (paper
+//! section 5; the semantics are in [`crate::regen`]).
+
+use super::{Generator, Pattern};
+use crate::filter::{CorrectionStart, FilterStart};
+use crate::regen::{Connection, ConnectionPoint, RegenError};
+use crate::stage1::{Phase, PivotSegment, Side, Stage1State, WalkCommand};
+use crate::{Error, SizeError};
+
+/// The ZMP of the pivot segment running at `t` (the last one starting at or before it).
+fn pivot_at(segments: &[PivotSegment], t: f64) -> Option<f64> {
+    segments
+        .iter()
+        .take_while(|s| s.start <= t)
+        .last()
+        .map(|s| s.zmp)
+}
+
+impl Generator {
+    /// Resolves `at` on `old`: the connection sample (the nearest sample to the connection
+    /// time), the foot in the air, the step in progress. Checks that `old` matches this
+    /// generator and that the connection falls in a single support of the walk.
+    pub fn connection_point(
+        &self,
+        old: &Pattern,
+        at: Connection,
+    ) -> Result<ConnectionPoint, RegenError> {
+        let n = old.len();
+        let model = self.robot.model();
+        let plan = &old.stage1;
+        let consistent = n > 0
+            && old.dt == self.config.dt
+            && old.nq == model.nq()
+            && old.nv == model.nv()
+            && plan.len() == n
+            && old.q.len() == n * old.nq
+            && old.v.len() == n * old.nv
+            && old.a.len() == n * old.nv
+            && old.preview_x.len() == n
+            && old.preview_y.len() == n
+            && old.waist.len() == n
+            && old.waist_velocity.len() == n
+            && old.waist_acceleration.len() == n
+            && old.com.len() == n
+            && old.left_hand.len() == n
+            && old.right_hand.len() == n
+            && old.zmp_reference.len() == n
+            && old.zmp_multibody.len() == n
+            && !old.passes.is_empty()
+            && old.zmp_passes.len() == n * old.passes.len()
+            && old.passes.len() <= self.config.filter.max_passes + 1
+            && old.corrections_x.len() == n * old.correction_gains.len()
+            && old.corrections_y.len() == n * old.correction_gains.len();
+        if !consistent {
+            return Err(RegenError::Incompatible {
+                what: "sampling period, model size or array lengths",
+            });
+        }
+        let time = match at {
+            Connection::At(t) => t,
+            Connection::BeforeTouchdown { step, seconds } => {
+                let fs = plan
+                    .footsteps
+                    .get(step + 2)
+                    .filter(|_| step < plan.steps.len());
+                match fs {
+                    Some(f) => f.touchdown - seconds,
+                    None => {
+                        return Err(RegenError::NoSuchStep {
+                            step,
+                            steps: plan.steps.len(),
+                        })
+                    }
+                }
+            }
+        };
+        if !time.is_finite() {
+            return Err(RegenError::NotFinite { time });
+        }
+        if time < 0.0 {
+            return Err(RegenError::BeforeStart { time });
+        }
+        let duration = old.t[n - 1];
+        let k = (time / old.dt).round();
+        if k >= n as f64 {
+            return Err(RegenError::AfterEnd { time, duration });
+        }
+        let k = k as usize;
+        let t_c = old.t[k];
+        let swing = match plan.phase[k] {
+            Phase::LeftSupport => Side::Right,
+            Phase::RightSupport => Side::Left,
+            Phase::DoubleSupport => return Err(RegenError::InDoubleSupport { time: t_c }),
+        };
+        // The swing lands on the first footstep of its side still to come; the support foot's
+        // footstep comes just before it and the swing's origin just before that.
+        let fs = &plan.footsteps;
+        let land = fs
+            .iter()
+            .position(|f| f.side == swing && f.touchdown > t_c)
+            .filter(|&i| {
+                i >= 2
+                    && fs[i - 1].side == swing.other()
+                    && fs[i - 1].touchdown < t_c
+                    && fs[i - 2].side == swing
+                    && fs[i - 2].liftoff < t_c
+            })
+            .ok_or(RegenError::Incompatible {
+                what: "the footsteps do not match the support phases",
+            })?;
+        Ok(ConnectionPoint {
+            time: t_c,
+            sample: k,
+            swing,
+            step: land - 2,
+            support_footstep: land - 1,
+        })
+    }
+
+    /// Regenerates `old` from the connection `at` with `new_command` (allocating a new
+    /// pattern; see [`Generator::regenerate_into`]).
+    pub fn regenerate(
+        &mut self,
+        old: &Pattern,
+        at: Connection,
+        new_command: &WalkCommand,
+    ) -> Result<Pattern, Error> {
+        let mut pattern = self.new_pattern();
+        self.regenerate_into(old, at, new_command, &mut pattern)?;
+        Ok(pattern)
+    }
+
+    /// Regenerates `old` from the connection `at` (paper section 5) into `pattern`.
+    ///
+    /// `new_command` describes the walk from the step in progress on: its first step places
+    /// the foot that is in the air at the connection (`first_swing` must be that foot, see
+    /// [`Generator::connection_point`]), its length measured from the support foot. The new
+    /// pattern equals `old` before the connection sample `k_c`; from `k_c` on it is planned
+    /// from the state there (stage 1, [`crate::stage1::Planner::plan_from_state_into`]) and
+    /// filtered over the regenerated samples only (stage 2, from the old final waist state
+    /// and pass-1 error integral at `k_c`). [`Pattern::passes`] are the statistics of samples
+    /// `k_c..`. Allocation-free when `pattern` came from [`Generator::new_pattern`] and the
+    /// joined walk fits [`super::GeneratorConfig::max_steps`] and `max_duration`.
+    ///
+    /// # Errors
+    /// [`Error::Regen`] when the connection or the new command is infeasible (with the
+    /// reason), [`Error::Size`] when the joined walk does not fit the buffers, and the
+    /// filter's errors.
+    pub fn regenerate_into(
+        &mut self,
+        old: &Pattern,
+        at: Connection,
+        new_command: &WalkCommand,
+        pattern: &mut Pattern,
+    ) -> Result<(), Error> {
+        let cp = self.connection_point(old, at)?;
+        let steps = cp.step + new_command.steps.len();
+        if new_command.steps.len() > self.config.max_steps || steps > self.config.max_steps {
+            return Err(SizeError {
+                name: "steps of the joined walk (GeneratorConfig::max_steps)",
+                expected: self.config.max_steps,
+                got: steps,
+            }
+            .into());
+        }
+        let k = cp.sample;
+        let p = &old.stage1;
+        let (swing_position, swing_velocity, swing_acceleration) = match cp.swing {
+            Side::Left => (p.left_foot[k], p.left_foot_vel[k], p.left_foot_acc[k]),
+            Side::Right => (p.right_foot[k], p.right_foot_vel[k], p.right_foot_acc[k]),
+        };
+        let (Some(px), Some(py)) = (
+            pivot_at(&p.pivots_x, cp.time),
+            pivot_at(&p.pivots_y, cp.time),
+        ) else {
+            return Err(RegenError::Incompatible {
+                what: "the plan has no pendulum schedule at the connection",
+            }
+            .into());
+        };
+        let state = Stage1State {
+            time: cp.time,
+            support: p.footsteps[cp.support_footstep],
+            swing_origin: p.footsteps[cp.support_footstep - 1],
+            pivot: [px, py],
+            com: [p.com[k].x, p.com[k].y],
+            com_velocity: [p.com_vel[k].x, p.com_vel[k].y],
+            swing_position,
+            swing_velocity,
+            swing_acceleration,
+        };
+        let mut plan = std::mem::take(&mut self.plan);
+        let mut corrections = std::mem::take(&mut self.corrections);
+        let result = self
+            .planner
+            .plan_from_state_into(&state, new_command, &mut plan)
+            .map_err(Error::from)
+            .and_then(|_| {
+                if plan.t.first() != Some(&cp.time) {
+                    return Err(RegenError::Incompatible {
+                        what: "the connection time is not on the sample grid",
+                    }
+                    .into());
+                }
+                // Paper 5.2: every pass continues the old pass of its rank from its state at
+                // k_c, so the final waist keeps position, velocity and acceleration there.
+                let m = old.len();
+                corrections.clear();
+                for (q, gain) in old.correction_gains.iter().enumerate() {
+                    corrections.push(CorrectionStart {
+                        x: old.corrections_x[q * m + k],
+                        y: old.corrections_y[q * m + k],
+                        gain: *gain,
+                    });
+                }
+                let start = FilterStart {
+                    x: old.preview_x[k],
+                    y: old.preview_y[k],
+                    corrections: &corrections,
+                };
+                let filtered = self.filter_plan(&plan, start, pattern, Some((old, k)));
+                pattern
+                    .stage1
+                    .join_from(&old.stage1, &plan, k, cp.support_footstep, cp.step);
+                pattern.connection = Some(cp);
+                filtered
+            });
+        self.plan = plan;
+        self.corrections = corrections;
+        result
+    }
+}
