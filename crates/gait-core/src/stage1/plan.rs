@@ -140,7 +140,9 @@ enum Origin<'a> {
 /// a pattern's size, planning a pattern of at most that size allocates nothing.
 ///
 /// The sampled references all have the same length `N`, sample `i` at `t[i] = i dt`.
-#[derive(Debug, Clone, Default)]
+///
+/// `clone_from` reuses the destination's buffers (no allocation when they are large enough).
+#[derive(Debug, Default)]
 pub struct Stage1Plan {
     /// Footsteps in time order: the two standing feet (first the one that swings first), the
     /// command's feet, the capture foot and the closing foot.
@@ -191,6 +193,76 @@ pub struct Stage1Plan {
     transitions: Vec<Transition>,
     /// Scratch: apex of each support.
     apexes: Vec<ApexSpec>,
+}
+
+impl Clone for Stage1Plan {
+    fn clone(&self) -> Self {
+        let mut plan = Self::default();
+        plan.clone_from(self);
+        plan
+    }
+
+    fn clone_from(&mut self, src: &Self) {
+        // Every field by name, so that a new one cannot be forgotten here.
+        let Self {
+            footsteps: _,
+            steps: _,
+            clamps: _,
+            start_zmp_shift,
+            stop_zmp_shift,
+            duration,
+            t: _,
+            com: _,
+            com_vel: _,
+            com_acc: _,
+            left_foot: _,
+            left_foot_vel: _,
+            left_foot_acc: _,
+            right_foot: _,
+            right_foot_vel: _,
+            right_foot_acc: _,
+            zmp_ref: _,
+            phase: _,
+            pivots_x: _,
+            pivots_y: _,
+            zmp_raw: _,
+            supports: _,
+            transitions: _,
+            apexes: _,
+        } = *src;
+        macro_rules! copy {
+            ($($f:ident),*) => {$(
+                self.$f.clear();
+                self.$f.extend_from_slice(&src.$f);
+            )*};
+        }
+        copy!(
+            footsteps,
+            steps,
+            clamps,
+            t,
+            com,
+            com_vel,
+            com_acc,
+            left_foot,
+            left_foot_vel,
+            left_foot_acc,
+            right_foot,
+            right_foot_vel,
+            right_foot_acc,
+            zmp_ref,
+            phase,
+            pivots_x,
+            pivots_y,
+            zmp_raw,
+            supports,
+            transitions,
+            apexes
+        );
+        self.start_zmp_shift = start_zmp_shift;
+        self.stop_zmp_shift = stop_zmp_shift;
+        self.duration = duration;
+    }
 }
 
 impl Stage1Plan {
