@@ -1,0 +1,98 @@
+//! After construction, generating and regenerating allocate nothing: counts allocation
+//! *calls* with a global allocator (this binary holds only this test), on the first and on
+//! repeated calls of `generate_into` and `regenerate_into`.
+
+mod regen_support;
+
+use gait_core::generator::GeneratorConfig;
+use gait_core::regen::Connection;
+use gait_core::stage1::{Side, StepCommand, WalkCommand};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+
+static CALLS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        CALLS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        CALLS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        CALLS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn calls() -> usize {
+    CALLS.load(Ordering::SeqCst)
+}
+
+#[test]
+fn generate_and_regenerate_allocate_nothing_after_construction() {
+    // Everything that may allocate happens here: robot, generator, pattern buffers, commands.
+    let mut g = regen_support::generator(GeneratorConfig::default());
+    let mut old = g.new_pattern();
+    let mut new = g.new_pattern();
+    let mut again = g.new_pattern();
+    let regular = WalkCommand::uniform(14, 0.15, 0.19, 0.082);
+    let shorter = WalkCommand::uniform(9, 0.12, 0.2, 0.1);
+    let mut stop = WalkCommand {
+        first_swing: Side::Right,
+        steps: vec![StepCommand::new(0.15, 0.19, -0.082); 4],
+    };
+    stop.steps[0] = StepCommand {
+        length: 0.20,
+        apex_velocity: 0.0,
+        apex_offset: -0.02,
+        width: 0.19,
+        lateral_target: None,
+    };
+    let mut change = WalkCommand::uniform(8, 0.15, 0.19, 0.082);
+    change.steps[0].length = 0.22;
+    let at = Connection::BeforeTouchdown {
+        step: 6,
+        seconds: 0.14,
+    };
+    let late = Connection::At(14.0);
+    let mut tail = WalkCommand::uniform(2, 0.15, 0.19, -0.082);
+
+    let before = calls();
+    g.generate_into(&regular, &mut old).expect("regular walk");
+    assert_eq!(calls() - before, 0, "first generate_into");
+
+    let before = calls();
+    g.regenerate_into(&old, at, &stop, &mut new)
+        .expect("sudden stop");
+    assert_eq!(calls() - before, 0, "first regenerate_into");
+
+    let before = calls();
+    for _ in 0..2 {
+        g.generate_into(&shorter, &mut again).expect("shorter walk");
+        g.generate_into(&regular, &mut old).expect("regular walk");
+        g.regenerate_into(&old, at, &change, &mut new)
+            .expect("step change");
+        g.regenerate_into(&old, at, &stop, &mut new)
+            .expect("sudden stop");
+        // A chained regeneration, and a refused one.
+        let cp = g.connection_point(&new, late).expect("connection");
+        tail.first_swing = cp.swing;
+        g.regenerate_into(&new, late, &tail, &mut again)
+            .expect("chained regeneration");
+        assert!(g
+            .regenerate_into(&old, Connection::At(-1.0), &stop, &mut again)
+            .is_err());
+    }
+    assert_eq!(calls() - before, 0, "repeated calls");
+}

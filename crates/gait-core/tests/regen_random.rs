@@ -1,0 +1,107 @@
+//! 200 random connection times with random commands: every result is continuous at its
+//! connection and equal to the old pattern before it, or a typed error that says why. No
+//! panic. A 6-step walk and two filter passes keep the test short.
+
+mod regen_support;
+
+use gait_core::filter::FilterConfig;
+use gait_core::generator::GeneratorConfig;
+use gait_core::regen::{Connection, RegenError};
+use gait_core::stage1::{StepCommand, WalkCommand};
+use gait_core::Error;
+use rand::{RngExt, SeedableRng};
+use regen_support::*;
+use std::collections::BTreeMap;
+
+#[test]
+fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
+    let config = GeneratorConfig {
+        filter: FilterConfig {
+            max_passes: 2,
+            ..FilterConfig::default()
+        },
+        ..GeneratorConfig::default()
+    };
+    let mut g = generator(config);
+    let old = g
+        .generate(&WalkCommand::uniform(6, 0.15, 0.19, 0.082))
+        .expect("base walk");
+    let duration = old.t[old.len() - 1];
+    let mut rng = rand::rngs::StdRng::seed_from_u64(6);
+    let mut pattern = g.new_pattern();
+    let mut outcomes: BTreeMap<String, usize> = BTreeMap::new();
+    let mut worst_jump: f64 = 0.0;
+    for case in 0..200 {
+        // Mostly inside the walk, some before the start and after the end.
+        let t = rng.random_range(-0.5..duration + 0.5);
+        let at = if rng.random_bool(0.5) {
+            Connection::At(t)
+        } else {
+            Connection::BeforeTouchdown {
+                step: rng.random_range(0..10),
+                seconds: rng.random_range(0.0..0.6),
+            }
+        };
+        let n = rng.random_range(1..4);
+        let forward = rng.random_bool(0.85);
+        let mut steps: Vec<StepCommand> = (0..n)
+            .map(|_| StepCommand {
+                length: rng.random_range(0.05..0.25),
+                apex_velocity: rng.random_range(0.03..0.15) * if forward { 1.0 } else { -1.0 },
+                apex_offset: rng.random_range(-0.02..0.02),
+                width: rng.random_range(0.16..0.24),
+                lateral_target: None,
+            })
+            .collect();
+        if !forward {
+            // Turn around in the first step: the CoM arrives forward and leaves backward.
+            steps[0].apex_velocity = 0.0;
+            steps[0].apex_offset = -rng.random_range(0.005..0.04);
+        }
+        // The swing side from the connection when there is one (else any: it must fail).
+        let first_swing = match g.connection_point(&old, at) {
+            Ok(cp) if rng.random_bool(0.95) => cp.swing,
+            Ok(cp) => cp.swing.other(),
+            Err(_) => gait_core::stage1::Side::Right,
+        };
+        let command = WalkCommand { first_swing, steps };
+        match g.regenerate_into(&old, at, &command, &mut pattern) {
+            Ok(()) => {
+                let k = pattern.connection.expect("regenerated").sample;
+                assert_prefix_identical(&old, &pattern, k);
+                let jumps = assert_continuous(&old, &pattern, k);
+                worst_jump = worst_jump.max(jumps.velocity).max(jumps.acceleration);
+                assert!(pattern.passes.iter().all(|p| p.max_error.is_finite()));
+                *outcomes.entry("ok".into()).or_default() += 1;
+            }
+            Err(e) => {
+                let why = e.to_string();
+                assert!(!why.is_empty(), "case {case}: an error without a message");
+                let kind = match e {
+                    Error::Regen(RegenError::Plan(p)) => format!("plan: {p:?}")
+                        .split([' ', '{', '('])
+                        .take(2)
+                        .collect::<Vec<_>>()
+                        .join(" "),
+                    Error::Regen(r) => format!("{r:?}")
+                        .split([' ', '{', '('])
+                        .next()
+                        .unwrap_or("")
+                        .to_string(),
+                    Error::Filter(f) => format!(
+                        "filter: {}",
+                        f.to_string().split(':').nth(1).unwrap_or("").trim()
+                    ),
+                    other => panic!("case {case}: unexpected error kind {other:?}"),
+                };
+                *outcomes.entry(kind).or_default() += 1;
+            }
+        }
+    }
+    println!("outcomes of 200 random regenerations: {outcomes:#?}");
+    println!("worst jump / tolerance over the successes: {worst_jump:.3}");
+    assert!(
+        outcomes.get("ok").copied().unwrap_or(0) >= 20,
+        "{outcomes:?}"
+    );
+}
