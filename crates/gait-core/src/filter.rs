@@ -22,6 +22,11 @@
 //!
 //! The passes stop at the first whose largest error is below [`FilterConfig::tolerance`] or
 //! after [`FilterConfig::max_passes`]. Every pass's largest and RMS error are kept.
+//!
+//! A run starts from a [`FilterStart`]: at rest for a new walk, or (regeneration, paper 5.2)
+//! from the states every pass of an earlier pattern had at the connection sample, which
+//! [`FilterOutput`] records for each sample (pass 1 and every correction pass, with the
+//! correction passes' response gains).
 
 use crate::math::{Iso3, Vec3};
 use crate::multibody::{

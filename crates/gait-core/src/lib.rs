@@ -10,14 +10,18 @@
 //!    hands, waist and ZMP.
 //! 2. **Stage 2** ([`preview`], filter) is Kajita's ZMP preview control with the multibody
 //!    ZMP of the whole robot ([`multibody`]) in the loop.
+//! 3. **Regeneration** ([`regen`], [`generator::Generator::regenerate_into`]): a new command
+//!    from a connection point in a single support of an existing pattern, joined to it
+//!    seamlessly (paper section 5). [`scenario`] reads walks and regenerations from TOML.
 //!
 //! ## Units and frames
 //! SI units and radians everywhere. The world frame has `z` up, `x` the walking direction and
 //! `y` to the left; the ground is the plane `z = 0`. Transforms are named `a_from_b`.
 //!
 //! ## Limitations
-//! See the module docs; URDF fields not used by the generator (transmissions, gazebo tags,
-//! dynamics damping/friction, mimic joints, visual materials) are ignored.
+//! See the module docs (for regeneration, [`regen`]); URDF fields not used by the generator
+//! (transmissions, gazebo tags, dynamics damping/friction, mimic joints, visual materials) are
+//! ignored.
 #![deny(missing_docs)]
 
 pub mod error;

@@ -18,9 +18,33 @@
 //!   the lateral placements from the expected exchange state (eqs. 2, 3, 5.1 B), and the swing
 //!   foot gets a fifth-order polynomial from its state at `t_c` to the new landing
 //!   ([`crate::stage1::restart::SwingPolynomial`]).
-//! * **Stage 2** filters the regenerated samples only, pass 1 from the final waist state of the
-//!   old pattern at `k_c` and the old pass-1 error integral (paper 5.2); the corrections of
-//!   passes >= 2 start at zero at `k_c`, so the final waist keeps the old state there.
+//! * **Stage 2** filters the regenerated samples only (paper 5.2: "the initial value of the
+//!   state vector ... at the connection point, obtained from the Preview Controller when
+//!   generating the original pattern"). Every pass continues the old pass of the same rank:
+//!   pass 1 from its state at `k_c` ([`crate::generator::Pattern::preview_x`]: cart state and
+//!   error integral), each correction pass `p >= 2` from its own state there
+//!   ([`crate::generator::Pattern::corrections_x`]) with the old pass's response gain, extra
+//!   passes from zero; at least as many passes run as the old pattern had. The final waist
+//!   (pass 1 plus the corrections) is then the old one at `k_c` in position, velocity and
+//!   acceleration, and a regeneration with the command the old pattern was already walking
+//!   reproduces it to round-off.
+//!
+//!   Why not pass 1 from the old *final* waist with the pass-1 integral and the corrections
+//!   from zero: the pass-1 law then sees a state its integral was not built for (the old
+//!   corrections) and answers with a jerk transient right after `k_c`. On the sudden stop
+//!   that left 303 mm of pass-1 error at `k_c + 1` and 39 mm after five passes, against
+//!   104 mm and 41 mm (mostly the swing's new motion, see below) when every pass continues.
+//!
+//! # Limitations
+//! * The largest multibody ZMP error of a regenerated pattern sits in the first samples
+//!   after `k_c`: the waist before `k_c` is fixed, so the filter can only start compensating
+//!   the new swing's disturbance at `k_c`, and the preview servo's optimal start puts a jerk
+//!   at `k_c` whose ZMP error later passes cannot remove (on the bundled robot ~30 to 55 mm
+//!   at one or two samples for the paper's scenarios, RMS under 2 mm). Connecting earlier,
+//!   or a smaller change, makes it smaller.
+//! * Only the LIPM state, the feet and the filter states are continued: the command of the
+//!   old pattern is not needed, but a regeneration cannot change the past (a connection in a
+//!   double support, when the pendulum changes support, is refused).
 
 use crate::stage1::{PlanError, Side};
 use thiserror::Error;

@@ -28,9 +28,17 @@
 //!   steps differ much from the standing width it has no solution ([`PlanError::StartStop`]).
 //!
 //! Straight walking on flat ground: feet orientations are the identity, the ground is `z = 0`,
-//! the CoM height is constant. Hands and waist are not planned here. Regeneration from a moving
-//! state ([`sagittal::transition`] and [`coronal::place_two_steps`] take any initial state) is
-//! exposed as building blocks only; a full `plan_from_state_into` is a later issue.
+//! the CoM height is constant. Hands and waist are not planned here.
+//!
+//! # Regeneration
+//! [`Planner::plan_from_state_into`] plans from a single support in progress ([`restart`],
+//! paper 5.1): eq. (15) from the CoM state on the support, the lateral placements from the
+//! expected exchange state, and a [`SwingPolynomial`] from the swing foot's state to its new
+//! landing. A CoM that would come to rest over its support point, or leaves it in the
+//! direction opposite to the first step's apex, is refused
+//! ([`PlanError::ApexUnreachable`], [`PlanError::DirectionReversal`]); during the capture
+//! step the CoM is already falling back towards its rest point, so only a walk backward
+//! can continue from there.
 
 // The checks are written `!(x > limit)` on purpose: a NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

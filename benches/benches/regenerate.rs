@@ -1,0 +1,91 @@
+//! Regeneration from the sudden-stop connection point (paper 6.2): 140 ms before the right
+//! foot lands at step 6 of the regular walk, stop and back out. Measures
+//! `Generator::regenerate_into` (stage 1 from the state, stage 2 over the regenerated samples
+//! with the default five filter passes), with `generate_into` of the whole walk for scale.
+//!
+//! `cargo bench -p gait-benches --bench regenerate`
+//!
+//! # Results
+//! Medians of criterion (20 samples), release profile, gaitbot, 10 ms sampling.
+//!
+//! | date | machine | regenerate, 5 passes (855 samples) | regenerate, 2 passes | generate (2268 samples, 5 passes) |
+//! |---|---|---|---|---|
+//! | 2026-12-13 | 2 cores shared with other builds (load 4) | 39.9 ms | 19.7 ms | 103.5 ms |
+//!
+//! Stage 1 is a few microseconds of it; the cost is the whole-body state and multibody ZMP of
+//! every regenerated sample in every pass (about 7.8 us each here: 855 samples x 6
+//! evaluations), so it scales with the regenerated samples and the passes, like `generate`.
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use gait_core::filter::FilterConfig;
+use gait_core::generator::{Generator, GeneratorConfig};
+use gait_core::regen::Connection;
+use gait_core::robot::Robot;
+use gait_core::stage1::{Side, StepCommand, WalkCommand};
+use std::hint::black_box;
+
+fn robot() -> Robot {
+    let path = format!("{}/../models/gaitbot.toml", env!("CARGO_MANIFEST_DIR"));
+    Robot::load(path).expect("bundled robot")
+}
+
+fn stop_command() -> WalkCommand {
+    let mut steps = vec![StepCommand::new(0.15, 0.19, -0.082); 4];
+    steps[0] = StepCommand {
+        length: 0.20,
+        apex_velocity: 0.0,
+        apex_offset: -0.02,
+        width: 0.19,
+        lateral_target: None,
+    };
+    WalkCommand {
+        first_swing: Side::Right,
+        steps,
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let robot = robot();
+    let regular = WalkCommand::uniform(14, 0.15, 0.19, 0.082);
+    let stop = stop_command();
+    let at = Connection::BeforeTouchdown {
+        step: 6,
+        seconds: 0.14,
+    };
+    let mut group = c.benchmark_group("regenerate");
+    group.sample_size(20);
+    for passes in [5, 2] {
+        let config = GeneratorConfig {
+            filter: FilterConfig {
+                max_passes: passes,
+                ..FilterConfig::default()
+            },
+            ..GeneratorConfig::default()
+        };
+        let mut g = Generator::new(&robot, config).expect("generator");
+        let mut old = g.new_pattern();
+        g.generate_into(&regular, &mut old).expect("regular walk");
+        let mut new = g.new_pattern();
+        g.regenerate_into(&old, at, &stop, &mut new).expect("stop");
+        let samples = new.len() - new.connection.map_or(0, |c| c.sample);
+        group.throughput(Throughput::Elements(samples as u64));
+        group.bench_function(format!("sudden_stop_{passes}_passes"), |b| {
+            b.iter(|| {
+                g.regenerate_into(black_box(&old), at, black_box(&stop), &mut new)
+                    .expect("stop")
+            })
+        });
+        if passes == 5 {
+            group.throughput(Throughput::Elements(old.len() as u64));
+            group.bench_function("generate_regular", |b| {
+                b.iter(|| {
+                    g.generate_into(black_box(&regular), &mut old)
+                        .expect("walk")
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
