@@ -1,10 +1,9 @@
 //! 200 random connection times with random commands: every result is continuous at its
 //! connection and equal to the old pattern before it, or a typed error that says why. No
-//! panic. A 6-step walk and two filter passes keep the test short.
+//! panic. A 6-step walk with the default filter (five passes) keeps the test short (~2 s).
 
 mod regen_support;
 
-use gait_core::filter::FilterConfig;
 use gait_core::generator::GeneratorConfig;
 use gait_core::regen::{Connection, RegenError};
 use gait_core::stage1::{StepCommand, WalkCommand};
@@ -15,14 +14,7 @@ use std::collections::BTreeMap;
 
 #[test]
 fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
-    let config = GeneratorConfig {
-        filter: FilterConfig {
-            max_passes: 2,
-            ..FilterConfig::default()
-        },
-        ..GeneratorConfig::default()
-    };
-    let mut g = generator(config);
+    let mut g = generator(GeneratorConfig::default());
     let old = g
         .generate(&WalkCommand::uniform(6, 0.15, 0.19, 0.082))
         .expect("base walk");
@@ -31,6 +23,7 @@ fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
     let mut pattern = g.new_pattern();
     let mut outcomes: BTreeMap<String, usize> = BTreeMap::new();
     let mut worst_jump: f64 = 0.0;
+    let mut zmp_errors = Vec::new();
     for case in 0..200 {
         // Mostly inside the walk, some before the start and after the end.
         let t = rng.random_range(-0.5..duration + 0.5);
@@ -72,6 +65,9 @@ fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
                 let jumps = assert_continuous(&old, &pattern, k);
                 worst_jump = worst_jump.max(jumps.velocity).max(jumps.acceleration);
                 assert!(pattern.passes.iter().all(|p| p.max_error.is_finite()));
+                if let Some(last) = pattern.passes.last() {
+                    zmp_errors.push((last.max_error, last.rms_error));
+                }
                 *outcomes.entry("ok".into()).or_default() += 1;
             }
             Err(e) => {
@@ -100,6 +96,14 @@ fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
     }
     println!("outcomes of 200 random regenerations: {outcomes:#?}");
     println!("worst jump / tolerance over the successes: {worst_jump:.3}");
+    zmp_errors.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if let (Some(median), Some(worst)) = (zmp_errors.get(zmp_errors.len() / 2), zmp_errors.last()) {
+        println!(
+            "final-pass ZMP error (max, rms) over the regenerated parts: median {:.1?} mm, worst {:.1?} mm",
+            (1e3 * median.0, 1e3 * median.1),
+            (1e3 * worst.0, 1e3 * worst.1)
+        );
+    }
     assert!(
         outcomes.get("ok").copied().unwrap_or(0) >= 20,
         "{outcomes:?}"
