@@ -51,4 +51,10 @@ pub enum Error {
     /// The dynamics filter failed.
     #[error(transparent)]
     Filter(#[from] crate::filter::FilterError),
+    /// A regeneration is infeasible (connection, swing or the plan from the connection state).
+    #[error(transparent)]
+    Regen(#[from] crate::regen::RegenError),
+    /// A scenario file could not be read or is invalid.
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
 }

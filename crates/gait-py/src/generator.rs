@@ -114,6 +114,7 @@ impl Generator {
             max_duration: real_or(C, "max_duration", max_duration, "s", d.max_duration)?,
             max_steps: count_or(C, "max_steps", max_steps, d.max_steps)?,
             strict: boolean_or(C, "strict", strict, d.strict)?,
+            swing_limits: d.swing_limits,
         };
         if config.filter.max_passes == 0 || config.filter.max_passes > 100 {
             return Err(parameter_error(format!(
