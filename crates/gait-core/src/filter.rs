@@ -60,6 +60,11 @@ pub struct FilterConfig {
     /// of the horizon; equal to the windowed form within the gains' tail, see
     /// [`PreviewGains::tail_abs_sum`]).
     pub preview_sum: PreviewSum,
+    /// Whether correction passes of a regenerated pattern get the least-squares fix of their
+    /// first samples after the join (`JoinFix`). Default true. Without it a regeneration with
+    /// the old command reproduces the old pattern to round-off; with it, the join's ZMP
+    /// transient is about four times smaller.
+    pub join_fix: bool,
 }
 
 impl Default for FilterConfig {
@@ -72,6 +77,7 @@ impl Default for FilterConfig {
             tolerance: 1e-3,
             max_passes: 5,
             preview_sum: PreviewSum::Recursive,
+            join_fix: true,
         }
     }
 }
@@ -283,11 +289,138 @@ struct Scratch {
     correction_y: Vec<CartState>,
 }
 
+/// The multibody ZMP's linear response to a waist motion, per horizontal axis `[x, y]`:
+/// `Δp = gain (Δc - (height / g) Δc'')` for a waist shift `Δc` (with its acceleration).
+///
+/// The point-mass cart-table has `gain = 1` and `height = z`. In the robot only part of the
+/// mass moves with the waist (the stance legs' links move less), so a static shift moves the
+/// ZMP by less (`gain < 1`), while the upper body, which moves with the waist, sits above the
+/// CoM, so an acceleration moves it by more (`height > z`). The correction passes (eq. 14)
+/// preview with the cart-table of this height and divide their targets by `gain`: a quick
+/// waist correction then moves the multibody ZMP by what the cart-table promised, which the
+/// point-mass model overshoots where the error changes fast (right after a regeneration).
+/// [`DynamicsFilter::calibrate`] measures it on the robot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ResponseModel {
+    /// Static gain per axis.
+    pub gain: [f64; 2],
+    /// Effective height per axis (m).
+    pub height: [f64; 2],
+}
+
+impl ResponseModel {
+    /// The point-mass cart-table at height `z`.
+    pub fn point_mass(z: f64) -> Self {
+        ResponseModel {
+            gain: [1.0; 2],
+            height: [z; 2],
+        }
+    }
+
+    /// The predicted ZMP of cart state `x` on `axis`.
+    #[inline]
+    fn zmp(&self, axis: usize, x: &Vector3<f64>) -> f64 {
+        self.gain[axis] * (x[0] - self.height[axis] / crate::math::GRAVITY * x[2])
+    }
+}
+
+/// Samples after a join that [`JoinFix`] adjusts (0.25 s at 10 ms).
+const JOIN_WINDOW: usize = 25;
+
+/// A least-squares fix of a correction pass's first samples after a join to an old pattern.
+///
+/// A regeneration fixes the waist's state at the join, and the new swing disturbs the
+/// multibody ZMP right from there. The preview servo weighs its whole horizon and answers such
+/// a short, early disturbance too smoothly, leaving errors of tens of mm in the first samples;
+/// iterating does not remove them. This adds jerks `u(0..W)` from a zero state that minimise
+/// the servo's residual `target - C x` over samples `1..=W` of the cart-table model, with the
+/// state brought back to zero at sample `W` (so nothing changes after it) and a small weight on
+/// the jerks. Its matrix `(H^T H + λ I)^{-1} H^T` depends on the model only, so it is formed
+/// once; applying it is a `W x (W + 3)` product.
+#[derive(Debug, Clone, PartialEq)]
+struct JoinFix {
+    /// `W x (W + 3)`: residuals `1..=W` and the three terminal rows to jerks.
+    solve: nalgebra::DMatrix<f64>,
+    /// The cart-table model.
+    cart: crate::preview::CartTable,
+    /// Residual rows, then the terminal rows (zero).
+    rhs: nalgebra::DVector<f64>,
+    /// Jerks.
+    jerks: nalgebra::DVector<f64>,
+}
+
+impl JoinFix {
+    fn new(cart: &crate::preview::CartTable, window: usize) -> Self {
+        let w = window;
+        let mut h = nalgebra::DMatrix::<f64>::zeros(w + 3, w);
+        // Response of the state at sample k to a unit jerk at sample j < k: A^{k-1-j} B.
+        let mut powers = Vec::with_capacity(w);
+        let mut v = cart.b;
+        for _ in 0..w {
+            powers.push(v);
+            v = cart.a * v;
+        }
+        let terminal_weight = 1e3;
+        for j in 0..w {
+            for k in (j + 1)..=w {
+                let x = powers[k - 1 - j];
+                h[(k - 1, j)] = (cart.c * x)[0];
+                if k == w {
+                    // Terminal state, scaled to comparable units (m, m/s * 0.1 s, ...).
+                    h[(w, j)] = terminal_weight * x[0];
+                    h[(w + 1, j)] = terminal_weight * 0.1 * x[1];
+                    h[(w + 2, j)] = terminal_weight * 0.01 * x[2];
+                }
+            }
+        }
+        let lambda = 1e-9;
+        let normal = h.transpose() * &h + nalgebra::DMatrix::<f64>::identity(w, w) * lambda;
+        let solve = match normal.clone().cholesky() {
+            Some(c) => c.inverse() * h.transpose(),
+            None => nalgebra::DMatrix::zeros(w, w + 3),
+        };
+        JoinFix {
+            solve,
+            cart: *cart,
+            rhs: nalgebra::DVector::zeros(w + 3),
+            jerks: nalgebra::DVector::zeros(w),
+        }
+    }
+
+    /// Adds the fix to `correction` (the servo's samples), whose targets are `target`.
+    fn apply(&mut self, target: &[f64], correction: &mut [CartState]) {
+        let w = self.jerks.len();
+        if target.len() <= w {
+            return;
+        }
+        for k in 1..=w {
+            self.rhs[k - 1] = target[k] - correction[k].zmp;
+        }
+        self.rhs.rows_mut(w, 3).fill(0.0);
+        self.solve.mul_to(&self.rhs, &mut self.jerks);
+        let mut x = Vector3::zeros();
+        for (k, c) in correction.iter_mut().enumerate().take(w + 1) {
+            c.x += x;
+            c.zmp += self.cart.zmp(&x);
+            if k < w {
+                x = self.cart.advance(&x, self.jerks[k]);
+            }
+        }
+    }
+}
+
 /// The dynamics filter: preview gains computed once, buffers sized once.
 #[derive(Debug, Clone)]
 pub struct DynamicsFilter {
     config: FilterConfig,
     gains: PreviewGains,
+    /// The multibody ZMP's response to a waist motion, per axis (see [`ResponseModel`]).
+    response: ResponseModel,
+    /// Preview gains of the correction passes, per axis: the cart-table of the response
+    /// model's height.
+    correction_gains: [PreviewGains; 2],
+    /// The least-squares fix of a correction's first samples after a join, per axis.
+    join_fix: [JoinFix; 2],
     /// Waist position minus CoM position in the nominal posture (world axes), and the nominal
     /// waist height in `z`.
     waist_offset: Vec3,
@@ -364,6 +497,7 @@ impl DynamicsFilter {
         }
         .with_qx_scalar(qx);
         let gains = PreviewGains::new(&preview)?;
+        let correction_gains = [gains.clone(), gains.clone()];
         let scratch = Scratch {
             reference_x: vec![0.0; capacity],
             reference_y: vec![0.0; capacity],
@@ -378,6 +512,12 @@ impl DynamicsFilter {
         Ok(DynamicsFilter {
             config,
             gains,
+            response: ResponseModel::point_mass(com_height),
+            join_fix: [
+                JoinFix::new(correction_gains[0].model(), JOIN_WINDOW),
+                JoinFix::new(correction_gains[1].model(), JOIN_WINDOW),
+            ],
+            correction_gains,
             waist_offset,
             scratch,
             capacity,
@@ -387,6 +527,83 @@ impl DynamicsFilter {
     /// The filter's parameters.
     pub fn config(&self) -> &FilterConfig {
         &self.config
+    }
+
+    /// The response model the correction passes use.
+    pub fn response(&self) -> &ResponseModel {
+        &self.response
+    }
+
+    /// Measures the robot's [`ResponseModel`] about the standing posture with the soles at
+    /// `left_sole` and `right_sole` (at rest), and sizes the correction passes' preview gains
+    /// for it. Allocates (construction time).
+    ///
+    /// With the waist at its nominal place over the CoM `c = 0`, a static shift `δ` of the
+    /// waist moves the multibody ZMP (then the CoM's ground projection) by `gain δ`; a waist
+    /// acceleration `a` from rest moves it by `-gain (height / g) a`. Both are measured with
+    /// the whole-body state, by central differences of size 1 mm and 0.1 m/s^2, which the
+    /// response is linear over to ~1e-6 (relative).
+    pub fn calibrate(
+        &mut self,
+        model: &Model,
+        whole_body: &WholeBody,
+        wd: &mut WholeBodyData,
+        left_sole: &BodyReference,
+        right_sole: &BodyReference,
+    ) -> Result<ResponseModel, FilterError> {
+        let g = self.gains.config().gravity;
+        let mut zmp = |x: Vector3<f64>, y: Vector3<f64>| -> Result<[f64; 2], FilterError> {
+            let refs = WholeBodyReference {
+                waist: waist_reference(&x, &y, &self.waist_offset),
+                left_sole: *left_sole,
+                right_sole: *right_sole,
+            };
+            wd.reset_seeds(whole_body);
+            let state = whole_body_state(model, whole_body, wd, &refs).map_err(|error| {
+                FilterError::AtSample {
+                    pass: 0,
+                    sample: 0,
+                    time: 0.0,
+                    error,
+                }
+            })?;
+            Ok([state.zmp.point.x, state.zmp.point.y])
+        };
+        let (shift, accel) = (1e-3, 0.1);
+        let mut response = ResponseModel::point_mass(self.gains.config().com_height);
+        for axis in 0..2 {
+            let probe = |d: Vector3<f64>| {
+                if axis == 0 {
+                    (d, Vector3::zeros())
+                } else {
+                    (Vector3::zeros(), d)
+                }
+            };
+            let (px, py) = probe(Vector3::new(shift, 0.0, 0.0));
+            let (mx, my) = probe(Vector3::new(-shift, 0.0, 0.0));
+            let gain = (zmp(px, py)?[axis] - zmp(mx, my)?[axis]) / (2.0 * shift);
+            let (px, py) = probe(Vector3::new(0.0, 0.0, accel));
+            let (mx, my) = probe(Vector3::new(0.0, 0.0, -accel));
+            let slope = (zmp(px, py)?[axis] - zmp(mx, my)?[axis]) / (2.0 * accel);
+            let height = -slope * g / gain;
+            if !(gain.is_finite() && height.is_finite() && gain > 0.1 && height > 0.0) {
+                return Err(FilterError::Parameter {
+                    name: "response model (waist shift or acceleration response)",
+                    value: if gain.is_finite() { height } else { gain },
+                    expected: "a positive static gain and height: a waist motion must move the ZMP",
+                });
+            }
+            response.gain[axis] = gain;
+            response.height[axis] = height;
+            let config = PreviewConfig {
+                com_height: height,
+                ..*self.gains.config()
+            };
+            self.correction_gains[axis] = PreviewGains::new(&config)?;
+            self.join_fix[axis] = JoinFix::new(self.correction_gains[axis].model(), JOIN_WINDOW);
+        }
+        self.response = response;
+        Ok(response)
     }
 
     /// The preview gains.
@@ -488,10 +705,10 @@ impl DynamicsFilter {
             sum,
             &mut sc.feedforward_y[..n],
         )?;
-        let cart = *self.gains.model();
+        let response = self.response;
         for k in 0..n {
-            sc.dzmp_cart_x[k] = -cart.zmp(&out.cart_x[k]);
-            sc.dzmp_cart_y[k] = -cart.zmp(&out.cart_y[k]);
+            sc.dzmp_cart_x[k] = -response.zmp(0, &out.cart_x[k]);
+            sc.dzmp_cart_y[k] = -response.zmp(1, &out.cart_y[k]);
         }
         let (mut sx, mut sy) = (start.x, start.y);
         wd.reset_seeds(whole_body);
@@ -502,8 +719,8 @@ impl DynamicsFilter {
             out.start_y[k] = sy;
             out.cart_x[k] = sx.x;
             out.cart_y[k] = sy.x;
-            self.scratch.dzmp_cart_x[k] += cart.zmp(&sx.x);
-            self.scratch.dzmp_cart_y[k] += cart.zmp(&sy.x);
+            self.scratch.dzmp_cart_x[k] += response.zmp(0, &sx.x);
+            self.scratch.dzmp_cart_y[k] += response.zmp(1, &sy.x);
             let p = self.zmp_at(model, whole_body, wd, input, &sx.x, &sy.x, 1, k)?;
             out.zmp_passes[base + k] = p;
             let r = input.zmp_reference[k];
@@ -529,8 +746,8 @@ impl DynamicsFilter {
             let (gain_x, gain_y) = match continued {
                 Some(c) => (c.gain[0], c.gain[1]),
                 None => (
-                    response_gain(&sc.dzmp_cart_x[..n], before, after, 0),
-                    response_gain(&sc.dzmp_cart_y[..n], before, after, 1),
+                    self.response.gain[0] * response_gain(&sc.dzmp_cart_x[..n], before, after, 0),
+                    self.response.gain[1] * response_gain(&sc.dzmp_cart_y[..n], before, after, 1),
                 ),
             };
             out.correction_gains.push([gain_x, gain_y]);
@@ -539,39 +756,51 @@ impl DynamicsFilter {
                 sc.reference_x[k] = (r[0] - p[0]) / gain_x;
                 sc.reference_y[k] = (r[1] - p[1]) / gain_y;
             }
-            let initial = |target: f64| {
+            let [gains_x, gains_y] = &self.correction_gains;
+            let initial = |gains: &PreviewGains, target: f64| {
                 if start.from_rest {
-                    PreviewState::at_rest(&self.gains, target, sum)
+                    PreviewState::at_rest(gains, target, sum)
                 } else {
                     PreviewState::default()
                 }
             };
             let (init_x, init_y) = continued.map_or_else(
-                || (initial(sc.reference_x[0]), initial(sc.reference_y[0])),
+                || {
+                    (
+                        initial(gains_x, sc.reference_x[0]),
+                        initial(gains_y, sc.reference_y[0]),
+                    )
+                },
                 |c| (c.x, c.y),
             );
             preview_track_into(
-                &self.gains,
+                gains_x,
                 &sc.reference_x[..n],
                 init_x,
                 sum,
                 &mut sc.correction_x[..n],
             )?;
             preview_track_into(
-                &self.gains,
+                gains_y,
                 &sc.reference_y[..n],
                 init_y,
                 sum,
                 &mut sc.correction_y[..n],
             )?;
+            if !start.from_rest && self.config.join_fix {
+                // Joined to an old pattern: the preview servo answers a disturbance that starts
+                // at the join too smoothly (it weighs the whole horizon); fix its first samples.
+                self.join_fix[0].apply(&sc.reference_x[..n], &mut sc.correction_x[..n]);
+                self.join_fix[1].apply(&sc.reference_y[..n], &mut sc.correction_y[..n]);
+            }
             let base = (pass - 2) * out.capacity;
             let (mut sum_x, mut sum_y) = (init_x.error_sum, init_y.error_sum);
             for k in 0..n {
                 let (cx, cy) = (sc.correction_x[k], sc.correction_y[k]);
                 out.cart_x[k] += cx.x;
                 out.cart_y[k] += cy.x;
-                sc.dzmp_cart_x[k] = cx.zmp;
-                sc.dzmp_cart_y[k] = cy.zmp;
+                sc.dzmp_cart_x[k] = self.response.gain[0] * cx.zmp;
+                sc.dzmp_cart_y[k] = self.response.gain[1] * cy.zmp;
                 out.corrections_x[base + k] = PreviewState::new(cx.x, sum_x);
                 out.corrections_y[base + k] = PreviewState::new(cy.x, sum_y);
                 sum_x += cx.error;

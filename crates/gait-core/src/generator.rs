@@ -335,7 +335,18 @@ impl Generator {
             waist_offset,
             capacity,
         )?;
-        let wd = WholeBodyData::new(model, &whole_body);
+        let mut wd = WholeBodyData::new(model, &whole_body);
+        let half = 0.5 * desc.nominal.foot_separation;
+        let standing =
+            |y: f64| sole_reference(&Vec3::new(0.0, y, 0.0), &Vec3::zeros(), &Vec3::zeros());
+        let mut filter = filter;
+        filter.calibrate(
+            model,
+            &whole_body,
+            &mut wd,
+            &standing(half),
+            &standing(-half),
+        )?;
         let hands = robot.hand_frames();
         Ok(Generator {
             config,

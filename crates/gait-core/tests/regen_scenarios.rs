@@ -157,7 +157,11 @@ fn regen_regular_walk_filter_below_3mm() {
 /// restart, the swing polynomial and every filter pass continue the old ones exactly.
 #[test]
 fn regen_with_the_same_command_reproduces_the_old_pattern() {
-    let mut g = generator(GeneratorConfig::default());
+    // The continuation itself is exact; the join's least-squares fix (on by default) changes
+    // the first samples after the join on purpose, so it is off here.
+    let mut config = GeneratorConfig::default();
+    config.filter.join_fix = false;
+    let mut g = generator(config);
     let sc = scenario("regular");
     let command = sc.base_command().expect("command");
     let old = g.generate(&command).expect("base");

@@ -110,6 +110,7 @@ impl Generator {
                 tolerance: real_or(C, "tolerance", tolerance, "m", f.tolerance)?,
                 max_passes: count_or(C, "max_passes", max_passes, f.max_passes)?,
                 preview_sum: f.preview_sum,
+                join_fix: f.join_fix,
             },
             max_duration: real_or(C, "max_duration", max_duration, "s", d.max_duration)?,
             max_steps: count_or(C, "max_steps", max_steps, d.max_steps)?,
