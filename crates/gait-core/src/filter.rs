@@ -324,8 +324,16 @@ impl ResponseModel {
     }
 }
 
-/// Samples after a join that [`JoinFix`] adjusts (0.25 s at 10 ms).
-const JOIN_WINDOW: usize = 25;
+/// Samples after a join that [`JoinFix`] adjusts: the preview horizon (1.6 s, 160 samples at
+/// 10 ms), at most [`JOIN_WINDOW_MAX`]. The remaining error falls with the window
+/// (sudden_stop at 10 ms: 10 mm at 25 samples, 4.8 mm at 50, 2.8 mm at 100, 2.6 mm at 160, no
+/// better at 240).
+fn join_window(gains: &PreviewGains) -> usize {
+    gains.n_preview().clamp(1, JOIN_WINDOW_MAX)
+}
+
+/// Largest [`JoinFix`] window (samples): its matrix is formed once, in `O(W^3)`.
+const JOIN_WINDOW_MAX: usize = 240;
 
 /// A least-squares fix of a correction pass's first samples after a join to an old pattern.
 ///
@@ -514,8 +522,14 @@ impl DynamicsFilter {
             gains,
             response: ResponseModel::point_mass(com_height),
             join_fix: [
-                JoinFix::new(correction_gains[0].model(), JOIN_WINDOW),
-                JoinFix::new(correction_gains[1].model(), JOIN_WINDOW),
+                JoinFix::new(
+                    correction_gains[0].model(),
+                    join_window(&correction_gains[0]),
+                ),
+                JoinFix::new(
+                    correction_gains[1].model(),
+                    join_window(&correction_gains[1]),
+                ),
             ],
             correction_gains,
             waist_offset,
@@ -600,7 +614,10 @@ impl DynamicsFilter {
                 ..*self.gains.config()
             };
             self.correction_gains[axis] = PreviewGains::new(&config)?;
-            self.join_fix[axis] = JoinFix::new(self.correction_gains[axis].model(), JOIN_WINDOW);
+            self.join_fix[axis] = JoinFix::new(
+                self.correction_gains[axis].model(),
+                join_window(&self.correction_gains[axis]),
+            );
         }
         self.response = response;
         Ok(response)
