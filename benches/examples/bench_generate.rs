@@ -1,0 +1,197 @@
+//! Times the whole generator on the regular walk (paper 6.1) without criterion, and prints one
+//! JSON object per configuration: what `benches/compare.py` reads. Optionally exports the
+//! walk's stage-1 ZMP reference, footsteps and final whole-body states for the peers.
+//!
+//! ```text
+//! cargo run --release -p gait-benches --example bench_generate -- \
+//!     [--robot gaitbot|talos] [--dt 0.01] [--passes 2] [--steps 14] [--horizon 1.6] \
+//!     [--reps 30] [--export DIR]
+//! ```
+//!
+//! Times are wall-clock per call of `Generator::generate_into` (stage 1 + stage 2), after one
+//! warm-up call; `median_ms` and `min_ms` over `reps` calls; `per_10s_ms` scales the median
+//! to 10 s of pattern.
+
+use std::io::Write;
+use std::time::Instant;
+
+use gait_benches::multibody::{gaitbot_toml, stage1_config, talos_robot};
+use gait_core::generator::{Generator, GeneratorConfig, Pattern};
+use gait_core::robot::Robot;
+use gait_core::stage1::{Planner, Stage1Plan, WalkCommand};
+
+struct Options {
+    robot: String,
+    dt: f64,
+    passes: usize,
+    steps: usize,
+    horizon: f64,
+    reps: usize,
+    export: Option<std::path::PathBuf>,
+}
+
+fn options() -> Result<Options, String> {
+    let mut o = Options {
+        robot: "gaitbot".into(),
+        dt: 0.01,
+        passes: 2,
+        steps: 14,
+        horizon: 1.6,
+        reps: 30,
+        export: None,
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(flag) = args.next() {
+        let value = args.next().ok_or(format!("{flag} needs a value"))?;
+        let num = |v: &str| v.parse::<f64>().map_err(|e| format!("{flag}: {e}"));
+        match flag.as_str() {
+            "--robot" => o.robot = value,
+            "--dt" => o.dt = num(&value)?,
+            "--passes" => o.passes = num(&value)? as usize,
+            "--steps" => o.steps = num(&value)? as usize,
+            "--horizon" => o.horizon = num(&value)?,
+            "--reps" => o.reps = (num(&value)? as usize).max(1),
+            "--export" => o.export = Some(value.into()),
+            _ => return Err(format!("unknown option {flag}")),
+        }
+    }
+    Ok(o)
+}
+
+fn median(mut xs: Vec<f64>) -> f64 {
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    if n % 2 == 1 {
+        xs[n / 2]
+    } else {
+        0.5 * (xs[n / 2 - 1] + xs[n / 2])
+    }
+}
+
+fn time_ms(reps: usize, mut f: impl FnMut()) -> (f64, f64) {
+    f();
+    let times: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t0 = Instant::now();
+            f();
+            t0.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    let min = times.iter().copied().fold(f64::INFINITY, f64::min);
+    (median(times), min)
+}
+
+fn export(dir: &std::path::Path, robot: &Robot, pattern: &Pattern) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let mut f = std::fs::File::create(dir.join("reference.csv"))?;
+    writeln!(f, "t,zmp_x,zmp_y,com_x,com_y,com_z,mb_zmp_x,mb_zmp_y")?;
+    for k in 0..pattern.len() {
+        let (r, c, z) = (
+            pattern.zmp_reference[k],
+            pattern.stage1.com[k],
+            pattern.zmp_multibody[k],
+        );
+        writeln!(
+            f,
+            "{},{},{},{},{},{},{},{}",
+            pattern.t[k], r[0], r[1], c.x, c.y, c.z, z[0], z[1]
+        )?;
+    }
+    let mut f = std::fs::File::create(dir.join("footsteps.csv"))?;
+    writeln!(f, "x,y,side,touchdown,liftoff")?;
+    for s in pattern.footsteps() {
+        let side = match s.side {
+            gait_core::stage1::Side::Left => "left",
+            gait_core::stage1::Side::Right => "right",
+        };
+        writeln!(
+            f,
+            "{},{},{side},{},{}",
+            s.position.x, s.position.y, s.touchdown, s.liftoff
+        )?;
+    }
+    for (name, data, width) in [
+        ("q.csv", &pattern.q, pattern.nq),
+        ("v.csv", &pattern.v, pattern.nv),
+        ("a.csv", &pattern.a, pattern.nv),
+    ] {
+        let mut f = std::io::BufWriter::new(std::fs::File::create(dir.join(name))?);
+        for row in data.chunks(width) {
+            let line: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();
+            writeln!(f, "{}", line.join(","))?;
+        }
+    }
+    let mut f = std::fs::File::create(dir.join("robot.txt"))?;
+    writeln!(f, "{}", robot.description().name)?;
+    Ok(())
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let o = options()?;
+    let robot = match o.robot.as_str() {
+        "gaitbot" => Robot::load(gaitbot_toml())?,
+        "talos" => match talos_robot() {
+            Some(r) => r?,
+            None => {
+                println!("{{\"robot\": \"talos\", \"skipped\": \"example-robot-data not found\"}}");
+                return Ok(());
+            }
+        },
+        other => return Err(format!("unknown robot {other}").into()),
+    };
+    let mut config = GeneratorConfig {
+        dt: o.dt,
+        ..GeneratorConfig::default()
+    };
+    config.filter.max_passes = o.passes;
+    config.filter.horizon = o.horizon;
+    let mut generator = Generator::new(&robot, config)?;
+    let mut pattern = generator.new_pattern();
+    let command = WalkCommand::uniform(o.steps, 0.15, 0.19, 0.082);
+    let mut result = Ok(());
+    let (median_ms, min_ms) = time_ms(o.reps, || {
+        if let Err(e) = generator.generate_into(&command, &mut pattern) {
+            result = Err(e);
+        }
+    });
+    result?;
+    let planner = Planner::new(stage1_config(&robot, &config))?;
+    let mut plan = Stage1Plan::with_capacity(generator.capacity(), o.steps + 8);
+    let mut result = Ok(());
+    let (stage1_ms, _) = time_ms(o.reps, || {
+        if let Err(e) = planner.plan_into(&command, &mut plan) {
+            result = Err(e);
+        }
+    });
+    result?;
+    let duration = pattern.len() as f64 * o.dt;
+    let passes: Vec<String> = pattern
+        .passes
+        .iter()
+        .map(|p| format!("[{:.6}, {:.6}]", 1e3 * p.max_error, 1e3 * p.rms_error))
+        .collect();
+    println!(
+        "{{\"robot\": \"{}\", \"joints\": {}, \"dt\": {}, \"horizon\": {}, \"steps\": {}, \
+         \"max_passes\": {}, \"samples\": {}, \"duration_s\": {:.3}, \"median_ms\": {:.4}, \
+         \"min_ms\": {:.4}, \"per_10s_ms\": {:.4}, \"stage1_ms\": {:.4}, \
+         \"evaluations\": {}, \"passes_mm\": [{}]}}",
+        robot.description().name,
+        robot.model().njoints(),
+        o.dt,
+        o.horizon,
+        o.steps,
+        o.passes,
+        pattern.len(),
+        duration,
+        median_ms,
+        min_ms,
+        median_ms * 10.0 / duration,
+        stage1_ms,
+        pattern.passes.len() * pattern.len(),
+        passes.join(", ")
+    );
+    if let Some(dir) = &o.export {
+        export(dir, &robot, &pattern)?;
+    }
+    Ok(())
+}
