@@ -448,6 +448,7 @@ impl Generator {
             right_sole: &self.soles[1][..n],
         };
         let hands = self.hands;
+        let reduced = self.whole_body.reduced_model();
         let (q_out, v_out, a_out) = (&mut pattern.q, &mut pattern.v, &mut pattern.a);
         let (com_out, lh, rh) = (
             &mut pattern.com,
@@ -468,8 +469,8 @@ impl Generator {
                 let data = wd.data();
                 com_out[k] = data.com().position;
                 if let Some([l, r]) = hands {
-                    lh[k] = frame_position(model, data.world_from_bodies(), l);
-                    rh[k] = frame_position(model, data.world_from_bodies(), r);
+                    lh[k] = frame_position(reduced, data.world_from_bodies(), l);
+                    rh[k] = frame_position(reduced, data.world_from_bodies(), r);
                 }
             },
         )?;

@@ -124,6 +124,31 @@ struct Spherical {
     ankle_in_b3: Vec3,
     /// `A` in the last (ankle roll) body's frame.
     ankle_in_b5: Vec3,
+    /// Constants of the closed form, derived from the above and the chain once.
+    pre: ClosedFormConstants,
+}
+
+/// Everything in the closed form that does not depend on the target, computed once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ClosedFormConstants {
+    /// `(C0, alpha, beta, rho)` of the knee equation.
+    knee: (f64, f64, f64, f64),
+    /// `atan2(beta, alpha)`.
+    phi: f64,
+    /// The hip point in the knee's joint frame.
+    hip_in_knee_joint: Vec3,
+    /// `last_from_sole^-1`.
+    sole_from_last: Pose3,
+    /// Rotation of the second and third hip joint frames, `X1.R X2.R`.
+    hip_m: Mat3,
+    /// Second hip axis in the first hip body's frame.
+    hip_w1: Vec3,
+    /// Third hip axis in the first hip body's frame.
+    hip_w2: Vec3,
+    /// A vector normal to `hip_w2`, turned by the third hip joint (subproblem 1).
+    hip_n: Vec3,
+    /// Ankle roll axis in the ankle pitch body's frame, `X5.R s5`.
+    ankle_w2: Vec3,
 }
 
 /// The geometry of one leg, precomputed from the model: six revolute joints from the base to
@@ -211,14 +236,14 @@ pub(crate) fn log3(r: &Mat3) -> Vec3 {
     ) * 0.5;
     let sin = v.norm();
     let cos = ((r.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
-    let angle = sin.atan2(cos);
     if sin > 1e-8 {
-        return v * (angle / sin);
+        return v * (sin.atan2(cos) / sin);
     }
     if cos > 0.0 {
         // Near the identity: the first-order term is exact to O(angle^3).
         return v;
     }
+    let angle = sin.atan2(cos);
     // Near a half turn: r + I = 2 axis axis^T; take its largest column.
     let b = r + Mat3::identity();
     let mut best = 0;
@@ -334,26 +359,46 @@ impl LegChain {
         if err > TOL {
             return None;
         }
-        let sph = Spherical {
-            hip_in_base,
-            hip_in_b2: t2.inverse_transform_point(&hip_in_base.into()).coords,
-            ankle_in_b3,
-            ankle_in_b5: t5.inverse_transform_point(&ankle_in_b3.into()).coords,
-        };
+        let hip_in_b2 = t2.inverse_transform_point(&hip_in_base.into()).coords;
+        let ankle_in_b5 = t5.inverse_transform_point(&ankle_in_b3.into()).coords;
         // The knee must change the hip-ankle distance.
-        let (_, _, _, rho) = self.knee_coefficients(&sph);
-        if rho < TOL {
+        let knee = self.knee_coefficients(&hip_in_b2, &ankle_in_b3);
+        if knee.3 < TOL {
             return None;
         }
-        Some(sph)
+        let hip_m = x[1].rotation.matrix() * x[2].rotation.matrix();
+        let hip_w2 = hip_m * self.axes[2];
+        let n = hip_w2.cross(&Vec3::x());
+        let hip_n = if n.norm_squared() < 1e-6 {
+            hip_w2.cross(&Vec3::y())
+        } else {
+            n
+        };
+        Some(Spherical {
+            hip_in_base,
+            hip_in_b2,
+            ankle_in_b3,
+            ankle_in_b5,
+            pre: ClosedFormConstants {
+                knee,
+                phi: knee.2.atan2(knee.1),
+                hip_in_knee_joint: x[3].inverse_transform_point(&hip_in_b2.into()).coords,
+                sole_from_last: self.last_from_sole.inverse(),
+                hip_m,
+                hip_w1: x[1].rotation * self.axes[1],
+                hip_w2,
+                hip_n,
+                ankle_w2: x[5].rotation * self.axes[5],
+            },
+        })
     }
 
     /// `(C0, alpha, beta, rho)` of the knee equation (module doc).
-    fn knee_coefficients(&self, sph: &Spherical) -> (f64, f64, f64, f64) {
+    fn knee_coefficients(&self, hip_in_b2: &Vec3, ankle_in_b3: &Vec3) -> (f64, f64, f64, f64) {
         let s = self.axes[3];
-        let u = sph.ankle_in_b3;
+        let u = *ankle_in_b3;
         let w = self.placements[3]
-            .inverse_transform_point(&sph.hip_in_b2.into())
+            .inverse_transform_point(&(*hip_in_b2).into())
             .coords;
         let (sw, su) = (s.dot(&w), s.dot(&u));
         let c0 = u.norm_squared() + w.norm_squared() - 2.0 * sw * su;
@@ -420,17 +465,8 @@ impl LegChain {
     /// `base_from_sole` and the geometric Jacobian of the sole origin in base coordinates
     /// (rows: linear velocity, angular velocity): `[p'; w] = J q'`.
     pub fn jacobian(&self, q: &[f64; 6]) -> (Pose3, Matrix6<f64>) {
-        let bodies = self.base_from_bodies(q);
-        let sole = bodies[5] * self.last_from_sole;
-        let p = sole.translation.vector;
-        let mut jac = Matrix6::zeros();
-        for k in 0..6 {
-            let z = bodies[k].rotation * self.axes[k];
-            let lin = z.cross(&(p - bodies[k].translation.vector));
-            jac.fixed_view_mut::<3, 1>(0, k).copy_from(&lin);
-            jac.fixed_view_mut::<3, 1>(3, k).copy_from(&z);
-        }
-        (sole, jac)
+        let kin = self.forward(q);
+        (kin.sole, self.jacobian_of(&kin))
     }
 
     /// Joint angles that put the sole at `sole_target` (`world_from_sole`) with the base at
@@ -443,6 +479,18 @@ impl LegChain {
         sole_target: &Iso3,
         seed: &[f64; 6],
     ) -> Result<[f64; 6], IkError> {
+        self.solve_world(model, base_pose, sole_target, seed)
+            .map(|k| k.q)
+    }
+
+    /// [`LegChain::solve`] with the leg's forward kinematics at the solution.
+    pub(crate) fn solve_world(
+        &self,
+        model: &Model,
+        base_pose: &Iso3,
+        sole_target: &Iso3,
+        seed: &[f64; 6],
+    ) -> Result<LegKinematics, IkError> {
         debug_assert!(self.joints.iter().all(|&j| j < model.njoints()));
         let finite_iso = |t: &Iso3| {
             t.translation.vector.iter().all(|x| x.is_finite())
@@ -453,7 +501,7 @@ impl LegChain {
             return Err(IkError::NotFinite { leg: self.side });
         }
         let base_from_sole: Pose3 = nalgebra::convert(base_pose.inverse() * sole_target);
-        self.solve_in_base(&base_from_sole, seed)
+        self.solve_kinematics(&base_from_sole, seed)
     }
 
     /// [`LegChain::solve`] with the target given relative to the base (`base_from_sole`).
@@ -462,11 +510,28 @@ impl LegChain {
         base_from_sole: &Pose3,
         seed: &[f64; 6],
     ) -> Result<[f64; 6], IkError> {
+        self.solve_kinematics(base_from_sole, seed).map(|k| k.q)
+    }
+
+    /// [`LegChain::solve_in_base`], returning the leg's forward kinematics at the solution
+    /// with it (what the verification computed), for the Jacobian and the bias acceleration.
+    pub(crate) fn solve_kinematics(
+        &self,
+        base_from_sole: &Pose3,
+        seed: &[f64; 6],
+    ) -> Result<LegKinematics, IkError> {
         let start = match &self.spherical {
-            Some(sph) => self.closed_form(sph, base_from_sole, seed)?,
+            Some(sph) => match self.closed_form(sph, base_from_sole, seed, true)? {
+                Some(q) => q,
+                // No branch within the limits: the full search names the error.
+                None => self
+                    .closed_form(sph, base_from_sole, seed, false)?
+                    .unwrap_or(*seed),
+            },
             None => *seed,
         };
-        let q = self.newton(base_from_sole, start)?;
+        let kin = self.newton(base_from_sole, start)?;
+        let q = &kin.q;
         for k in 0..6 {
             if q[k] < self.lower[k] || q[k] > self.upper[k] {
                 return Err(IkError::JointLimit {
@@ -478,25 +543,36 @@ impl LegChain {
                 });
             }
         }
-        Ok(q)
+        Ok(kin)
     }
 
     /// The closed-form solution nearest `seed` within the limits (module doc).
+    ///
+    /// With `prune`, a knee or ankle angle beyond its limits (by more than round-off) cuts
+    /// its branch short: no candidate below it can be within the limits, so the best one is
+    /// the same as the full search's. Returns `Ok(None)` when the pruned search found nothing
+    /// within the limits; the full search (`prune == false`) then returns the error.
     fn closed_form(
         &self,
         sph: &Spherical,
         base_from_sole: &Pose3,
         seed: &[f64; 6],
-    ) -> Result<[f64; 6], IkError> {
+        prune: bool,
+    ) -> Result<Option<[f64; 6]>, IkError> {
+        const ROUND_OFF: f64 = 1e-12;
         let side = self.side;
         let x = &self.placements;
         let s = &self.axes;
-        let base_from_b5 = base_from_sole * self.last_from_sole.inverse();
+        let pre = &sph.pre;
+        let out_of_limits = |k: usize, value: f64| {
+            (self.lower[k] - value).max(0.0) + (value - self.upper[k]).max(0.0) > ROUND_OFF
+        };
+        let base_from_b5 = base_from_sole * pre.sole_from_last;
         let ankle_in_base = base_from_b5 * nalgebra::Point3::from(sph.ankle_in_b5);
         let dist = (ankle_in_base.coords - sph.hip_in_base).norm();
 
         // 1. Knee.
-        let (c0, alpha, beta, rho) = self.knee_coefficients(sph);
+        let (c0, _, _, rho) = pre.knee;
         let ratio = (c0 - dist * dist) / (2.0 * rho);
         let ratio = if ratio.abs() > 1.0 {
             if ratio.abs() - 1.0 > 1e-12 {
@@ -514,32 +590,32 @@ impl LegChain {
         } else {
             ratio
         };
-        let phi = beta.atan2(alpha);
         let half = ratio.acos();
-        let knees = [phi + half, phi - half];
+        let knees = [pre.phi + half, pre.phi - half];
 
         // Hip point relative to the ankle, in the last body's frame, from the target.
         let hip_in_b5 = base_from_b5
             .inverse_transform_point(&sph.hip_in_base.into())
             .coords;
         let r5 = hip_in_b5 - sph.ankle_in_b5;
+        let r5_in_b4 = x[5].rotation * r5;
         let base_r_b5 = base_from_b5.rotation.matrix();
-        let hip_m = x[1].rotation.matrix() * x[2].rotation.matrix();
-        let hip_w1 = x[1].rotation * s[1];
-        let hip_w2 = hip_m * s[2];
+        let (hip_m, hip_w1, hip_w2) = (&pre.hip_m, &pre.hip_w1, &pre.hip_w2);
 
         let mut best: Option<([f64; 6], f64)> = None;
         let mut least_bad: Option<([f64; 6], f64)> = None;
         let mut unreachable = f64::INFINITY;
         for &q3 in &knees {
+            if prune && out_of_limits(3, wrap_into(q3, self.lower[3], self.upper[3])) {
+                continue;
+            }
             let r3_rot = axis_rotation(&s[3], q3);
             // 2. Ankle: rot(s4, q4) X5.R rot(s5, q5) r5 = X4.R^T r3.
-            let w = x[3].inverse_transform_point(&sph.hip_in_b2.into()).coords;
-            let r3 = r3_rot.transpose() * w - sph.ankle_in_b3;
+            let r3 = r3_rot.transpose() * pre.hip_in_knee_joint - sph.ankle_in_b3;
             let ankles = match subproblem2(
                 &s[4],
-                &(x[5].rotation * s[5]),
-                &(x[5].rotation * r5),
+                &pre.ankle_w2,
+                &r5_in_b4,
                 &(x[4].rotation.inverse() * r3),
             ) {
                 Ok(a) => a,
@@ -548,17 +624,22 @@ impl LegChain {
                     continue;
                 }
             };
+            let upper_lower_leg = x[3].rotation.matrix() * r3_rot * x[4].rotation.matrix();
             for &(q4, q5) in &ankles {
+                if prune
+                    && (out_of_limits(4, wrap_into(q4, self.lower[4], self.upper[4]))
+                        || out_of_limits(5, wrap_into(q5, self.lower[5], self.upper[5])))
+                {
+                    continue;
+                }
                 // 3. Hip: base_R_b2 = base_R_b5 (X3.R R3 X4.R R4 X5.R R5)^T.
-                let lower_leg = x[3].rotation.matrix()
-                    * r3_rot
-                    * x[4].rotation.matrix()
+                let lower_leg = upper_lower_leg
                     * axis_rotation(&s[4], q4)
                     * x[5].rotation.matrix()
                     * axis_rotation(&s[5], q5);
                 let base_r_b2 = base_r_b5 * lower_leg.transpose();
                 let k_rot = x[0].rotation.matrix().transpose() * base_r_b2 * hip_m.transpose();
-                let hips = match subproblem2(&s[0], &hip_w1, &hip_w2, &(k_rot * hip_w2)) {
+                let hips = match subproblem2(&s[0], hip_w1, hip_w2, &(k_rot * hip_w2)) {
                     Ok(h) => h,
                     Err(d) => {
                         unreachable = unreachable.min(d);
@@ -566,14 +647,9 @@ impl LegChain {
                     }
                 };
                 for &(q0, q1) in &hips {
-                    let r01 = axis_rotation(&s[0], q0) * axis_rotation(&hip_w1, q1);
-                    let n = hip_w2.cross(&Vec3::x());
-                    let n = if n.norm_squared() < 1e-6 {
-                        hip_w2.cross(&Vec3::y())
-                    } else {
-                        n
-                    };
-                    let q2 = subproblem1(&hip_w2, &n, &(r01.transpose() * k_rot * n));
+                    let r01 = axis_rotation(&s[0], q0) * axis_rotation(hip_w1, q1);
+                    let n = pre.hip_n;
+                    let q2 = subproblem1(hip_w2, &n, &(r01.transpose() * k_rot * n));
                     let mut cand = [q0, q1, q2, q3, q4, q5];
                     let mut violation = 0.0;
                     let mut dist_seed = 0.0;
@@ -584,7 +660,7 @@ impl LegChain {
                         dist_seed += (cand[k] - seed[k]).powi(2);
                     }
                     // Allow round-off at a limit; the Newton polish and final check settle it.
-                    if violation <= 1e-12 {
+                    if violation <= ROUND_OFF {
                         for k in 0..6 {
                             cand[k] = cand[k].clamp(self.lower[k], self.upper[k]);
                         }
@@ -598,7 +674,10 @@ impl LegChain {
             }
         }
         if let Some((q, _)) = best {
-            return Ok(q);
+            return Ok(Some(q));
+        }
+        if prune {
+            return Ok(None);
         }
         if let Some((q, _)) = least_bad {
             // Name the joint with the largest violation.
@@ -632,17 +711,20 @@ impl LegChain {
         Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
     }
 
-    /// Damped Newton (module doc) from `q` until the residual is below 1e-12.
-    fn newton(&self, target: &Pose3, mut q: [f64; 6]) -> Result<[f64; 6], IkError> {
+    /// Damped Newton (module doc) from `q` until the residual is below 1e-12. The first
+    /// iteration is the verification of a closed-form start (one forward pass, no Jacobian
+    /// unless it fails); the forward kinematics of the accepted `q` are returned with it.
+    fn newton(&self, target: &Pose3, mut q: [f64; 6]) -> Result<LegKinematics, IkError> {
         const MAX_ITERATIONS: usize = 100;
         let mut residual = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
-            let (pose, jac) = self.jacobian(&q);
-            let e = Self::pose_error(target, &pose);
+            let kin = self.forward(&q);
+            let e = Self::pose_error(target, &kin.sole);
             residual = e.norm();
             if residual < 1e-12 {
-                return Ok(q);
+                return Ok(kin);
             }
+            let jac = self.jacobian_of(&kin);
             let lambda2 = 1e-12 + 1e-4 * residual * residual;
             let jt = jac.transpose();
             let h = jt * jac + Matrix6::identity() * lambda2;
@@ -654,15 +736,64 @@ impl LegChain {
                 q[k] += dq[k];
             }
         }
-        let (pose, _) = self.jacobian(&q);
-        let final_residual = Self::pose_error(target, &pose).norm();
+        let kin = self.forward(&q);
+        let final_residual = Self::pose_error(target, &kin.sole).norm();
         if final_residual <= IK_TOLERANCE {
-            Ok(q)
+            Ok(kin)
         } else {
             Err(IkError::NotConverged {
                 leg: self.side,
                 residual: residual.min(final_residual),
             })
         }
+    }
+}
+
+/// The leg's forward kinematics at one configuration, kept for reuse by the velocity and
+/// acceleration solves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LegKinematics {
+    /// Joint angles.
+    pub(crate) q: [f64; 6],
+    /// `parent_from_body` of each leg body.
+    pub(crate) local: [Pose3; 6],
+    /// `base_from_body` of each leg body.
+    pub(crate) bodies: [Pose3; 6],
+    /// `base_from_sole`.
+    pub(crate) sole: Pose3,
+}
+
+impl LegChain {
+    /// Forward kinematics of the leg at `q` (the same products as [`LegChain::jacobian`]).
+    #[inline]
+    pub(crate) fn forward(&self, q: &[f64; 6]) -> LegKinematics {
+        let mut local = [Pose3::identity(); 6];
+        let mut bodies = [Pose3::identity(); 6];
+        let mut acc = Pose3::identity();
+        for k in 0..6 {
+            local[k] = self.local_placement(k, q[k]);
+            acc *= local[k];
+            bodies[k] = acc;
+        }
+        LegKinematics {
+            q: *q,
+            local,
+            bodies,
+            sole: bodies[5] * self.last_from_sole,
+        }
+    }
+
+    /// The geometric Jacobian of [`LegChain::jacobian`] from forward kinematics already done.
+    #[inline]
+    pub(crate) fn jacobian_of(&self, kin: &LegKinematics) -> Matrix6<f64> {
+        let p = kin.sole.translation.vector;
+        let mut jac = Matrix6::zeros();
+        for k in 0..6 {
+            let z = kin.bodies[k].rotation * self.axes[k];
+            let lin = z.cross(&(p - kin.bodies[k].translation.vector));
+            jac.fixed_view_mut::<3, 1>(0, k).copy_from(&lin);
+            jac.fixed_view_mut::<3, 1>(3, k).copy_from(&z);
+        }
+        jac
     }
 }

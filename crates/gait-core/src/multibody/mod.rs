@@ -12,6 +12,7 @@
 //! | [`center_of_mass`] | CoM position, velocity, acceleration |
 //! | [`centroidal_momentum`], [`centroidal_momentum_rate`] | momentum about the CoM and its rate |
 //! | [`multibody_zmp`] | the ZMP on the ground plane `z = 0` from the total contact wrench |
+//! | [`ReducedModel::new`] | a model with joints locked and their bodies merged |
 //!
 //! [`LegChain`] solves the six-joint leg inverse kinematics and [`WholeBody`] turns waist and
 //! sole references into a consistent `(q, v, a)` and its ZMP, sample by sample.
@@ -35,6 +36,7 @@ pub mod data;
 pub mod ik;
 pub mod kinematics;
 pub mod model;
+pub mod reduced;
 pub mod whole_body;
 
 pub use centroidal::{
@@ -48,6 +50,7 @@ pub use kinematics::{
     Motion,
 };
 pub use model::{Frame, Inertia, JointKind, JointLimits, Model};
+pub use reduced::ReducedModel;
 pub use whole_body::{
     whole_body_state, whole_body_trajectory, BodyReference, StateError, TrajectoryError, WholeBody,
     WholeBodyData, WholeBodyReference, WholeBodyState,

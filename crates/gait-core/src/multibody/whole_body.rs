@@ -27,6 +27,7 @@ use super::centroidal::{multibody_zmp, Zmp};
 use super::data::Data;
 use super::ik::{IkError, LegChain, Side};
 use super::model::Model;
+use super::reduced::ReducedModel;
 use super::{MultibodyError, Pose3};
 use crate::math::{Iso3, Vec3};
 use crate::SizeError;
@@ -135,6 +136,10 @@ pub struct WholeBody {
     legs: [LegChain; 2],
     /// Nominal joint angles (`q[7..]`), legs included (their entries seed the first IK).
     nominal: Vec<f64>,
+    /// The model with every non-leg joint locked at the nominal posture (trunk, arms and head
+    /// merged into the base): the ZMP recursion runs on it (13 bodies instead of 31 on the
+    /// bundled humanoid), exactly to round-off, since those joints never move here.
+    reduced: ReducedModel,
 }
 
 impl WholeBody {
@@ -146,21 +151,38 @@ impl WholeBody {
         nominal_joints: &[f64],
     ) -> Result<Self, MultibodyError> {
         super::kinematics::check_vector("nominal_joints", nominal_joints, model.njoints())?;
+        let mut keep = [0usize; 12];
+        keep[..6].copy_from_slice(left.joints());
+        keep[6..].copy_from_slice(right.joints());
+        let reduced = ReducedModel::new(model, &keep, nominal_joints)?;
         Ok(WholeBody {
             legs: [left, right],
             nominal: nominal_joints.to_vec(),
+            reduced,
         })
     }
 
     /// Both legs of `robot` and its nominal posture.
     pub fn from_robot(robot: &crate::robot::Robot) -> Result<Self, IkError> {
-        Ok(WholeBody {
-            legs: [
-                LegChain::from_robot(robot, Side::Left)?,
-                LegChain::from_robot(robot, Side::Right)?,
-            ],
-            nominal: robot.nominal_joint_positions(),
+        let left = LegChain::from_robot(robot, Side::Left)?;
+        let right = LegChain::from_robot(robot, Side::Right)?;
+        let nominal = robot.nominal_joint_positions();
+        WholeBody::new(robot.model(), left, right, &nominal).map_err(|_| IkError::InvalidChain {
+            leg: Side::Left,
+            reason: "the nominal posture does not fit the model",
         })
+    }
+
+    /// The model the ZMP is evaluated on: the full model with every joint but the legs'
+    /// locked at the nominal posture (see [`ReducedModel`]). Its frames have the full model's
+    /// indices, so `frame_placement`-style lookups on [`WholeBodyData::data`] use it.
+    pub fn reduced_model(&self) -> &Model {
+        &self.reduced.model
+    }
+
+    /// The reduced model with its joint map.
+    pub fn reduced(&self) -> &ReducedModel {
+        &self.reduced
     }
 
     /// The leg on `side`.
@@ -190,8 +212,14 @@ impl WholeBody {
 /// Buffers of [`whole_body_state`]: sized once, never resized.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WholeBodyData {
-    /// Multibody workspace for the ZMP.
+    /// Multibody workspace for the ZMP, on [`WholeBody::reduced_model`].
     data: Data,
+    /// The reduced model's configuration (base, then the twelve leg joints).
+    q_reduced: Vec<f64>,
+    /// Its velocity.
+    v_reduced: Vec<f64>,
+    /// Its acceleration.
+    a_reduced: Vec<f64>,
     /// The configuration of the last sample.
     q: Vec<f64>,
     /// Its velocity.
@@ -208,8 +236,12 @@ impl WholeBodyData {
         let mut q = vec![0.0; model.nq()];
         q[6] = 1.0;
         q[7..].copy_from_slice(&whole_body.nominal);
+        let reduced = whole_body.reduced_model();
         WholeBodyData {
-            data: Data::new(model),
+            data: Data::new(reduced),
+            q_reduced: vec![0.0; reduced.nq()],
+            v_reduced: vec![0.0; reduced.nv()],
+            a_reduced: vec![0.0; reduced.nv()],
             q,
             v: vec![0.0; model.nv()],
             a: vec![0.0; model.nv()],
@@ -217,9 +249,20 @@ impl WholeBodyData {
         }
     }
 
-    /// The multibody workspace (placements etc. of the last sample).
+    /// The multibody workspace of the last sample, on [`WholeBody::reduced_model`]: its CoM,
+    /// ZMP and body placements. Body indices are the reduced model's; frame indices are the
+    /// full model's (use [`WholeBodyData::frame_position`] or the reduced model's frames).
     pub fn data(&self) -> &Data {
         &self.data
+    }
+
+    /// World position of frame `frame` (an index into the full model's frames) at the last
+    /// sample, from the reduced model's placements; `None` out of range.
+    pub fn frame_position(&self, whole_body: &WholeBody, frame: usize) -> Option<Vec3> {
+        let f = whole_body.reduced_model().frames.get(frame)?;
+        let origin = nalgebra::Point3::from(f.body_from_frame.translation.vector);
+        let world_from_body = self.data.world_from_body(f.body)?;
+        Some(world_from_body.transform_point(&origin).coords)
     }
 
     /// The configuration of the last sample (`nq`).
@@ -268,7 +311,7 @@ pub fn whole_body_state<'d>(
     refs: &WholeBodyReference,
 ) -> Result<WholeBodyState<'d>, StateError> {
     debug_assert!(
-        wd.data.fits(model),
+        wd.data.fits(whole_body.reduced_model()) && wd.q.len() == model.nq(),
         "WholeBodyData was made for another model"
     );
     for (r, what) in [
@@ -309,8 +352,9 @@ pub fn whole_body_state<'d>(
         .zip([&refs.left_sole, &refs.right_sole])
         .enumerate()
     {
-        let q_leg = leg.solve(model, &waist.pose, &sole.pose, &wd.seeds[k])?;
-        let (_, jac) = leg.jacobian(&q_leg);
+        let kin = leg.solve_world(model, &waist.pose, &sole.pose, &wd.seeds[k])?;
+        let q_leg = kin.q;
+        let jac = leg.jacobian_of(&kin);
         let lu = jac.lu();
         let r = sole.pose.translation.vector - p;
         let r_dot = sole.linear_velocity - vb;
@@ -329,7 +373,7 @@ pub fn whole_body_state<'d>(
         let acc_ang =
             rt * (sole.angular_acceleration - waist.angular_acceleration - wb.cross(&w_rel_world));
         let qd_arr = [qd[0], qd[1], qd[2], qd[3], qd[4], qd[5]];
-        let bias = leg.bias_acceleration(&q_leg, &qd_arr);
+        let bias = leg.bias_acceleration_of(&kin.local, &qd_arr);
         let qdd = lu
             .solve(&(to_vector6(&acc_lin, &acc_ang) - bias))
             .ok_or(StateError::Singular { leg: leg.side() })?;
@@ -340,7 +384,17 @@ pub fn whole_body_state<'d>(
         }
         wd.seeds[k] = q_leg;
     }
-    let zmp = multibody_zmp(model, &mut wd.data, &wd.q, &wd.v, &wd.a)?;
+    let reduced = &whole_body.reduced;
+    reduced.reduce_state(&wd.q, 7, &mut wd.q_reduced);
+    reduced.reduce_state(&wd.v, 6, &mut wd.v_reduced);
+    reduced.reduce_state(&wd.a, 6, &mut wd.a_reduced);
+    let zmp = multibody_zmp(
+        &reduced.model,
+        &mut wd.data,
+        &wd.q_reduced,
+        &wd.v_reduced,
+        &wd.a_reduced,
+    )?;
     Ok(WholeBodyState {
         q: &wd.q,
         v: &wd.v,
@@ -405,23 +459,27 @@ impl LegChain {
     /// linear acceleration of the sole origin, angular acceleration; base coordinates). The
     /// leg's forward pass (see [`super::kinematics`]) from a base at rest.
     pub fn bias_acceleration(&self, q: &[f64; 6], qd: &[f64; 6]) -> Vector6<f64> {
+        self.bias_acceleration_of(&self.forward(q).local, qd)
+    }
+
+    /// [`LegChain::bias_acceleration`] from the bodies' `parent_from_body` placements.
+    pub(crate) fn bias_acceleration_of(&self, local: &[Pose3; 6], qd: &[f64; 6]) -> Vector6<f64> {
         use super::kinematics::Motion;
         let mut vel = Motion::zero();
         let mut acc = Motion::zero();
         let mut base_r_last = nalgebra::Rotation3::identity();
-        for k in 0..6 {
-            let parent_from_body = self.local_placement(k, q[k]);
+        for (k, parent_from_body) in local.iter().enumerate() {
             base_r_last *= parent_from_body.rotation;
             let s_qd = Motion {
                 linear: Vec3::zeros(),
                 angular: self.axis(k) * qd[k],
             };
-            let vp = vel.to_child(&parent_from_body);
+            let vp = vel.to_child(parent_from_body);
             vel = Motion {
                 linear: vp.linear,
                 angular: vp.angular + s_qd.angular,
             };
-            let ap = acc.to_child(&parent_from_body);
+            let ap = acc.to_child(parent_from_body);
             let bias = vel.cross(&s_qd);
             acc = Motion {
                 linear: ap.linear + bias.linear,
