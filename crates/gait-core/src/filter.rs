@@ -51,9 +51,8 @@ pub struct FilterConfig {
     pub tolerance: f64,
     /// Most filter passes (pass 0, the unfiltered pattern, not counted). Default 5.
     pub max_passes: usize,
-    /// How the preview sum is evaluated. Default [`PreviewSum::Recursive`] (cost independent
-    /// of the horizon; equal to the windowed form within the gains' tail, see
-    /// [`PreviewGains::tail_abs_sum`]).
+    /// How the preview sum is evaluated. Default [`PreviewSum::WindowedRecursive`] (Kajita's
+    /// window of `horizon`, at a cost independent of the horizon).
     pub preview_sum: PreviewSum,
 }
 
@@ -66,7 +65,7 @@ impl Default for FilterConfig {
             horizon: 1.6,
             tolerance: 1e-3,
             max_passes: 5,
-            preview_sum: PreviewSum::Recursive,
+            preview_sum: PreviewSum::WindowedRecursive,
         }
     }
 }

@@ -62,7 +62,7 @@ impl PreviewState {
     /// the gains, [`PreviewGains::tail_abs_sum`].
     pub fn at_rest(gains: &PreviewGains, position: f64, sum: PreviewSum) -> Self {
         let g_p_sum = match sum {
-            PreviewSum::Windowed => gains.g_p_sum(),
+            PreviewSum::Windowed | PreviewSum::WindowedRecursive => gains.g_p_sum(),
             PreviewSum::Recursive => gains.g_p_sum_infinite(),
         };
         let offset = (gains.g_x()[0] + g_p_sum) * position;

@@ -54,6 +54,11 @@ pub struct PreviewGains {
     rec_m: Matrix4<f64>,
     /// `(I - M)^{-1} w`: `s` for a reference held constant at 1 forever.
     rec_s_constant: Vector4<f64>,
+    /// `M^{N_L} w`: the weight with which a reference sample leaves the window (see
+    /// [`super::PreviewSum::WindowedRecursive`]).
+    rec_w_horizon: Vector4<f64>,
+    /// `sum_{j=1}^{N_L} M^{j-1} w`: the window's vector for a reference constant at 1.
+    rec_window_constant: Vector4<f64>,
     /// `sum_{j > N_L} |G_p(j)|`, by the geometric recursion until it is below round-off.
     tail_abs_sum: f64,
 }
@@ -100,10 +105,13 @@ impl PreviewGains {
 
         let mut g_p = Vec::with_capacity(n_preview);
         let mut v = rec_w;
+        let mut rec_window_constant = Vector4::zeros();
         for _ in 0..n_preview {
             g_p.push(rec_h.dot(&v.transpose()));
+            rec_window_constant += v;
             v = rec_m * v;
         }
+        let rec_w_horizon = v;
         let mut g_p_suffix = vec![0.0; n_preview + 1];
         for m in (0..n_preview).rev() {
             g_p_suffix[m] = g_p_suffix[m + 1] + g_p[m];
@@ -147,6 +155,8 @@ impl PreviewGains {
             rec_w,
             rec_m,
             rec_s_constant,
+            rec_w_horizon,
+            rec_window_constant,
             tail_abs_sum,
         })
     }
@@ -260,6 +270,12 @@ impl PreviewGains {
         &Vector4<f64>,
     ) {
         (&self.rec_h, &self.rec_w, &self.rec_m, &self.rec_s_constant)
+    }
+
+    /// Pieces of the windowed recursion: `(M^{N_L} w, sum_{j=1}^{N_L} M^{j-1} w)`.
+    #[inline]
+    pub(crate) fn window_recursion(&self) -> (&Vector4<f64>, &Vector4<f64>) {
+        (&self.rec_w_horizon, &self.rec_window_constant)
     }
 }
 

@@ -42,7 +42,8 @@
 //! ([`PreviewSum::Windowed`], cost `O(N N_L)`) or a backward recursion over the whole
 //! reference ([`PreviewSum::Recursive`], cost `O(N)` independent of the horizon) that computes
 //! the *infinite*-horizon sum; the two differ by the tail of the gains beyond `N_L`, which
-//! [`PreviewGains::tail_abs_sum`] bounds. [`preview_feedforward_into`] gives the preview
+//! [`PreviewGains::tail_abs_sum`] bounds. [`PreviewSum::WindowedRecursive`] is the finite
+//! window again, by a backward recursion: Kajita's sum to round-off at `O(N)`. [`preview_feedforward_into`] gives the preview
 //! terms alone, for a per-sample loop with the multibody model in it.
 //!
 //! # Allocation
