@@ -257,7 +257,11 @@ mod preview {
     fn step_matches_track() {
         let g = gains();
         let (r, _) = lateral();
-        for sum in [PreviewSum::Windowed, PreviewSum::Recursive] {
+        for sum in [
+            PreviewSum::Windowed,
+            PreviewSum::Recursive,
+            PreviewSum::WindowedRecursive,
+        ] {
             let out = track(&g, &r, sum);
             let mut ff = vec![0.0; r.len()];
             preview_feedforward_into(&g, &r, sum, &mut ff).expect("ff");
@@ -267,7 +271,7 @@ mod preview {
                     PreviewSum::Windowed => s
                         .step_cart_table(&g, preview_window(&r, k), r[k])
                         .expect("step"),
-                    PreviewSum::Recursive => {
+                    PreviewSum::Recursive | PreviewSum::WindowedRecursive => {
                         let e = s.zmp(&g) - r[k];
                         s.step_feedforward(&g, ff[k], e)
                     }
