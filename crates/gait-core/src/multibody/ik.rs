@@ -30,7 +30,7 @@
 // The solver walks several parallel six-element arrays (angles, limits, seeds) by joint index.
 #![allow(clippy::needless_range_loop)]
 
-use super::kinematics::axis_rotation;
+use super::kinematics::{axis_right_multiply, axis_rotation, FastJoint};
 use super::model::{JointKind, Model};
 use super::Pose3;
 use crate::math::{Iso3, Mat3, Vec3};
@@ -167,6 +167,9 @@ pub struct LegChain {
     /// Placement of the sole frame in the last body.
     last_from_sole: Pose3,
     spherical: Option<Spherical>,
+    /// Each joint classified for the forward pass's fast path (coordinate axis, joint frame
+    /// not rotated).
+    fast: [FastJoint; 6],
 }
 
 /// Closest point to a set of lines (point, unit direction) and its largest distance to them.
@@ -327,6 +330,14 @@ impl LegChain {
             upper,
             last_from_sole: nalgebra::convert(frame.body_from_frame),
             spherical: None,
+            fast: std::array::from_fn(|k| {
+                FastJoint::of(
+                    &JointKind::Revolute {
+                        axis: nalgebra::Unit::new_unchecked(axes[k]),
+                    },
+                    &placements[k],
+                )
+            }),
         };
         chain.spherical = chain.find_spherical();
         Ok(chain)
@@ -429,11 +440,53 @@ impl LegChain {
 
     /// `parent_from_body` of leg body `k` at joint angle `angle`.
     pub(crate) fn local_placement(&self, k: usize, angle: f64) -> Pose3 {
+        if let FastJoint::Axis { axis, sign } = self.fast[k] {
+            let (s, c) = (sign * angle).sin_cos();
+            return Pose3::from_parts(
+                self.placements[k].translation,
+                Rotation3::from_matrix_unchecked(axis_right_multiply(
+                    axis,
+                    c,
+                    s,
+                    &Mat3::identity(),
+                )),
+            );
+        }
         let local = self.placements[k].rotation.matrix() * axis_rotation(&self.axes[k], angle);
         Pose3::from_parts(
             self.placements[k].translation,
             Rotation3::from_matrix_unchecked(local),
         )
+    }
+
+    /// The rotation of joint `k` about its axis by `angle` (in its joint frame).
+    #[inline]
+    fn joint_rotation(&self, k: usize, angle: f64) -> Mat3 {
+        match self.fast[k] {
+            FastJoint::Axis { axis, sign } => {
+                let (s, c) = (sign * angle).sin_cos();
+                axis_right_multiply(axis, c, s, &Mat3::identity())
+            }
+            FastJoint::General => axis_rotation(&self.axes[k], angle),
+        }
+    }
+
+    /// `X_k.R m`, skipping the product when joint `k`'s frame is not rotated.
+    #[inline]
+    fn placement_times(&self, k: usize, m: &Mat3) -> Mat3 {
+        match self.fast[k] {
+            FastJoint::Axis { .. } => *m,
+            FastJoint::General => self.placements[k].rotation.matrix() * m,
+        }
+    }
+
+    /// `m X_k.R`, skipping the product when joint `k`'s frame is not rotated.
+    #[inline]
+    fn after_placement(&self, k: usize, m: &Mat3) -> Mat3 {
+        match self.fast[k] {
+            FastJoint::Axis { .. } => *m,
+            FastJoint::General => m * self.placements[k].rotation.matrix(),
+        }
     }
 
     /// Axis of leg joint `k` in its body frame.
@@ -448,13 +501,9 @@ impl LegChain {
 
     /// Placements of the six leg bodies in the base frame at joint angles `q`.
     pub fn base_from_bodies(&self, q: &[f64; 6]) -> [Pose3; 6] {
-        let mut out = [Pose3::identity(); 6];
-        let mut acc = Pose3::identity();
-        for k in 0..6 {
-            acc *= self.local_placement(k, q[k]);
-            out[k] = acc;
-        }
-        out
+        let mut kin = LegKinematics::default();
+        self.forward(q, &mut kin);
+        kin.bodies
     }
 
     /// Placement of the sole in the base frame at joint angles `q` (`base_from_sole`).
@@ -465,7 +514,8 @@ impl LegChain {
     /// `base_from_sole` and the geometric Jacobian of the sole origin in base coordinates
     /// (rows: linear velocity, angular velocity): `[p'; w] = J q'`.
     pub fn jacobian(&self, q: &[f64; 6]) -> (Pose3, Matrix6<f64>) {
-        let kin = self.forward(q);
+        let mut kin = LegKinematics::default();
+        self.forward(q, &mut kin);
         (kin.sole, self.jacobian_of(&kin))
     }
 
@@ -479,8 +529,9 @@ impl LegChain {
         sole_target: &Iso3,
         seed: &[f64; 6],
     ) -> Result<[f64; 6], IkError> {
-        self.solve_world(model, base_pose, sole_target, seed)
-            .map(|k| k.q)
+        let mut kin = LegKinematics::default();
+        self.solve_world(model, base_pose, sole_target, seed, &mut kin)?;
+        Ok(kin.q)
     }
 
     /// [`LegChain::solve`] with the leg's forward kinematics at the solution.
@@ -490,7 +541,8 @@ impl LegChain {
         base_pose: &Iso3,
         sole_target: &Iso3,
         seed: &[f64; 6],
-    ) -> Result<LegKinematics, IkError> {
+        kin: &mut LegKinematics,
+    ) -> Result<(), IkError> {
         debug_assert!(self.joints.iter().all(|&j| j < model.njoints()));
         let finite_iso = |t: &Iso3| {
             t.translation.vector.iter().all(|x| x.is_finite())
@@ -501,7 +553,7 @@ impl LegChain {
             return Err(IkError::NotFinite { leg: self.side });
         }
         let base_from_sole: Pose3 = nalgebra::convert(base_pose.inverse() * sole_target);
-        self.solve_kinematics(&base_from_sole, seed)
+        self.solve_kinematics(&base_from_sole, seed, kin)
     }
 
     /// [`LegChain::solve`] with the target given relative to the base (`base_from_sole`).
@@ -510,7 +562,9 @@ impl LegChain {
         base_from_sole: &Pose3,
         seed: &[f64; 6],
     ) -> Result<[f64; 6], IkError> {
-        self.solve_kinematics(base_from_sole, seed).map(|k| k.q)
+        let mut kin = LegKinematics::default();
+        self.solve_kinematics(base_from_sole, seed, &mut kin)?;
+        Ok(kin.q)
     }
 
     /// [`LegChain::solve_in_base`], returning the leg's forward kinematics at the solution
@@ -519,7 +573,8 @@ impl LegChain {
         &self,
         base_from_sole: &Pose3,
         seed: &[f64; 6],
-    ) -> Result<LegKinematics, IkError> {
+        kin: &mut LegKinematics,
+    ) -> Result<(), IkError> {
         let start = match &self.spherical {
             Some(sph) => match self.closed_form(sph, base_from_sole, seed, true)? {
                 Some(q) => q,
@@ -530,7 +585,7 @@ impl LegChain {
             },
             None => *seed,
         };
-        let kin = self.newton(base_from_sole, start)?;
+        self.newton(base_from_sole, start, kin)?;
         let q = &kin.q;
         for k in 0..6 {
             if q[k] < self.lower[k] || q[k] > self.upper[k] {
@@ -543,13 +598,13 @@ impl LegChain {
                 });
             }
         }
-        Ok(kin)
+        Ok(())
     }
 
     /// The closed-form solution nearest `seed` within the limits (module doc).
     ///
-    /// With `prune`, a knee or ankle angle beyond its limits (by more than round-off) cuts
-    /// its branch short: no candidate below it can be within the limits, so the best one is
+    /// With `prune`, a knee, ankle or first or second hip angle beyond its limits (by more
+    /// than round-off) cuts its branch short: no candidate below it can be within the limits, so the best one is
     /// the same as the full search's. Returns `Ok(None)` when the pruned search found nothing
     /// within the limits; the full search (`prune == false`) then returns the error.
     fn closed_form(
@@ -609,7 +664,7 @@ impl LegChain {
             if prune && out_of_limits(3, wrap_into(q3, self.lower[3], self.upper[3])) {
                 continue;
             }
-            let r3_rot = axis_rotation(&s[3], q3);
+            let r3_rot = self.joint_rotation(3, q3);
             // 2. Ankle: rot(s4, q4) X5.R rot(s5, q5) r5 = X4.R^T r3.
             let r3 = r3_rot.transpose() * pre.hip_in_knee_joint - sph.ankle_in_b3;
             let ankles = match subproblem2(
@@ -624,7 +679,7 @@ impl LegChain {
                     continue;
                 }
             };
-            let upper_lower_leg = x[3].rotation.matrix() * r3_rot * x[4].rotation.matrix();
+            let upper_lower_leg = self.after_placement(4, &self.placement_times(3, &r3_rot));
             for &(q4, q5) in &ankles {
                 if prune
                     && (out_of_limits(4, wrap_into(q4, self.lower[4], self.upper[4]))
@@ -633,12 +688,16 @@ impl LegChain {
                     continue;
                 }
                 // 3. Hip: base_R_b2 = base_R_b5 (X3.R R3 X4.R R4 X5.R R5)^T.
-                let lower_leg = upper_lower_leg
-                    * axis_rotation(&s[4], q4)
-                    * x[5].rotation.matrix()
-                    * axis_rotation(&s[5], q5);
+                let lower_leg = self
+                    .after_placement(5, &(upper_lower_leg * self.joint_rotation(4, q4)))
+                    * self.joint_rotation(5, q5);
                 let base_r_b2 = base_r_b5 * lower_leg.transpose();
-                let k_rot = x[0].rotation.matrix().transpose() * base_r_b2 * hip_m.transpose();
+                let k_rot = match self.fast[0] {
+                    FastJoint::Axis { .. } => base_r_b2 * hip_m.transpose(),
+                    FastJoint::General => {
+                        x[0].rotation.matrix().transpose() * base_r_b2 * hip_m.transpose()
+                    }
+                };
                 let hips = match subproblem2(&s[0], hip_w1, hip_w2, &(k_rot * hip_w2)) {
                     Ok(h) => h,
                     Err(d) => {
@@ -647,7 +706,18 @@ impl LegChain {
                     }
                 };
                 for &(q0, q1) in &hips {
-                    let r01 = axis_rotation(&s[0], q0) * axis_rotation(hip_w1, q1);
+                    if prune
+                        && (out_of_limits(0, wrap_into(q0, self.lower[0], self.upper[0]))
+                            || out_of_limits(1, wrap_into(q1, self.lower[1], self.upper[1])))
+                    {
+                        continue;
+                    }
+                    // With the second hip joint frame unrotated, `hip_w1` is its own axis.
+                    let r1 = match self.fast[1] {
+                        FastJoint::Axis { .. } => self.joint_rotation(1, q1),
+                        FastJoint::General => axis_rotation(hip_w1, q1),
+                    };
+                    let r01 = self.joint_rotation(0, q0) * r1;
                     let n = pre.hip_n;
                     let q2 = subproblem1(hip_w2, &n, &(r01.transpose() * k_rot * n));
                     let mut cand = [q0, q1, q2, q3, q4, q5];
@@ -714,17 +784,22 @@ impl LegChain {
     /// Damped Newton (module doc) from `q` until the residual is below 1e-12. The first
     /// iteration is the verification of a closed-form start (one forward pass, no Jacobian
     /// unless it fails); the forward kinematics of the accepted `q` are returned with it.
-    fn newton(&self, target: &Pose3, mut q: [f64; 6]) -> Result<LegKinematics, IkError> {
+    fn newton(
+        &self,
+        target: &Pose3,
+        mut q: [f64; 6],
+        kin: &mut LegKinematics,
+    ) -> Result<(), IkError> {
         const MAX_ITERATIONS: usize = 100;
         let mut residual = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
-            let kin = self.forward(&q);
+            self.forward(&q, kin);
             let e = Self::pose_error(target, &kin.sole);
             residual = e.norm();
             if residual < 1e-12 {
-                return Ok(kin);
+                return Ok(());
             }
-            let jac = self.jacobian_of(&kin);
+            let jac = self.jacobian_of(kin);
             let lambda2 = 1e-12 + 1e-4 * residual * residual;
             let jt = jac.transpose();
             let h = jt * jac + Matrix6::identity() * lambda2;
@@ -736,10 +811,10 @@ impl LegChain {
                 q[k] += dq[k];
             }
         }
-        let kin = self.forward(&q);
+        self.forward(&q, kin);
         let final_residual = Self::pose_error(target, &kin.sole).norm();
         if final_residual <= IK_TOLERANCE {
-            Ok(kin)
+            Ok(())
         } else {
             Err(IkError::NotConverged {
                 leg: self.side,
@@ -752,7 +827,7 @@ impl LegChain {
 /// The leg's forward kinematics at one configuration, kept for reuse by the velocity and
 /// acceleration solves.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct LegKinematics {
+pub struct LegKinematics {
     /// Joint angles.
     pub(crate) q: [f64; 6],
     /// `parent_from_body` of each leg body.
@@ -763,24 +838,53 @@ pub(crate) struct LegKinematics {
     pub(crate) sole: Pose3,
 }
 
+impl Default for LegKinematics {
+    fn default() -> Self {
+        LegKinematics {
+            q: [0.0; 6],
+            local: [Pose3::identity(); 6],
+            bodies: [Pose3::identity(); 6],
+            sole: Pose3::identity(),
+        }
+    }
+}
+
 impl LegChain {
     /// Forward kinematics of the leg at `q` (the same products as [`LegChain::jacobian`]).
     #[inline]
-    pub(crate) fn forward(&self, q: &[f64; 6]) -> LegKinematics {
-        let mut local = [Pose3::identity(); 6];
-        let mut bodies = [Pose3::identity(); 6];
+    pub(crate) fn forward(&self, q: &[f64; 6], kin: &mut LegKinematics) {
+        kin.q = *q;
         let mut acc = Pose3::identity();
         for k in 0..6 {
-            local[k] = self.local_placement(k, q[k]);
-            acc *= local[k];
-            bodies[k] = acc;
+            if let FastJoint::Axis { axis, sign } = self.fast[k] {
+                // A rotation about a coordinate axis: only two columns of the product change.
+                let (s, c) = (sign * q[k]).sin_cos();
+                let t = self.placements[k].translation;
+                kin.local[k] = Pose3::from_parts(
+                    t,
+                    Rotation3::from_matrix_unchecked(axis_right_multiply(
+                        axis,
+                        c,
+                        s,
+                        &Mat3::identity(),
+                    )),
+                );
+                acc = Pose3::from_parts(
+                    (acc.translation.vector + acc.rotation * t.vector).into(),
+                    Rotation3::from_matrix_unchecked(axis_right_multiply(
+                        axis,
+                        c,
+                        s,
+                        acc.rotation.matrix(),
+                    )),
+                );
+            } else {
+                kin.local[k] = self.local_placement(k, q[k]);
+                acc *= kin.local[k];
+            }
+            kin.bodies[k] = acc;
         }
-        LegKinematics {
-            q: *q,
-            local,
-            bodies,
-            sole: bodies[5] * self.last_from_sole,
-        }
+        kin.sole = acc * self.last_from_sole;
     }
 
     /// The geometric Jacobian of [`LegChain::jacobian`] from forward kinematics already done.

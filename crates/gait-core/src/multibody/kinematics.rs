@@ -129,7 +129,7 @@ fn axis_rt(k: usize, c: f64, s: f64, x: &Vec3) -> Vec3 {
 
 /// `m R` for `R` as in [`axis_rt`]: only two columns change.
 #[inline(always)]
-fn axis_right_multiply(k: usize, c: f64, s: f64, m: &Mat3) -> Mat3 {
+pub(crate) fn axis_right_multiply(k: usize, c: f64, s: f64, m: &Mat3) -> Mat3 {
     let (c0, c1, c2) = (m.column(0), m.column(1), m.column(2));
     let (a, b, keep) = match k {
         0 => (c1 * c + c2 * s, c2 * c - c1 * s, 0),

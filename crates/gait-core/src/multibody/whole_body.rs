@@ -25,13 +25,13 @@
 
 use super::centroidal::{multibody_zmp, Zmp};
 use super::data::Data;
-use super::ik::{IkError, LegChain, Side};
+use super::ik::{IkError, LegChain, LegKinematics, Side};
 use super::model::Model;
 use super::reduced::ReducedModel;
 use super::{MultibodyError, Pose3};
 use crate::math::{Iso3, Vec3};
 use crate::SizeError;
-use nalgebra::Vector6;
+use nalgebra::{Matrix6, Vector6};
 use thiserror::Error;
 
 /// Pose, velocity and acceleration of one frame (waist or sole), world frame. Velocities and
@@ -228,6 +228,9 @@ pub struct WholeBodyData {
     a: Vec<f64>,
     /// IK seeds (left, right): the last solution.
     seeds: [[f64; 6]; 2],
+    /// The legs' forward kinematics at the last solution (left, right), from the IK's
+    /// verification, reused by the Jacobians and the bias accelerations.
+    legs: [LegKinematics; 2],
 }
 
 impl WholeBodyData {
@@ -246,6 +249,7 @@ impl WholeBodyData {
             v: vec![0.0; model.nv()],
             a: vec![0.0; model.nv()],
             seeds: whole_body.seeds(),
+            legs: [LegKinematics::default(); 2],
         }
     }
 
@@ -297,6 +301,68 @@ pub struct WholeBodyState<'a> {
     pub a: &'a [f64],
     /// Its multibody ZMP.
     pub zmp: &'a Zmp,
+}
+
+/// LU factorisation with partial pivoting of a 6x6 matrix (Golub and Van Loan, *Matrix
+/// Computations*, alg. 3.4.1), factored once for the two solves of a leg (rates, then
+/// accelerations).
+struct Lu6 {
+    /// `L` below the diagonal (unit diagonal implied), `U` on and above it; rows permuted.
+    lu: [[f64; 6]; 6],
+    /// Row `i` of `lu` is row `perm[i]` of the matrix.
+    perm: [usize; 6],
+}
+
+impl Lu6 {
+    /// `None` when a pivot is exactly zero (a singular matrix).
+    #[inline]
+    fn new(m: &Matrix6<f64>) -> Option<Self> {
+        let mut a: [[f64; 6]; 6] = std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
+        let mut perm = [0, 1, 2, 3, 4, 5];
+        for k in 0..6 {
+            let mut p = k;
+            let mut best = a[k][k].abs();
+            for (i, row) in a.iter().enumerate().skip(k + 1) {
+                if row[k].abs() > best {
+                    best = row[k].abs();
+                    p = i;
+                }
+            }
+            if best == 0.0 || best.is_nan() {
+                return None;
+            }
+            a.swap(k, p);
+            perm.swap(k, p);
+            let pivot_row = a[k];
+            let inv = 1.0 / pivot_row[k];
+            for row in a.iter_mut().skip(k + 1) {
+                let f = row[k] * inv;
+                row[k] = f;
+                for j in k + 1..6 {
+                    row[j] -= f * pivot_row[j];
+                }
+            }
+        }
+        Some(Lu6 { lu: a, perm })
+    }
+
+    /// `x` with `M x = b`.
+    #[inline]
+    fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
+        let mut x: [f64; 6] = std::array::from_fn(|i| b[self.perm[i]]);
+        for i in 0..6 {
+            for j in 0..i {
+                x[i] -= self.lu[i][j] * x[j];
+            }
+        }
+        for i in (0..6).rev() {
+            for j in i + 1..6 {
+                x[i] -= self.lu[i][j] * x[j];
+            }
+            x[i] /= self.lu[i][i];
+        }
+        Vector6::from(x)
+    }
 }
 
 fn to_vector6(lin: &Vec3, ang: &Vec3) -> Vector6<f64> {
@@ -352,18 +418,16 @@ pub fn whole_body_state<'d>(
         .zip([&refs.left_sole, &refs.right_sole])
         .enumerate()
     {
-        let kin = leg.solve_world(model, &waist.pose, &sole.pose, &wd.seeds[k])?;
+        let kin = &mut wd.legs[k];
+        leg.solve_world(model, &waist.pose, &sole.pose, &wd.seeds[k], kin)?;
         let q_leg = kin.q;
-        let jac = leg.jacobian_of(&kin);
-        let lu = jac.lu();
+        let lu = Lu6::new(&leg.jacobian_of(kin)).ok_or(StateError::Singular { leg: leg.side() })?;
         let r = sole.pose.translation.vector - p;
         let r_dot = sole.linear_velocity - vb;
         let x = r_dot - wb.cross(&r);
         let w_rel_world = sole.angular_velocity - wb;
         let twist = to_vector6(&(rt * x), &(rt * w_rel_world));
-        let qd = lu
-            .solve(&twist)
-            .ok_or(StateError::Singular { leg: leg.side() })?;
+        let qd = lu.solve(&twist);
         let acc_lin = rt
             * (sole.linear_acceleration
                 - waist.linear_acceleration
@@ -373,10 +437,8 @@ pub fn whole_body_state<'d>(
         let acc_ang =
             rt * (sole.angular_acceleration - waist.angular_acceleration - wb.cross(&w_rel_world));
         let qd_arr = [qd[0], qd[1], qd[2], qd[3], qd[4], qd[5]];
-        let bias = leg.bias_acceleration_of(&kin.local, &qd_arr);
-        let qdd = lu
-            .solve(&(to_vector6(&acc_lin, &acc_ang) - bias))
-            .ok_or(StateError::Singular { leg: leg.side() })?;
+        let bias = leg.bias_acceleration_of(kin, &qd_arr);
+        let qdd = lu.solve(&(to_vector6(&acc_lin, &acc_ang) - bias));
         for (i, &j) in leg.joints().iter().enumerate() {
             wd.q[7 + j] = q_leg[i];
             wd.v[6 + j] = qd[i];
@@ -459,17 +521,17 @@ impl LegChain {
     /// linear acceleration of the sole origin, angular acceleration; base coordinates). The
     /// leg's forward pass (see [`super::kinematics`]) from a base at rest.
     pub fn bias_acceleration(&self, q: &[f64; 6], qd: &[f64; 6]) -> Vector6<f64> {
-        self.bias_acceleration_of(&self.forward(q).local, qd)
+        let mut kin = LegKinematics::default();
+        self.forward(q, &mut kin);
+        self.bias_acceleration_of(&kin, qd)
     }
 
-    /// [`LegChain::bias_acceleration`] from the bodies' `parent_from_body` placements.
-    pub(crate) fn bias_acceleration_of(&self, local: &[Pose3; 6], qd: &[f64; 6]) -> Vector6<f64> {
+    /// [`LegChain::bias_acceleration`] from the leg's forward kinematics.
+    pub(crate) fn bias_acceleration_of(&self, kin: &LegKinematics, qd: &[f64; 6]) -> Vector6<f64> {
         use super::kinematics::Motion;
         let mut vel = Motion::zero();
         let mut acc = Motion::zero();
-        let mut base_r_last = nalgebra::Rotation3::identity();
-        for (k, parent_from_body) in local.iter().enumerate() {
-            base_r_last *= parent_from_body.rotation;
+        for (k, parent_from_body) in kin.local.iter().enumerate() {
             let s_qd = Motion {
                 linear: Vec3::zeros(),
                 angular: self.axis(k) * qd[k],
@@ -489,7 +551,7 @@ impl LegChain {
         let last_from_sole = self.last_from_sole();
         let vs = vel.to_child(last_from_sole);
         let as_ = acc.to_child(last_from_sole);
-        let base_r_sole = base_r_last * last_from_sole.rotation;
+        let base_r_sole = kin.bodies[5].rotation * last_from_sole.rotation;
         let classical = as_.linear + vs.angular.cross(&vs.linear);
         to_vector6(&(base_r_sole * classical), &(base_r_sole * as_.angular))
     }
