@@ -6,7 +6,7 @@
 //! `python benches/compare_pinocchio_zmp.py`.
 //!
 //! ## Results
-//! See `benches/BENCHMARKS.md`.
+//! See `BENCHMARKS.md` at the repository root.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use gait_benches::multibody::{gaitbot_toml, random_states, talos_urdf};
@@ -20,6 +20,8 @@ use std::hint::black_box;
 
 const STATES: usize = 256;
 
+/// The full models, and their reduced forms as the whole-body state evaluates them (legs
+/// free, the rest locked at the nominal posture).
 fn models() -> Vec<(&'static str, Model)> {
     let mut out = Vec::new();
     match Robot::load(gaitbot_toml()) {
@@ -30,6 +32,16 @@ fn models() -> Vec<(&'static str, Model)> {
         Some(Ok(m)) => out.push(("talos", m)),
         Some(Err(e)) => eprintln!("TALOS not loaded: {e}"),
         None => eprintln!("TALOS (example-robot-data) not found: its benches are skipped"),
+    }
+    if let Ok(robot) = Robot::load(gaitbot_toml()) {
+        if let Ok(wb) = WholeBody::from_robot(&robot) {
+            out.push(("gaitbot_reduced", wb.reduced_model().clone()));
+        }
+    }
+    if let Some(Ok(robot)) = gait_benches::multibody::talos_robot() {
+        if let Ok(wb) = WholeBody::from_robot(&robot) {
+            out.push(("talos_reduced", wb.reduced_model().clone()));
+        }
     }
     out
 }
