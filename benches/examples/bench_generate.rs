@@ -12,11 +12,14 @@
 //! warm-up call; `median_ms` and `min_ms` over `reps` calls; `per_10s_ms` scales the median
 //! to 10 s of pattern.
 
+use std::hint::black_box;
 use std::io::Write;
 use std::time::Instant;
 
 use gait_benches::multibody::{gaitbot_toml, stage1_config, talos_robot};
 use gait_core::generator::{Generator, GeneratorConfig, Pattern};
+use gait_core::multibody::{multibody_zmp, WholeBody};
+use gait_core::preview::{preview_track_into, CartState, PreviewGains, PreviewState};
 use gait_core::robot::Robot;
 use gait_core::stage1::{Planner, Stage1Plan, WalkCommand};
 
@@ -164,6 +167,46 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     });
     result?;
+    // The cart-table preview pass alone (both axes) on the stage-1 ZMP reference: the part a
+    // LIPM planner does.
+    let gains = generator.filter().gains();
+    let sum = config.filter.preview_sum;
+    let n = pattern.len();
+    let (rx, ry): (Vec<f64>, Vec<f64>) = pattern.zmp_reference.iter().map(|r| (r[0], r[1])).unzip();
+    let mut out = vec![CartState::default(); n];
+    let (preview_ms, _) = time_ms(o.reps, || {
+        for r in [&rx, &ry] {
+            let start = PreviewState::at_rest(gains, r[0], sum);
+            let _ = black_box(preview_track_into(gains, r, start, sum, &mut out));
+        }
+    });
+    let preview_gains_ms = time_ms(o.reps, || {
+        let _ = black_box(PreviewGains::new(gains.config()));
+    })
+    .0;
+    // The multibody ZMP of every final state, on the full and on the reduced model.
+    let model = robot.model();
+    let whole_body = WholeBody::from_robot(&robot)?;
+    let reduced = whole_body.reduced();
+    let (nq, nv) = (model.nq(), model.nv());
+    let mut data = model.create_data();
+    let (zmp_full_ms, _) = time_ms(o.reps, || {
+        for k in 0..n {
+            let (q, v, a) = (pattern.q_at(k), pattern.v_at(k), pattern.a_at(k));
+            let _ = black_box(multibody_zmp(model, &mut data, q, v, a).map(|z| z.point));
+        }
+    });
+    let r = &reduced.model;
+    let mut data_r = r.create_data();
+    let (mut qr, mut vr, mut ar) = (vec![0.0; r.nq()], vec![0.0; r.nv()], vec![0.0; r.nv()]);
+    let (zmp_reduced_ms, _) = time_ms(o.reps, || {
+        for k in 0..n {
+            reduced.reduce_state(&pattern.q[k * nq..(k + 1) * nq], 7, &mut qr);
+            reduced.reduce_state(&pattern.v[k * nv..(k + 1) * nv], 6, &mut vr);
+            reduced.reduce_state(&pattern.a[k * nv..(k + 1) * nv], 6, &mut ar);
+            let _ = black_box(multibody_zmp(r, &mut data_r, &qr, &vr, &ar).map(|z| z.point));
+        }
+    });
     let duration = pattern.len() as f64 * o.dt;
     let passes: Vec<String> = pattern
         .passes
@@ -174,6 +217,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "{{\"robot\": \"{}\", \"joints\": {}, \"dt\": {}, \"horizon\": {}, \"steps\": {}, \
          \"max_passes\": {}, \"samples\": {}, \"duration_s\": {:.3}, \"median_ms\": {:.4}, \
          \"min_ms\": {:.4}, \"per_10s_ms\": {:.4}, \"stage1_ms\": {:.4}, \
+         \"preview_pass_ms\": {:.4}, \"preview_gains_ms\": {:.4}, \
+         \"zmp_full_us\": {:.4}, \"zmp_reduced_us\": {:.4}, \
          \"evaluations\": {}, \"passes_mm\": [{}]}}",
         robot.description().name,
         robot.model().njoints(),
@@ -187,6 +232,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         min_ms,
         median_ms * 10.0 / duration,
         stage1_ms,
+        preview_ms,
+        preview_gains_ms,
+        zmp_full_ms * 1e3 / n as f64,
+        zmp_reduced_ms * 1e3 / n as f64,
         pattern.passes.len() * pattern.len(),
         passes.join(", ")
     );

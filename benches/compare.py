@@ -1,0 +1,298 @@
+#!/usr/bin/env python3
+"""Times gait and its peers in the same run, on the same work: the regular walk of the paper
+(14 steps of 0.15 m, width 0.19 m, apex velocity 0.082 m/s, 10 ms samples).
+
+    python benches/compare.py [--reps 20] [--core 1] [--skip-build]
+
+What runs:
+- gait through Rust: `benches/examples/bench_generate.rs` (release build), which times the
+  whole generator (stage 1 + 2 filter passes with the multibody ZMP in the loop) and its
+  parts, and exports the stage-1 ZMP reference, the footsteps and the final (q, v, a).
+- gait through Python: `gait.Generator`, if the installed `gait` package has it.
+- a numpy/scipy preview controller (Kajita 2003: gains from scipy's solve_discrete_are, then
+  the loop) on our stage-1 ZMP reference.
+- Drake's `ZmpPlanner` on the same reference (optional: `pip install drake`).
+- Pinocchio's multibody ZMP (`computeCentroidalMomentumTimeVariation`) on our final states.
+- PlaCo's walk pattern generator (optional: `pip install placo`).
+
+Peers are optional: each one that is missing is skipped with a note. No peer runs a
+multibody filter; the table says what each computes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+TARGET = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+BIN = TARGET / "release" / "examples" / "bench_generate"
+G = 9.81
+
+
+def median_time(fn, reps: int) -> float:
+    """Median wall time of `fn()` in seconds, after one warm-up call."""
+    fn()
+    times = []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def run_ours(robot: str, reps: int, core: int | None, export: Path) -> dict | None:
+    cmd = [str(BIN), "--robot", robot, "--reps", str(reps), "--export", str(export)]
+    if core is not None and shutil.which("taskset"):
+        cmd = ["taskset", "-c", str(core)] + cmd
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    result = json.loads(out.strip().splitlines()[-1])
+    if "skipped" in result:
+        print(f"note: {robot}: {result['skipped']}")
+        return None
+    return result
+
+
+def load_reference(export: Path):
+    data = np.loadtxt(export / "reference.csv", delimiter=",", skiprows=1)
+    return data[:, 0], data[:, 1:3], data[:, 3:6], data[:, 6:8]
+
+
+# --- numpy/scipy preview controller (Kajita 2003) -------------------------------------------
+def kajita_gains(dt: float, zc: float, horizon: float, qe=1.0, r=1e-6):
+    from scipy.linalg import solve_discrete_are
+
+    a = np.array([[1, dt, dt * dt / 2], [0, 1, dt], [0, 0, 1]])
+    b = np.array([[dt**3 / 6], [dt * dt / 2], [dt]])
+    c = np.array([[1, 0, -zc / G]])
+    aa = np.block([[np.eye(1), c @ a], [np.zeros((3, 1)), a]])
+    bb = np.vstack([c @ b, b])
+    qq = np.zeros((4, 4))
+    qq[0, 0] = qe
+    p = solve_discrete_are(aa, bb, qq, np.array([[r]]))
+    s = r + (bb.T @ p @ bb).item()
+    k = (bb.T @ p @ aa) / s
+    gi, gx = k[0, 0], k[0, 1:]
+    ac = aa - bb @ k
+    n = int(round(horizon / dt))
+    x = -ac.T @ p[:, [0]]
+    gp = np.empty(n)
+    gp[0] = -gi
+    for j in range(1, n):
+        gp[j] = (bb.T @ x).item() / s
+        x = ac.T @ x
+    return a, b[:, 0], c[0], gi, gx, gp
+
+
+def kajita_track(ref: np.ndarray, gains) -> np.ndarray:
+    """Kajita's preview servo over a whole reference (held at its end); returns the CoM."""
+    a, b, c, gi, gx, gp = gains
+    n, nl = len(ref), len(gp)
+    padded = np.concatenate([ref, np.full(nl + 1, ref[-1])])
+    x = np.array([ref[0], 0.0, 0.0])
+    # Start at rest on the reference (the windowed law's integral offset, as ours).
+    esum = -(gx[0] + gp.sum()) * ref[0] / gi
+    com = np.empty(n)
+    for k in range(n):
+        com[k] = x[0]
+        esum += c @ x - ref[k]
+        u = -gi * esum - gx @ x - gp @ padded[k + 1 : k + 1 + nl]
+        x = a @ x + b * u
+    return com
+
+
+def numpy_preview(t, zmp, zc, reps):
+    dt = t[1] - t[0]
+
+    def run():
+        g = kajita_gains(dt, zc, 1.6)
+        return kajita_track(zmp[:, 0], g), kajita_track(zmp[:, 1], g)
+
+    seconds = median_time(run, reps)
+    cx, cy = run()
+    return seconds, (cx, cy)
+
+
+# --- Drake ------------------------------------------------------------------------------------
+def drake_zmp(t, zmp, zc, reps):
+    from pydrake.planning import ZmpPlanner
+    from pydrake.trajectories import PiecewisePolynomial
+
+    def run():
+        planner = ZmpPlanner()
+        traj = PiecewisePolynomial.FirstOrderHold(t, zmp.T)
+        x0 = np.array([zmp[0, 0], zmp[0, 1], 0.0, 0.0])
+        planner.Plan(traj, x0, zc, G)  # Drake's default weights (Qy = I, R = 0.1 I)
+        return np.array([planner.get_nominal_com(tk) for tk in t])
+
+    seconds = median_time(run, reps)
+    return seconds, run()
+
+
+# --- Pinocchio --------------------------------------------------------------------------------
+def pinocchio_zmp(urdf: Path, export: Path, reps: int):
+    import pinocchio as pin
+
+    model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+    data = model.createData()
+    q = np.loadtxt(export / "q.csv", delimiter=",")
+    v = np.loadtxt(export / "v.csv", delimiter=",")
+    a = np.loadtxt(export / "a.csv", delimiter=",")
+    if q.shape[1] != model.nq:
+        raise RuntimeError(f"nq {q.shape[1]} vs Pinocchio's {model.nq}")
+    mass = sum(i.mass for i in model.inertias)
+
+    def zmps():
+        out = np.empty((len(q), 2))
+        for k in range(len(q)):
+            pin.computeCentroidalMomentumTimeVariation(model, data, q[k], v[k], a[k])
+            c = data.com[0]
+            f = data.dhg.linear + np.array([0.0, 0.0, mass * G])
+            n_o = data.dhg.angular + np.cross(c, f)
+            out[k] = (-n_o[1] / f[2], n_o[0] / f[2])
+        return out
+
+    def bare():
+        for k in range(len(q)):
+            pin.computeCentroidalMomentumTimeVariation(model, data, q[k], v[k], a[k])
+
+    seconds = median_time(bare, max(3, reps // 4))
+    return seconds / len(q), zmps(), pin.__version__
+
+
+# --- Python gait ------------------------------------------------------------------------------
+def python_gait(reps):
+    import gait
+
+    if not hasattr(gait, "Generator"):
+        raise RuntimeError("the installed gait package has no Generator (py branch not merged)")
+    robot = gait.Robot.load(str(ROOT / "models" / "gaitbot.toml"))
+    gen = gait.Generator(robot, max_passes=2)
+    command = gait.WalkCommand.uniform(14, 0.15, 0.19, 0.082)
+    return median_time(lambda: gen.generate(command), reps)
+
+
+def placo_walk(reps):
+    import placo  # noqa: F401
+
+    raise RuntimeError("PlaCo imported, but its walk set-up is not scripted here")
+
+
+def talos_urdf() -> Path | None:
+    for p in sys.path:
+        f = Path(p) / "cmeel.prefix/share/example-robot-data/robots/talos_data/robots/talos_reduced.urdf"
+        if f.is_file():
+            return f
+    return None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--reps", type=int, default=20)
+    ap.add_argument("--core", type=int, default=1, help="CPU for taskset (-1: none)")
+    ap.add_argument("--skip-build", action="store_true")
+    args = ap.parse_args()
+    core = None if args.core < 0 else args.core
+    if not args.skip_build:
+        subprocess.run(
+            ["cargo", "build", "--release", "-q", "-p", "gait-benches", "--example", "bench_generate"],
+            cwd=ROOT,
+            check=True,
+        )
+    print(f"load average before: {os.getloadavg()}")
+    tmp = Path(tempfile.mkdtemp(prefix="gait-compare-"))
+    ours = {}
+    for robot in ["gaitbot", "talos"]:
+        r = run_ours(robot, args.reps, core, tmp / robot)
+        if r:
+            ours[robot] = r
+    g = ours["gaitbot"]
+    rows = []  # (name, seconds for the walk or per state, what)
+
+    def per10(seconds, duration):
+        return seconds * 1e3 * 10.0 / duration
+
+    for name, r in ours.items():
+        print(
+            f"ours/{name}: {r['samples']} samples ({r['duration_s']} s), {r['median_ms']:.2f} ms "
+            f"median ({r['per_10s_ms']:.2f} ms per 10 s), passes (max, rms mm) {r['passes_mm']}"
+        )
+        rows.append((f"gait (Rust) {name}, full pipeline", r["per_10s_ms"], r["per_10s_ms"],
+                     "stage 1 + IK + multibody ZMP, pass 0 + 2 filter passes"))
+    rows.append(("gait (Rust) stage 1 alone", per10(g["stage1_ms"] / 1e3, g["duration_s"]),
+                 g["per_10s_ms"], "footsteps, LIPM CoM, feet, ZMP reference"))
+    rows.append(("gait (Rust) cart-table preview pass (x, y)",
+                 per10(g["preview_pass_ms"] / 1e3, g["duration_s"]), g["per_10s_ms"],
+                 "the cart-table part only, gains precomputed"))
+    rows.append(("paper (Kryczka et al.), WABIAN-2R", 30.0, g["per_10s_ms"],
+                 "their full two-stage pipeline, 2.1 GHz i7"))
+
+    t, zmp, com, mb = load_reference(tmp / "gaitbot")
+    zc = float(np.mean(com[:, 2]))
+    duration = g["duration_s"]
+    notes = []
+    try:
+        s, (cx, cy) = numpy_preview(t, zmp, zc, max(3, args.reps // 4))
+        rows.append(("numpy/scipy preview control", per10(s, duration), g["per_10s_ms"],
+                     "Kajita gains (scipy DARE) + loop; cart-table only, no footsteps, no multibody"))
+    except Exception as e:  # noqa: BLE001
+        notes.append(f"numpy preview: skipped ({e})")
+    try:
+        s, _ = drake_zmp(t, zmp, zc, max(3, args.reps // 4))
+        rows.append(("Drake ZmpPlanner", per10(s, duration), g["per_10s_ms"],
+                     "LQR on the cart-table (2D LIPM) + CoM sampling; no footsteps, no multibody"))
+    except Exception as e:  # noqa: BLE001
+        notes.append(f"Drake ZmpPlanner: skipped ({type(e).__name__}: {e})")
+    try:
+        s = python_gait(max(3, args.reps // 4))
+        rows.append(("gait (Python) gaitbot, full pipeline", per10(s, duration), g["per_10s_ms"],
+                     "the same as the Rust row, through the bindings"))
+    except Exception as e:  # noqa: BLE001
+        notes.append(f"gait through Python: skipped ({e})")
+    try:
+        placo_walk(args.reps)
+    except Exception as e:  # noqa: BLE001
+        notes.append(f"PlaCo: skipped ({type(e).__name__}: {e})")
+
+    print()
+    print(f"{'what':52s} {'ms / 10 s':>10s} {'x ours':>8s}  computes")
+    for name, ms, ref, what in rows:
+        print(f"{name:52s} {ms:10.3f} {ms / ref:8.2f}  {what}")
+
+    print()
+    print(f"{'multibody ZMP per state (same states)':52s} {'us':>10s} {'x ours':>8s}")
+    for name, urdf in [("gaitbot", ROOT / "models" / "gaitbot.urdf"), ("talos", talos_urdf())]:
+        if name not in ours or urdf is None:
+            continue
+        r = ours[name]
+        try:
+            per_state, zp, version = pinocchio_zmp(urdf, tmp / name, args.reps)
+            _, _, _, mb = load_reference(tmp / name)
+            diff = np.abs(zp - mb).max()
+            print(f"{'ours, reduced model (as in the filter), ' + name:52s} {r['zmp_reduced_us']:10.3f} {1.0:8.2f}")
+            print(f"{'ours, full model, ' + name:52s} {r['zmp_full_us']:10.3f} {r['zmp_full_us'] / r['zmp_reduced_us']:8.2f}")
+            print(
+                f"{'Pinocchio ' + version + ' from Python, ' + name:52s} {per_state * 1e6:10.3f} "
+                f"{per_state * 1e6 / r['zmp_reduced_us']:8.2f}  (max |ZMP diff| {diff * 1e3:.2e} mm)"
+            )
+        except Exception as e:  # noqa: BLE001
+            notes.append(f"Pinocchio on {name}: skipped ({type(e).__name__}: {e})")
+    print()
+    for n in notes:
+        print("note:", n)
+    print(f"load average after: {os.getloadavg()}")
+    shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
