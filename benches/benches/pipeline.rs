@@ -31,6 +31,8 @@ fn config(dt: f64, horizon: f64) -> GeneratorConfig {
     };
     c.filter.max_passes = 2;
     c.filter.horizon = horizon;
+    // Room for the 32-step walk of the sweep (about 45 s).
+    c.max_duration = 80.0;
     c
 }
 

@@ -148,6 +148,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     config.filter.max_passes = o.passes;
     config.filter.horizon = o.horizon;
+    // A pass starts at rest a horizon ahead of the walk; room for long walks.
+    config.rest_time = config.rest_time.max(o.horizon);
+    config.max_duration = config.max_duration.max(1.5 * o.steps as f64 + 10.0);
+    config.max_steps = config.max_steps.max(o.steps);
     let mut generator = Generator::new(&robot, config)?;
     let mut pattern = generator.new_pattern();
     let command = WalkCommand::uniform(o.steps, 0.15, 0.19, 0.082);
