@@ -18,9 +18,12 @@
 //!
 //! Of the up to eight branches, those within the joint limits are kept and the one nearest the
 //! seed chosen; if none is within the limits, [`IkError::JointLimit`] names the joint of the
-//! least-violating branch. The result is polished by damped Newton iterations (below) and
-//! verified: FK reproduces the target to [`IK_TOLERANCE`] or [`IkError::NotConverged`] is
-//! returned.
+//! least-violating branch. A branch is cut as soon as its knee, ankle or first two hip angles
+//! leave the limits (by more than round-off), which cannot change the choice; the full search
+//! runs only when nothing within the limits is left, to name the error. The result is
+//! verified by one forward pass and, if that misses 1e-12, polished by damped Newton
+//! iterations (below): FK reproduces the target to [`IK_TOLERANCE`] or
+//! [`IkError::NotConverged`] is returned.
 //!
 //! Without intersecting axes the solver runs damped Newton (Levenberg-Marquardt) from the seed:
 //! `dq = (J^T J + lambda^2 I)^-1 J^T e`, `e` = (position error, `log(R_target R^T)`) in the base

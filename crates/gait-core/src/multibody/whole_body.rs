@@ -18,6 +18,15 @@
 //!   `J q'' + J' q'`; the bias `J' q'` is the leg's forward kinematics with `q'' = 0`
 //!   ([`LegChain::bias_acceleration`]). A second solve gives the joint accelerations.
 //!
+//! - **ZMP, on a reduced model.** The non-leg joints never move here, so the trunk, arms and
+//!   head are one rigid body with the waist: [`WholeBody`] builds once a [`ReducedModel`] with
+//!   them locked at the nominal posture and merged into the base (14 bodies instead of 32 on
+//!   the bundled humanoid), and the multibody ZMP is computed on it, equal to the full
+//!   model's to round-off (tested to 1e-12). `q`, `v`, `a` stay full-size.
+//! - **Reuse.** The IK's verification forward pass (the placements of the six leg bodies) is
+//!   kept and gives the Jacobian and the bias acceleration; the Jacobian is factored once
+//!   (LU with partial pivoting) for both solves.
+//!
 //! The derivatives are exact for the given references, sample by sample; no finite differences
 //! and no future samples. The waist's world-frame velocities are converted to Pinocchio's
 //! base-frame `v`: `v_lin = R_w^T p'_w`, `v_ang = R_w^T w_w`, and `a_lin = R_w^T p''_w - v_ang x
