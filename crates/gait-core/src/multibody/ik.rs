@@ -18,9 +18,12 @@
 //!
 //! Of the up to eight branches, those within the joint limits are kept and the one nearest the
 //! seed chosen; if none is within the limits, [`IkError::JointLimit`] names the joint of the
-//! least-violating branch. The result is polished by damped Newton iterations (below) and
-//! verified: FK reproduces the target to [`IK_TOLERANCE`] or [`IkError::NotConverged`] is
-//! returned.
+//! least-violating branch. A branch is cut as soon as its knee, ankle or first two hip angles
+//! leave the limits (by more than round-off), which cannot change the choice; the full search
+//! runs only when nothing within the limits is left, to name the error. The result is
+//! verified by one forward pass and, if that misses 1e-12, polished by damped Newton
+//! iterations (below): FK reproduces the target to [`IK_TOLERANCE`] or
+//! [`IkError::NotConverged`] is returned.
 //!
 //! Without intersecting axes the solver runs damped Newton (Levenberg-Marquardt) from the seed:
 //! `dq = (J^T J + lambda^2 I)^-1 J^T e`, `e` = (position error, `log(R_target R^T)`) in the base
@@ -30,7 +33,7 @@
 // The solver walks several parallel six-element arrays (angles, limits, seeds) by joint index.
 #![allow(clippy::needless_range_loop)]
 
-use super::kinematics::axis_rotation;
+use super::kinematics::{axis_right_multiply, axis_rotation, FastJoint};
 use super::model::{JointKind, Model};
 use super::Pose3;
 use crate::math::{Iso3, Mat3, Vec3};
@@ -124,6 +127,31 @@ struct Spherical {
     ankle_in_b3: Vec3,
     /// `A` in the last (ankle roll) body's frame.
     ankle_in_b5: Vec3,
+    /// Constants of the closed form, derived from the above and the chain once.
+    pre: ClosedFormConstants,
+}
+
+/// Everything in the closed form that does not depend on the target, computed once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ClosedFormConstants {
+    /// `(C0, alpha, beta, rho)` of the knee equation.
+    knee: (f64, f64, f64, f64),
+    /// `atan2(beta, alpha)`.
+    phi: f64,
+    /// The hip point in the knee's joint frame.
+    hip_in_knee_joint: Vec3,
+    /// `last_from_sole^-1`.
+    sole_from_last: Pose3,
+    /// Rotation of the second and third hip joint frames, `X1.R X2.R`.
+    hip_m: Mat3,
+    /// Second hip axis in the first hip body's frame.
+    hip_w1: Vec3,
+    /// Third hip axis in the first hip body's frame.
+    hip_w2: Vec3,
+    /// A vector normal to `hip_w2`, turned by the third hip joint (subproblem 1).
+    hip_n: Vec3,
+    /// Ankle roll axis in the ankle pitch body's frame, `X5.R s5`.
+    ankle_w2: Vec3,
 }
 
 /// The geometry of one leg, precomputed from the model: six revolute joints from the base to
@@ -142,6 +170,9 @@ pub struct LegChain {
     /// Placement of the sole frame in the last body.
     last_from_sole: Pose3,
     spherical: Option<Spherical>,
+    /// Each joint classified for the forward pass's fast path (coordinate axis, joint frame
+    /// not rotated).
+    fast: [FastJoint; 6],
 }
 
 /// Closest point to a set of lines (point, unit direction) and its largest distance to them.
@@ -211,14 +242,14 @@ pub(crate) fn log3(r: &Mat3) -> Vec3 {
     ) * 0.5;
     let sin = v.norm();
     let cos = ((r.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
-    let angle = sin.atan2(cos);
     if sin > 1e-8 {
-        return v * (angle / sin);
+        return v * (sin.atan2(cos) / sin);
     }
     if cos > 0.0 {
         // Near the identity: the first-order term is exact to O(angle^3).
         return v;
     }
+    let angle = sin.atan2(cos);
     // Near a half turn: r + I = 2 axis axis^T; take its largest column.
     let b = r + Mat3::identity();
     let mut best = 0;
@@ -302,6 +333,14 @@ impl LegChain {
             upper,
             last_from_sole: nalgebra::convert(frame.body_from_frame),
             spherical: None,
+            fast: std::array::from_fn(|k| {
+                FastJoint::of(
+                    &JointKind::Revolute {
+                        axis: nalgebra::Unit::new_unchecked(axes[k]),
+                    },
+                    &placements[k],
+                )
+            }),
         };
         chain.spherical = chain.find_spherical();
         Ok(chain)
@@ -334,26 +373,46 @@ impl LegChain {
         if err > TOL {
             return None;
         }
-        let sph = Spherical {
-            hip_in_base,
-            hip_in_b2: t2.inverse_transform_point(&hip_in_base.into()).coords,
-            ankle_in_b3,
-            ankle_in_b5: t5.inverse_transform_point(&ankle_in_b3.into()).coords,
-        };
+        let hip_in_b2 = t2.inverse_transform_point(&hip_in_base.into()).coords;
+        let ankle_in_b5 = t5.inverse_transform_point(&ankle_in_b3.into()).coords;
         // The knee must change the hip-ankle distance.
-        let (_, _, _, rho) = self.knee_coefficients(&sph);
-        if rho < TOL {
+        let knee = self.knee_coefficients(&hip_in_b2, &ankle_in_b3);
+        if knee.3 < TOL {
             return None;
         }
-        Some(sph)
+        let hip_m = x[1].rotation.matrix() * x[2].rotation.matrix();
+        let hip_w2 = hip_m * self.axes[2];
+        let n = hip_w2.cross(&Vec3::x());
+        let hip_n = if n.norm_squared() < 1e-6 {
+            hip_w2.cross(&Vec3::y())
+        } else {
+            n
+        };
+        Some(Spherical {
+            hip_in_base,
+            hip_in_b2,
+            ankle_in_b3,
+            ankle_in_b5,
+            pre: ClosedFormConstants {
+                knee,
+                phi: knee.2.atan2(knee.1),
+                hip_in_knee_joint: x[3].inverse_transform_point(&hip_in_b2.into()).coords,
+                sole_from_last: self.last_from_sole.inverse(),
+                hip_m,
+                hip_w1: x[1].rotation * self.axes[1],
+                hip_w2,
+                hip_n,
+                ankle_w2: x[5].rotation * self.axes[5],
+            },
+        })
     }
 
     /// `(C0, alpha, beta, rho)` of the knee equation (module doc).
-    fn knee_coefficients(&self, sph: &Spherical) -> (f64, f64, f64, f64) {
+    fn knee_coefficients(&self, hip_in_b2: &Vec3, ankle_in_b3: &Vec3) -> (f64, f64, f64, f64) {
         let s = self.axes[3];
-        let u = sph.ankle_in_b3;
+        let u = *ankle_in_b3;
         let w = self.placements[3]
-            .inverse_transform_point(&sph.hip_in_b2.into())
+            .inverse_transform_point(&(*hip_in_b2).into())
             .coords;
         let (sw, su) = (s.dot(&w), s.dot(&u));
         let c0 = u.norm_squared() + w.norm_squared() - 2.0 * sw * su;
@@ -384,11 +443,53 @@ impl LegChain {
 
     /// `parent_from_body` of leg body `k` at joint angle `angle`.
     pub(crate) fn local_placement(&self, k: usize, angle: f64) -> Pose3 {
+        if let FastJoint::Axis { axis, sign } = self.fast[k] {
+            let (s, c) = (sign * angle).sin_cos();
+            return Pose3::from_parts(
+                self.placements[k].translation,
+                Rotation3::from_matrix_unchecked(axis_right_multiply(
+                    axis,
+                    c,
+                    s,
+                    &Mat3::identity(),
+                )),
+            );
+        }
         let local = self.placements[k].rotation.matrix() * axis_rotation(&self.axes[k], angle);
         Pose3::from_parts(
             self.placements[k].translation,
             Rotation3::from_matrix_unchecked(local),
         )
+    }
+
+    /// The rotation of joint `k` about its axis by `angle` (in its joint frame).
+    #[inline]
+    fn joint_rotation(&self, k: usize, angle: f64) -> Mat3 {
+        match self.fast[k] {
+            FastJoint::Axis { axis, sign } => {
+                let (s, c) = (sign * angle).sin_cos();
+                axis_right_multiply(axis, c, s, &Mat3::identity())
+            }
+            FastJoint::General => axis_rotation(&self.axes[k], angle),
+        }
+    }
+
+    /// `X_k.R m`, skipping the product when joint `k`'s frame is not rotated.
+    #[inline]
+    fn placement_times(&self, k: usize, m: &Mat3) -> Mat3 {
+        match self.fast[k] {
+            FastJoint::Axis { .. } => *m,
+            FastJoint::General => self.placements[k].rotation.matrix() * m,
+        }
+    }
+
+    /// `m X_k.R`, skipping the product when joint `k`'s frame is not rotated.
+    #[inline]
+    fn after_placement(&self, k: usize, m: &Mat3) -> Mat3 {
+        match self.fast[k] {
+            FastJoint::Axis { .. } => *m,
+            FastJoint::General => m * self.placements[k].rotation.matrix(),
+        }
     }
 
     /// Axis of leg joint `k` in its body frame.
@@ -403,13 +504,9 @@ impl LegChain {
 
     /// Placements of the six leg bodies in the base frame at joint angles `q`.
     pub fn base_from_bodies(&self, q: &[f64; 6]) -> [Pose3; 6] {
-        let mut out = [Pose3::identity(); 6];
-        let mut acc = Pose3::identity();
-        for k in 0..6 {
-            acc *= self.local_placement(k, q[k]);
-            out[k] = acc;
-        }
-        out
+        let mut kin = LegKinematics::default();
+        self.forward(q, &mut kin);
+        kin.bodies
     }
 
     /// Placement of the sole in the base frame at joint angles `q` (`base_from_sole`).
@@ -420,17 +517,9 @@ impl LegChain {
     /// `base_from_sole` and the geometric Jacobian of the sole origin in base coordinates
     /// (rows: linear velocity, angular velocity): `[p'; w] = J q'`.
     pub fn jacobian(&self, q: &[f64; 6]) -> (Pose3, Matrix6<f64>) {
-        let bodies = self.base_from_bodies(q);
-        let sole = bodies[5] * self.last_from_sole;
-        let p = sole.translation.vector;
-        let mut jac = Matrix6::zeros();
-        for k in 0..6 {
-            let z = bodies[k].rotation * self.axes[k];
-            let lin = z.cross(&(p - bodies[k].translation.vector));
-            jac.fixed_view_mut::<3, 1>(0, k).copy_from(&lin);
-            jac.fixed_view_mut::<3, 1>(3, k).copy_from(&z);
-        }
-        (sole, jac)
+        let mut kin = LegKinematics::default();
+        self.forward(q, &mut kin);
+        (kin.sole, self.jacobian_of(&kin))
     }
 
     /// Joint angles that put the sole at `sole_target` (`world_from_sole`) with the base at
@@ -443,6 +532,20 @@ impl LegChain {
         sole_target: &Iso3,
         seed: &[f64; 6],
     ) -> Result<[f64; 6], IkError> {
+        let mut kin = LegKinematics::default();
+        self.solve_world(model, base_pose, sole_target, seed, &mut kin)?;
+        Ok(kin.q)
+    }
+
+    /// [`LegChain::solve`] with the leg's forward kinematics at the solution.
+    pub(crate) fn solve_world(
+        &self,
+        model: &Model,
+        base_pose: &Iso3,
+        sole_target: &Iso3,
+        seed: &[f64; 6],
+        kin: &mut LegKinematics,
+    ) -> Result<(), IkError> {
         debug_assert!(self.joints.iter().all(|&j| j < model.njoints()));
         let finite_iso = |t: &Iso3| {
             t.translation.vector.iter().all(|x| x.is_finite())
@@ -453,7 +556,7 @@ impl LegChain {
             return Err(IkError::NotFinite { leg: self.side });
         }
         let base_from_sole: Pose3 = nalgebra::convert(base_pose.inverse() * sole_target);
-        self.solve_in_base(&base_from_sole, seed)
+        self.solve_kinematics(&base_from_sole, seed, kin)
     }
 
     /// [`LegChain::solve`] with the target given relative to the base (`base_from_sole`).
@@ -462,11 +565,31 @@ impl LegChain {
         base_from_sole: &Pose3,
         seed: &[f64; 6],
     ) -> Result<[f64; 6], IkError> {
+        let mut kin = LegKinematics::default();
+        self.solve_kinematics(base_from_sole, seed, &mut kin)?;
+        Ok(kin.q)
+    }
+
+    /// [`LegChain::solve_in_base`], returning the leg's forward kinematics at the solution
+    /// with it (what the verification computed), for the Jacobian and the bias acceleration.
+    pub(crate) fn solve_kinematics(
+        &self,
+        base_from_sole: &Pose3,
+        seed: &[f64; 6],
+        kin: &mut LegKinematics,
+    ) -> Result<(), IkError> {
         let start = match &self.spherical {
-            Some(sph) => self.closed_form(sph, base_from_sole, seed)?,
+            Some(sph) => match self.closed_form(sph, base_from_sole, seed, true)? {
+                Some(q) => q,
+                // No branch within the limits: the full search names the error.
+                None => self
+                    .closed_form(sph, base_from_sole, seed, false)?
+                    .unwrap_or(*seed),
+            },
             None => *seed,
         };
-        let q = self.newton(base_from_sole, start)?;
+        self.newton(base_from_sole, start, kin)?;
+        let q = &kin.q;
         for k in 0..6 {
             if q[k] < self.lower[k] || q[k] > self.upper[k] {
                 return Err(IkError::JointLimit {
@@ -478,25 +601,36 @@ impl LegChain {
                 });
             }
         }
-        Ok(q)
+        Ok(())
     }
 
     /// The closed-form solution nearest `seed` within the limits (module doc).
+    ///
+    /// With `prune`, a knee, ankle or first or second hip angle beyond its limits (by more
+    /// than round-off) cuts its branch short: no candidate below it can be within the limits, so the best one is
+    /// the same as the full search's. Returns `Ok(None)` when the pruned search found nothing
+    /// within the limits; the full search (`prune == false`) then returns the error.
     fn closed_form(
         &self,
         sph: &Spherical,
         base_from_sole: &Pose3,
         seed: &[f64; 6],
-    ) -> Result<[f64; 6], IkError> {
+        prune: bool,
+    ) -> Result<Option<[f64; 6]>, IkError> {
+        const ROUND_OFF: f64 = 1e-12;
         let side = self.side;
         let x = &self.placements;
         let s = &self.axes;
-        let base_from_b5 = base_from_sole * self.last_from_sole.inverse();
+        let pre = &sph.pre;
+        let out_of_limits = |k: usize, value: f64| {
+            (self.lower[k] - value).max(0.0) + (value - self.upper[k]).max(0.0) > ROUND_OFF
+        };
+        let base_from_b5 = base_from_sole * pre.sole_from_last;
         let ankle_in_base = base_from_b5 * nalgebra::Point3::from(sph.ankle_in_b5);
         let dist = (ankle_in_base.coords - sph.hip_in_base).norm();
 
         // 1. Knee.
-        let (c0, alpha, beta, rho) = self.knee_coefficients(sph);
+        let (c0, _, _, rho) = pre.knee;
         let ratio = (c0 - dist * dist) / (2.0 * rho);
         let ratio = if ratio.abs() > 1.0 {
             if ratio.abs() - 1.0 > 1e-12 {
@@ -514,32 +648,32 @@ impl LegChain {
         } else {
             ratio
         };
-        let phi = beta.atan2(alpha);
         let half = ratio.acos();
-        let knees = [phi + half, phi - half];
+        let knees = [pre.phi + half, pre.phi - half];
 
         // Hip point relative to the ankle, in the last body's frame, from the target.
         let hip_in_b5 = base_from_b5
             .inverse_transform_point(&sph.hip_in_base.into())
             .coords;
         let r5 = hip_in_b5 - sph.ankle_in_b5;
+        let r5_in_b4 = x[5].rotation * r5;
         let base_r_b5 = base_from_b5.rotation.matrix();
-        let hip_m = x[1].rotation.matrix() * x[2].rotation.matrix();
-        let hip_w1 = x[1].rotation * s[1];
-        let hip_w2 = hip_m * s[2];
+        let (hip_m, hip_w1, hip_w2) = (&pre.hip_m, &pre.hip_w1, &pre.hip_w2);
 
         let mut best: Option<([f64; 6], f64)> = None;
         let mut least_bad: Option<([f64; 6], f64)> = None;
         let mut unreachable = f64::INFINITY;
         for &q3 in &knees {
-            let r3_rot = axis_rotation(&s[3], q3);
+            if prune && out_of_limits(3, wrap_into(q3, self.lower[3], self.upper[3])) {
+                continue;
+            }
+            let r3_rot = self.joint_rotation(3, q3);
             // 2. Ankle: rot(s4, q4) X5.R rot(s5, q5) r5 = X4.R^T r3.
-            let w = x[3].inverse_transform_point(&sph.hip_in_b2.into()).coords;
-            let r3 = r3_rot.transpose() * w - sph.ankle_in_b3;
+            let r3 = r3_rot.transpose() * pre.hip_in_knee_joint - sph.ankle_in_b3;
             let ankles = match subproblem2(
                 &s[4],
-                &(x[5].rotation * s[5]),
-                &(x[5].rotation * r5),
+                &pre.ankle_w2,
+                &r5_in_b4,
                 &(x[4].rotation.inverse() * r3),
             ) {
                 Ok(a) => a,
@@ -548,17 +682,26 @@ impl LegChain {
                     continue;
                 }
             };
+            let upper_lower_leg = self.after_placement(4, &self.placement_times(3, &r3_rot));
             for &(q4, q5) in &ankles {
+                if prune
+                    && (out_of_limits(4, wrap_into(q4, self.lower[4], self.upper[4]))
+                        || out_of_limits(5, wrap_into(q5, self.lower[5], self.upper[5])))
+                {
+                    continue;
+                }
                 // 3. Hip: base_R_b2 = base_R_b5 (X3.R R3 X4.R R4 X5.R R5)^T.
-                let lower_leg = x[3].rotation.matrix()
-                    * r3_rot
-                    * x[4].rotation.matrix()
-                    * axis_rotation(&s[4], q4)
-                    * x[5].rotation.matrix()
-                    * axis_rotation(&s[5], q5);
+                let lower_leg = self
+                    .after_placement(5, &(upper_lower_leg * self.joint_rotation(4, q4)))
+                    * self.joint_rotation(5, q5);
                 let base_r_b2 = base_r_b5 * lower_leg.transpose();
-                let k_rot = x[0].rotation.matrix().transpose() * base_r_b2 * hip_m.transpose();
-                let hips = match subproblem2(&s[0], &hip_w1, &hip_w2, &(k_rot * hip_w2)) {
+                let k_rot = match self.fast[0] {
+                    FastJoint::Axis { .. } => base_r_b2 * hip_m.transpose(),
+                    FastJoint::General => {
+                        x[0].rotation.matrix().transpose() * base_r_b2 * hip_m.transpose()
+                    }
+                };
+                let hips = match subproblem2(&s[0], hip_w1, hip_w2, &(k_rot * hip_w2)) {
                     Ok(h) => h,
                     Err(d) => {
                         unreachable = unreachable.min(d);
@@ -566,14 +709,20 @@ impl LegChain {
                     }
                 };
                 for &(q0, q1) in &hips {
-                    let r01 = axis_rotation(&s[0], q0) * axis_rotation(&hip_w1, q1);
-                    let n = hip_w2.cross(&Vec3::x());
-                    let n = if n.norm_squared() < 1e-6 {
-                        hip_w2.cross(&Vec3::y())
-                    } else {
-                        n
+                    if prune
+                        && (out_of_limits(0, wrap_into(q0, self.lower[0], self.upper[0]))
+                            || out_of_limits(1, wrap_into(q1, self.lower[1], self.upper[1])))
+                    {
+                        continue;
+                    }
+                    // With the second hip joint frame unrotated, `hip_w1` is its own axis.
+                    let r1 = match self.fast[1] {
+                        FastJoint::Axis { .. } => self.joint_rotation(1, q1),
+                        FastJoint::General => axis_rotation(hip_w1, q1),
                     };
-                    let q2 = subproblem1(&hip_w2, &n, &(r01.transpose() * k_rot * n));
+                    let r01 = self.joint_rotation(0, q0) * r1;
+                    let n = pre.hip_n;
+                    let q2 = subproblem1(hip_w2, &n, &(r01.transpose() * k_rot * n));
                     let mut cand = [q0, q1, q2, q3, q4, q5];
                     let mut violation = 0.0;
                     let mut dist_seed = 0.0;
@@ -584,7 +733,7 @@ impl LegChain {
                         dist_seed += (cand[k] - seed[k]).powi(2);
                     }
                     // Allow round-off at a limit; the Newton polish and final check settle it.
-                    if violation <= 1e-12 {
+                    if violation <= ROUND_OFF {
                         for k in 0..6 {
                             cand[k] = cand[k].clamp(self.lower[k], self.upper[k]);
                         }
@@ -598,7 +747,10 @@ impl LegChain {
             }
         }
         if let Some((q, _)) = best {
-            return Ok(q);
+            return Ok(Some(q));
+        }
+        if prune {
+            return Ok(None);
         }
         if let Some((q, _)) = least_bad {
             // Name the joint with the largest violation.
@@ -632,17 +784,25 @@ impl LegChain {
         Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
     }
 
-    /// Damped Newton (module doc) from `q` until the residual is below 1e-12.
-    fn newton(&self, target: &Pose3, mut q: [f64; 6]) -> Result<[f64; 6], IkError> {
+    /// Damped Newton (module doc) from `q` until the residual is below 1e-12. The first
+    /// iteration is the verification of a closed-form start (one forward pass, no Jacobian
+    /// unless it fails); the forward kinematics of the accepted `q` are returned with it.
+    fn newton(
+        &self,
+        target: &Pose3,
+        mut q: [f64; 6],
+        kin: &mut LegKinematics,
+    ) -> Result<(), IkError> {
         const MAX_ITERATIONS: usize = 100;
         let mut residual = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
-            let (pose, jac) = self.jacobian(&q);
-            let e = Self::pose_error(target, &pose);
+            self.forward(&q, kin);
+            let e = Self::pose_error(target, &kin.sole);
             residual = e.norm();
             if residual < 1e-12 {
-                return Ok(q);
+                return Ok(());
             }
+            let jac = self.jacobian_of(kin);
             let lambda2 = 1e-12 + 1e-4 * residual * residual;
             let jt = jac.transpose();
             let h = jt * jac + Matrix6::identity() * lambda2;
@@ -654,15 +814,93 @@ impl LegChain {
                 q[k] += dq[k];
             }
         }
-        let (pose, _) = self.jacobian(&q);
-        let final_residual = Self::pose_error(target, &pose).norm();
+        self.forward(&q, kin);
+        let final_residual = Self::pose_error(target, &kin.sole).norm();
         if final_residual <= IK_TOLERANCE {
-            Ok(q)
+            Ok(())
         } else {
             Err(IkError::NotConverged {
                 leg: self.side,
                 residual: residual.min(final_residual),
             })
         }
+    }
+}
+
+/// The leg's forward kinematics at one configuration, kept for reuse by the velocity and
+/// acceleration solves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegKinematics {
+    /// Joint angles.
+    pub(crate) q: [f64; 6],
+    /// `parent_from_body` of each leg body.
+    pub(crate) local: [Pose3; 6],
+    /// `base_from_body` of each leg body.
+    pub(crate) bodies: [Pose3; 6],
+    /// `base_from_sole`.
+    pub(crate) sole: Pose3,
+}
+
+impl Default for LegKinematics {
+    fn default() -> Self {
+        LegKinematics {
+            q: [0.0; 6],
+            local: [Pose3::identity(); 6],
+            bodies: [Pose3::identity(); 6],
+            sole: Pose3::identity(),
+        }
+    }
+}
+
+impl LegChain {
+    /// Forward kinematics of the leg at `q` (the same products as [`LegChain::jacobian`]).
+    #[inline]
+    pub(crate) fn forward(&self, q: &[f64; 6], kin: &mut LegKinematics) {
+        kin.q = *q;
+        let mut acc = Pose3::identity();
+        for k in 0..6 {
+            if let FastJoint::Axis { axis, sign } = self.fast[k] {
+                // A rotation about a coordinate axis: only two columns of the product change.
+                let (s, c) = (sign * q[k]).sin_cos();
+                let t = self.placements[k].translation;
+                kin.local[k] = Pose3::from_parts(
+                    t,
+                    Rotation3::from_matrix_unchecked(axis_right_multiply(
+                        axis,
+                        c,
+                        s,
+                        &Mat3::identity(),
+                    )),
+                );
+                acc = Pose3::from_parts(
+                    (acc.translation.vector + acc.rotation * t.vector).into(),
+                    Rotation3::from_matrix_unchecked(axis_right_multiply(
+                        axis,
+                        c,
+                        s,
+                        acc.rotation.matrix(),
+                    )),
+                );
+            } else {
+                kin.local[k] = self.local_placement(k, q[k]);
+                acc *= kin.local[k];
+            }
+            kin.bodies[k] = acc;
+        }
+        kin.sole = acc * self.last_from_sole;
+    }
+
+    /// The geometric Jacobian of [`LegChain::jacobian`] from forward kinematics already done.
+    #[inline]
+    pub(crate) fn jacobian_of(&self, kin: &LegKinematics) -> Matrix6<f64> {
+        let p = kin.sole.translation.vector;
+        let mut jac = Matrix6::zeros();
+        for k in 0..6 {
+            let z = kin.bodies[k].rotation * self.axes[k];
+            let lin = z.cross(&(p - kin.bodies[k].translation.vector));
+            jac.fixed_view_mut::<3, 1>(0, k).copy_from(&lin);
+            jac.fixed_view_mut::<3, 1>(3, k).copy_from(&z);
+        }
+        jac
     }
 }

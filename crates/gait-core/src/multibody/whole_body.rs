@@ -18,6 +18,15 @@
 //!   `J q'' + J' q'`; the bias `J' q'` is the leg's forward kinematics with `q'' = 0`
 //!   ([`LegChain::bias_acceleration`]). A second solve gives the joint accelerations.
 //!
+//! - **ZMP, on a reduced model.** The non-leg joints never move here, so the trunk, arms and
+//!   head are one rigid body with the waist: [`WholeBody`] builds once a [`ReducedModel`] with
+//!   them locked at the nominal posture and merged into the base (14 bodies instead of 32 on
+//!   the bundled humanoid), and the multibody ZMP is computed on it, equal to the full
+//!   model's to round-off (tested to 1e-12). `q`, `v`, `a` stay full-size.
+//! - **Reuse.** The IK's verification forward pass (the placements of the six leg bodies) is
+//!   kept and gives the Jacobian and the bias acceleration; the Jacobian is factored once
+//!   (LU with partial pivoting) for both solves.
+//!
 //! The derivatives are exact for the given references, sample by sample; no finite differences
 //! and no future samples. The waist's world-frame velocities are converted to Pinocchio's
 //! base-frame `v`: `v_lin = R_w^T p'_w`, `v_ang = R_w^T w_w`, and `a_lin = R_w^T p''_w - v_ang x
@@ -25,12 +34,13 @@
 
 use super::centroidal::{multibody_zmp, Zmp};
 use super::data::Data;
-use super::ik::{IkError, LegChain, Side};
+use super::ik::{IkError, LegChain, LegKinematics, Side};
 use super::model::Model;
+use super::reduced::ReducedModel;
 use super::{MultibodyError, Pose3};
 use crate::math::{Iso3, Vec3};
 use crate::SizeError;
-use nalgebra::Vector6;
+use nalgebra::{Matrix6, Vector6};
 use thiserror::Error;
 
 /// Pose, velocity and acceleration of one frame (waist or sole), world frame. Velocities and
@@ -135,6 +145,10 @@ pub struct WholeBody {
     legs: [LegChain; 2],
     /// Nominal joint angles (`q[7..]`), legs included (their entries seed the first IK).
     nominal: Vec<f64>,
+    /// The model with every non-leg joint locked at the nominal posture (trunk, arms and head
+    /// merged into the base): the ZMP recursion runs on it (13 bodies instead of 31 on the
+    /// bundled humanoid), exactly to round-off, since those joints never move here.
+    reduced: ReducedModel,
 }
 
 impl WholeBody {
@@ -146,21 +160,38 @@ impl WholeBody {
         nominal_joints: &[f64],
     ) -> Result<Self, MultibodyError> {
         super::kinematics::check_vector("nominal_joints", nominal_joints, model.njoints())?;
+        let mut keep = [0usize; 12];
+        keep[..6].copy_from_slice(left.joints());
+        keep[6..].copy_from_slice(right.joints());
+        let reduced = ReducedModel::new(model, &keep, nominal_joints)?;
         Ok(WholeBody {
             legs: [left, right],
             nominal: nominal_joints.to_vec(),
+            reduced,
         })
     }
 
     /// Both legs of `robot` and its nominal posture.
     pub fn from_robot(robot: &crate::robot::Robot) -> Result<Self, IkError> {
-        Ok(WholeBody {
-            legs: [
-                LegChain::from_robot(robot, Side::Left)?,
-                LegChain::from_robot(robot, Side::Right)?,
-            ],
-            nominal: robot.nominal_joint_positions(),
+        let left = LegChain::from_robot(robot, Side::Left)?;
+        let right = LegChain::from_robot(robot, Side::Right)?;
+        let nominal = robot.nominal_joint_positions();
+        WholeBody::new(robot.model(), left, right, &nominal).map_err(|_| IkError::InvalidChain {
+            leg: Side::Left,
+            reason: "the nominal posture does not fit the model",
         })
+    }
+
+    /// The model the ZMP is evaluated on: the full model with every joint but the legs'
+    /// locked at the nominal posture (see [`ReducedModel`]). Its frames have the full model's
+    /// indices, so `frame_placement`-style lookups on [`WholeBodyData::data`] use it.
+    pub fn reduced_model(&self) -> &Model {
+        &self.reduced.model
+    }
+
+    /// The reduced model with its joint map.
+    pub fn reduced(&self) -> &ReducedModel {
+        &self.reduced
     }
 
     /// The leg on `side`.
@@ -190,8 +221,14 @@ impl WholeBody {
 /// Buffers of [`whole_body_state`]: sized once, never resized.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WholeBodyData {
-    /// Multibody workspace for the ZMP.
+    /// Multibody workspace for the ZMP, on [`WholeBody::reduced_model`].
     data: Data,
+    /// The reduced model's configuration (base, then the twelve leg joints).
+    q_reduced: Vec<f64>,
+    /// Its velocity.
+    v_reduced: Vec<f64>,
+    /// Its acceleration.
+    a_reduced: Vec<f64>,
     /// The configuration of the last sample.
     q: Vec<f64>,
     /// Its velocity.
@@ -200,6 +237,9 @@ pub struct WholeBodyData {
     a: Vec<f64>,
     /// IK seeds (left, right): the last solution.
     seeds: [[f64; 6]; 2],
+    /// The legs' forward kinematics at the last solution (left, right), from the IK's
+    /// verification, reused by the Jacobians and the bias accelerations.
+    legs: [LegKinematics; 2],
 }
 
 impl WholeBodyData {
@@ -208,18 +248,34 @@ impl WholeBodyData {
         let mut q = vec![0.0; model.nq()];
         q[6] = 1.0;
         q[7..].copy_from_slice(&whole_body.nominal);
+        let reduced = whole_body.reduced_model();
         WholeBodyData {
-            data: Data::new(model),
+            data: Data::new(reduced),
+            q_reduced: vec![0.0; reduced.nq()],
+            v_reduced: vec![0.0; reduced.nv()],
+            a_reduced: vec![0.0; reduced.nv()],
             q,
             v: vec![0.0; model.nv()],
             a: vec![0.0; model.nv()],
             seeds: whole_body.seeds(),
+            legs: [LegKinematics::default(); 2],
         }
     }
 
-    /// The multibody workspace (placements etc. of the last sample).
+    /// The multibody workspace of the last sample, on [`WholeBody::reduced_model`]: its CoM,
+    /// ZMP and body placements. Body indices are the reduced model's; frame indices are the
+    /// full model's (use [`WholeBodyData::frame_position`] or the reduced model's frames).
     pub fn data(&self) -> &Data {
         &self.data
+    }
+
+    /// World position of frame `frame` (an index into the full model's frames) at the last
+    /// sample, from the reduced model's placements; `None` out of range.
+    pub fn frame_position(&self, whole_body: &WholeBody, frame: usize) -> Option<Vec3> {
+        let f = whole_body.reduced_model().frames.get(frame)?;
+        let origin = nalgebra::Point3::from(f.body_from_frame.translation.vector);
+        let world_from_body = self.data.world_from_body(f.body)?;
+        Some(world_from_body.transform_point(&origin).coords)
     }
 
     /// The configuration of the last sample (`nq`).
@@ -256,6 +312,68 @@ pub struct WholeBodyState<'a> {
     pub zmp: &'a Zmp,
 }
 
+/// LU factorisation with partial pivoting of a 6x6 matrix (Golub and Van Loan, *Matrix
+/// Computations*, alg. 3.4.1), factored once for the two solves of a leg (rates, then
+/// accelerations).
+struct Lu6 {
+    /// `L` below the diagonal (unit diagonal implied), `U` on and above it; rows permuted.
+    lu: [[f64; 6]; 6],
+    /// Row `i` of `lu` is row `perm[i]` of the matrix.
+    perm: [usize; 6],
+}
+
+impl Lu6 {
+    /// `None` when a pivot is exactly zero (a singular matrix).
+    #[inline]
+    fn new(m: &Matrix6<f64>) -> Option<Self> {
+        let mut a: [[f64; 6]; 6] = std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
+        let mut perm = [0, 1, 2, 3, 4, 5];
+        for k in 0..6 {
+            let mut p = k;
+            let mut best = a[k][k].abs();
+            for (i, row) in a.iter().enumerate().skip(k + 1) {
+                if row[k].abs() > best {
+                    best = row[k].abs();
+                    p = i;
+                }
+            }
+            if best == 0.0 || best.is_nan() {
+                return None;
+            }
+            a.swap(k, p);
+            perm.swap(k, p);
+            let pivot_row = a[k];
+            let inv = 1.0 / pivot_row[k];
+            for row in a.iter_mut().skip(k + 1) {
+                let f = row[k] * inv;
+                row[k] = f;
+                for j in k + 1..6 {
+                    row[j] -= f * pivot_row[j];
+                }
+            }
+        }
+        Some(Lu6 { lu: a, perm })
+    }
+
+    /// `x` with `M x = b`.
+    #[inline]
+    fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
+        let mut x: [f64; 6] = std::array::from_fn(|i| b[self.perm[i]]);
+        for i in 0..6 {
+            for j in 0..i {
+                x[i] -= self.lu[i][j] * x[j];
+            }
+        }
+        for i in (0..6).rev() {
+            for j in i + 1..6 {
+                x[i] -= self.lu[i][j] * x[j];
+            }
+            x[i] /= self.lu[i][i];
+        }
+        Vector6::from(x)
+    }
+}
+
 fn to_vector6(lin: &Vec3, ang: &Vec3) -> Vector6<f64> {
     Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z)
 }
@@ -268,7 +386,7 @@ pub fn whole_body_state<'d>(
     refs: &WholeBodyReference,
 ) -> Result<WholeBodyState<'d>, StateError> {
     debug_assert!(
-        wd.data.fits(model),
+        wd.data.fits(whole_body.reduced_model()) && wd.q.len() == model.nq(),
         "WholeBodyData was made for another model"
     );
     for (r, what) in [
@@ -309,17 +427,16 @@ pub fn whole_body_state<'d>(
         .zip([&refs.left_sole, &refs.right_sole])
         .enumerate()
     {
-        let q_leg = leg.solve(model, &waist.pose, &sole.pose, &wd.seeds[k])?;
-        let (_, jac) = leg.jacobian(&q_leg);
-        let lu = jac.lu();
+        let kin = &mut wd.legs[k];
+        leg.solve_world(model, &waist.pose, &sole.pose, &wd.seeds[k], kin)?;
+        let q_leg = kin.q;
+        let lu = Lu6::new(&leg.jacobian_of(kin)).ok_or(StateError::Singular { leg: leg.side() })?;
         let r = sole.pose.translation.vector - p;
         let r_dot = sole.linear_velocity - vb;
         let x = r_dot - wb.cross(&r);
         let w_rel_world = sole.angular_velocity - wb;
         let twist = to_vector6(&(rt * x), &(rt * w_rel_world));
-        let qd = lu
-            .solve(&twist)
-            .ok_or(StateError::Singular { leg: leg.side() })?;
+        let qd = lu.solve(&twist);
         let acc_lin = rt
             * (sole.linear_acceleration
                 - waist.linear_acceleration
@@ -329,10 +446,8 @@ pub fn whole_body_state<'d>(
         let acc_ang =
             rt * (sole.angular_acceleration - waist.angular_acceleration - wb.cross(&w_rel_world));
         let qd_arr = [qd[0], qd[1], qd[2], qd[3], qd[4], qd[5]];
-        let bias = leg.bias_acceleration(&q_leg, &qd_arr);
-        let qdd = lu
-            .solve(&(to_vector6(&acc_lin, &acc_ang) - bias))
-            .ok_or(StateError::Singular { leg: leg.side() })?;
+        let bias = leg.bias_acceleration_of(kin, &qd_arr);
+        let qdd = lu.solve(&(to_vector6(&acc_lin, &acc_ang) - bias));
         for (i, &j) in leg.joints().iter().enumerate() {
             wd.q[7 + j] = q_leg[i];
             wd.v[6 + j] = qd[i];
@@ -340,7 +455,17 @@ pub fn whole_body_state<'d>(
         }
         wd.seeds[k] = q_leg;
     }
-    let zmp = multibody_zmp(model, &mut wd.data, &wd.q, &wd.v, &wd.a)?;
+    let reduced = &whole_body.reduced;
+    reduced.reduce_state(&wd.q, 7, &mut wd.q_reduced);
+    reduced.reduce_state(&wd.v, 6, &mut wd.v_reduced);
+    reduced.reduce_state(&wd.a, 6, &mut wd.a_reduced);
+    let zmp = multibody_zmp(
+        &reduced.model,
+        &mut wd.data,
+        &wd.q_reduced,
+        &wd.v_reduced,
+        &wd.a_reduced,
+    )?;
     Ok(WholeBodyState {
         q: &wd.q,
         v: &wd.v,
@@ -405,23 +530,27 @@ impl LegChain {
     /// linear acceleration of the sole origin, angular acceleration; base coordinates). The
     /// leg's forward pass (see [`super::kinematics`]) from a base at rest.
     pub fn bias_acceleration(&self, q: &[f64; 6], qd: &[f64; 6]) -> Vector6<f64> {
+        let mut kin = LegKinematics::default();
+        self.forward(q, &mut kin);
+        self.bias_acceleration_of(&kin, qd)
+    }
+
+    /// [`LegChain::bias_acceleration`] from the leg's forward kinematics.
+    pub(crate) fn bias_acceleration_of(&self, kin: &LegKinematics, qd: &[f64; 6]) -> Vector6<f64> {
         use super::kinematics::Motion;
         let mut vel = Motion::zero();
         let mut acc = Motion::zero();
-        let mut base_r_last = nalgebra::Rotation3::identity();
-        for k in 0..6 {
-            let parent_from_body = self.local_placement(k, q[k]);
-            base_r_last *= parent_from_body.rotation;
+        for (k, parent_from_body) in kin.local.iter().enumerate() {
             let s_qd = Motion {
                 linear: Vec3::zeros(),
                 angular: self.axis(k) * qd[k],
             };
-            let vp = vel.to_child(&parent_from_body);
+            let vp = vel.to_child(parent_from_body);
             vel = Motion {
                 linear: vp.linear,
                 angular: vp.angular + s_qd.angular,
             };
-            let ap = acc.to_child(&parent_from_body);
+            let ap = acc.to_child(parent_from_body);
             let bias = vel.cross(&s_qd);
             acc = Motion {
                 linear: ap.linear + bias.linear,
@@ -431,7 +560,7 @@ impl LegChain {
         let last_from_sole = self.last_from_sole();
         let vs = vel.to_child(last_from_sole);
         let as_ = acc.to_child(last_from_sole);
-        let base_r_sole = base_r_last * last_from_sole.rotation;
+        let base_r_sole = kin.bodies[5].rotation * last_from_sole.rotation;
         let classical = as_.linear + vs.angular.cross(&vs.linear);
         to_vector6(&(base_r_sole * classical), &(base_r_sole * as_.angular))
     }
