@@ -36,3 +36,8 @@ pub mod scenario;
 pub mod stage1;
 
 pub use error::{Error, SizeError};
+
+/// The README's Rust example, compiled by `cargo test` so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
