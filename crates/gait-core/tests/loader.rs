@@ -1,6 +1,8 @@
 //! The URDF loader and robot validation: the bundled model, TALOS, and one test per kind of
 //! bad input (each asserts the typed error and that its message names the element).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use gait_core::multibody::{JointKind, Model};
@@ -176,23 +178,6 @@ fn bundled_gaitbot_loads() {
     assert_eq!(robot.nominal_joint_positions().len(), model.njoints());
 }
 
-/// TALOS's URDF from example-robot-data, found through the Python installation.
-fn talos_urdf() -> Option<PathBuf> {
-    let out = std::process::Command::new("python3")
-        .args(["-c", "import sys; print('\\n'.join(sys.path))"])
-        .output()
-        .ok()?;
-    let paths = String::from_utf8(out.stdout).ok()?;
-    paths
-        .lines()
-        .map(|p| {
-            Path::new(p).join(
-                "cmeel.prefix/share/example-robot-data/robots/talos_data/robots/talos_reduced.urdf",
-            )
-        })
-        .find(|p| p.is_file())
-}
-
 fn talos_description() -> RobotDescription {
     let leg = |side: &str| {
         (1..=6)
@@ -241,7 +226,7 @@ fn talos_description() -> RobotDescription {
 
 #[test]
 fn talos_loads() {
-    let Some(path) = talos_urdf() else {
+    let Some(path) = common::talos_urdf() else {
         if std::env::var_os("GAIT_REQUIRE_TALOS").is_some() {
             panic!("TALOS URDF (example-robot-data) not found");
         }

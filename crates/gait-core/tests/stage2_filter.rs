@@ -1,6 +1,8 @@
 //! Stage 2 end to end: the dynamics filter on the regular walk of the paper (sec. 6.1) on the
 //! bundled humanoid and on TALOS, its convergence, the support polygon, and its failures.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use gait_core::filter::FilterError;
@@ -21,19 +23,7 @@ fn gaitbot() -> Robot {
 /// TALOS from example-robot-data (a test dependency, installed by the test command); the test
 /// command sets `GAIT_REQUIRE_TALOS` so that a missing package fails instead of skipping.
 fn talos() -> Option<Robot> {
-    let out = std::process::Command::new("python3")
-        .args(["-c", "import sys; print('\\n'.join(sys.path))"])
-        .output()
-        .ok()?;
-    let paths = String::from_utf8(out.stdout).ok()?;
-    let urdf = paths
-        .lines()
-        .map(|p| {
-            Path::new(p).join(
-                "cmeel.prefix/share/example-robot-data/robots/talos_data/robots/talos_reduced.urdf",
-            )
-        })
-        .find(|p| p.is_file());
+    let urdf = common::talos_urdf();
     let Some(urdf) = urdf else {
         assert!(
             std::env::var_os("GAIT_REQUIRE_TALOS").is_none(),

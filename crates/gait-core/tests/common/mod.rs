@@ -9,6 +9,24 @@ use rand::{RngExt, SeedableRng};
 
 pub type Rng = rand::rngs::StdRng;
 
+/// TALOS's URDF from example-robot-data (a test dependency), found through the Python
+/// installation's `sys.path`.
+pub fn talos_urdf() -> Option<std::path::PathBuf> {
+    let out = std::process::Command::new("python3")
+        .args(["-c", "import sys; print('\\n'.join(sys.path))"])
+        .output()
+        .ok()?;
+    let paths = String::from_utf8(out.stdout).ok()?;
+    paths
+        .lines()
+        .map(|p| {
+            std::path::Path::new(p).join(
+                "cmeel.prefix/share/example-robot-data/robots/talos_data/robots/talos_reduced.urdf",
+            )
+        })
+        .find(|p| p.is_file())
+}
+
 pub fn rng(seed: u64) -> Rng {
     Rng::seed_from_u64(seed)
 }
