@@ -20,6 +20,22 @@ pub struct SizeError {
     pub got: usize,
 }
 
+impl SizeError {
+    /// `Ok` when `got == expected`, else the error for `name`.
+    #[inline]
+    pub fn check(name: &'static str, expected: usize, got: usize) -> Result<(), SizeError> {
+        if expected == got {
+            Ok(())
+        } else {
+            Err(SizeError {
+                name,
+                expected,
+                got,
+            })
+        }
+    }
+}
+
 /// Any error of the crate.
 #[derive(Debug, Clone, PartialEq, ThisError)]
 #[non_exhaustive]

@@ -448,18 +448,6 @@ fn waist_reference(cart_x: &Vector3<f64>, cart_y: &Vector3<f64>, offset: &Vec3) 
     }
 }
 
-fn check(name: &'static str, expected: usize, got: usize) -> Result<(), SizeError> {
-    if expected == got {
-        Ok(())
-    } else {
-        Err(SizeError {
-            name,
-            expected,
-            got,
-        })
-    }
-}
-
 impl DynamicsFilter {
     /// A filter for sampling period `dt` (s) and LIPM height `com_height` (m), for patterns of
     /// up to `capacity` samples. `waist_offset` is the waist's position relative to the CoM in
@@ -680,7 +668,7 @@ impl DynamicsFilter {
             ("left_sole", input.left_sole.len()),
             ("right_sole", input.right_sole.len()),
         ] {
-            check(name, n, len)?;
+            SizeError::check(name, n, len)?;
         }
         out.len = n;
         out.passes.clear();

@@ -79,16 +79,7 @@ fn windowed_recursive_sum(
 }
 
 fn check_len(name: &'static str, expected: usize, got: usize) -> Result<(), PreviewError> {
-    if expected == got {
-        Ok(())
-    } else {
-        Err(SizeError {
-            name,
-            expected,
-            got,
-        }
-        .into())
-    }
+    Ok(SizeError::check(name, expected, got)?)
 }
 
 /// Writes the preview term `out[k] = sum_j G_p(j) p_ref(k+j)` for every sample of
