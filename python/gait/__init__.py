@@ -6,8 +6,20 @@
 ...                                    apex_velocity=0.082)
 >>> pattern = gait.Generator(robot).generate(command)
 >>> pattern.save_mcap("regular.mcap")   # doctest: +SKIP
+
+Regeneration (paper section 5): 140 ms before the right foot lands at step 6, lengthen the
+step in progress and back out (the bundled ``sudden_stop`` scenario does the same):
+
+>>> back = gait.Step(length=0.15, width=0.19, apex_velocity=-0.082)
+>>> stop = gait.WalkCommand([gait.Step(length=0.20, width=0.19, apex_velocity=0.0,
+...                                    apex_offset=-0.02), back, back, back])
+>>> at = gait.Connection.before_touchdown(6, 0.14)
+>>> stopped = gait.Generator(robot).regenerate(pattern, at, stop)  # doctest: +SKIP
+>>> patterns = gait.Scenario.load("sudden_stop").run(gait.Generator(robot))  # doctest: +SKIP
 """
 from ._gait import (
+    Connection,
+    ConnectionPoint,
     ConvergenceError,
     Footstep,
     GaitError,
@@ -22,12 +34,16 @@ from ._gait import (
     Pattern,
     PlanError,
     Robot,
+    Scenario,
+    ScenarioError,
+    ScenarioNotFoundError,
+    InvalidScenarioError,
     Step,
     WalkCommand,
     __version__,
 )
 from ._models import bundled_models, models_dir
-from ._scenarios import bundled_scenarios, load_scenario
+from ._scenarios import bundled_scenarios, load_scenario, scenarios_dir
 
 __all__ = [
     "__version__",
@@ -38,8 +54,12 @@ __all__ = [
     "Pattern",
     "Footstep",
     "PassStats",
+    "Connection",
+    "ConnectionPoint",
+    "Scenario",
     "models_dir",
     "bundled_models",
+    "scenarios_dir",
     "bundled_scenarios",
     "load_scenario",
     "GaitError",
@@ -51,4 +71,7 @@ __all__ = [
     "IkError",
     "ConvergenceError",
     "OutputError",
+    "ScenarioError",
+    "ScenarioNotFoundError",
+    "InvalidScenarioError",
 ]

@@ -1,5 +1,6 @@
 """Type stubs of the compiled module ``gait._gait`` (re-exported by ``gait``)."""
 import os
+from pathlib import Path
 from typing import Any, Dict, Iterable, List, Literal, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
@@ -22,6 +23,9 @@ __all__ = [
     "IkError",
     "ConvergenceError",
     "OutputError",
+    "ScenarioError",
+    "ScenarioNotFoundError",
+    "InvalidScenarioError",
     "Robot",
     "Step",
     "WalkCommand",
@@ -29,6 +33,9 @@ __all__ = [
     "Pattern",
     "Footstep",
     "PassStats",
+    "Connection",
+    "ConnectionPoint",
+    "Scenario",
 ]
 
 __version__: str
@@ -60,6 +67,16 @@ class ConvergenceError(GaitError):
 
 class OutputError(GaitError, OSError):
     """A file (MCAP) cannot be written."""
+
+class ScenarioError(GaitError):
+    """A scenario file cannot be used."""
+
+class ScenarioNotFoundError(ScenarioError, FileNotFoundError):
+    """A scenario file does not exist or cannot be read."""
+
+class InvalidScenarioError(ScenarioError, ValueError):
+    """A scenario file is malformed: bad TOML, an unknown field, an incomplete walk or a
+    repeated label; the message says which."""
 
 @final
 class Robot:
@@ -264,6 +281,25 @@ class Generator:
         PlanError (the command cannot be walked), IkError (a pose the legs cannot reach) and,
         with ``strict=True``, ConvergenceError.
         """
+    def regenerate(
+        self, pattern: "Pattern", at: Union[float, "Connection"], command: WalkCommand
+    ) -> "Pattern":
+        """Regenerate ``pattern`` from the connection ``at`` (paper section 5): a time in
+        seconds (absolute, moved to the nearest sample) or a ``Connection``. ``command`` is
+        the walk from the step in progress on: its first step places the foot in the air at
+        the connection (``first_swing`` must be that foot, see ``connection_point``), its
+        length measured from the support foot. The new pattern equals ``pattern`` before
+        the connection sample, bit for bit, and is planned and filtered anew from the state
+        there; its ``passes`` cover the regenerated samples only. Releases the GIL.
+
+        Raises ParameterError (not a pattern of this robot, a connection before the start,
+        after the end, not finite or naming a step that does not exist, a bad command value)
+        and PlanError (a connection in a double support, the wrong ``first_swing``, a swing
+        too short, fast or abrupt to make the new landing, or no plan from that state).
+        """
+    def connection_point(self, pattern: "Pattern", at: Union[float, "Connection"]) -> "ConnectionPoint":
+        """Resolve ``at`` on ``pattern`` without regenerating; raises as ``regenerate`` does
+        for a connection that cannot be used."""
     @property
     def robot(self) -> Robot: ...
     @property
@@ -322,6 +358,9 @@ class Pattern:
     def com(self) -> _F64:
         """``(N, 3)`` multibody centre of mass."""
     @property
+    def com_lipm(self) -> _F64:
+        """``(N, 3)`` stage-1 CoM: the linear inverted pendulum's, at the CoM height."""
+    @property
     def waist(self) -> _F64:
         """``(N, 3)`` waist (base) position; its orientation stays the identity."""
     @property
@@ -357,6 +396,10 @@ class Pattern:
     def passes(self) -> List[PassStats]:
         """Errors of every pass; pass 0 is the unfiltered pattern."""
     @property
+    def connection(self) -> Optional["ConnectionPoint"]:
+        """Where a regenerated pattern joins the pattern it came from (samples before
+        ``connection.sample`` are that pattern's); None for a pattern from standing."""
+    @property
     def converged(self) -> bool: ...
     @property
     def sole_size(self) -> Tuple[float, float]: ...
@@ -379,3 +422,92 @@ class Pattern:
         not the pattern's robot.
         """
     def __len__(self) -> int: ...
+
+@final
+class Connection:
+    """Where a regenerated pattern joins the old one. Immutable; compares by value."""
+
+    @staticmethod
+    def at(t: float) -> "Connection":
+        """At absolute time ``t`` (s) of the old pattern (moved to the nearest sample)."""
+    @staticmethod
+    def before_touchdown(step: int, seconds: float) -> "Connection":
+        """``seconds`` before the foot of step ``step`` lands: ``step`` indexes the old
+        pattern's steps (the command's, then the capture and closing steps; over the whole
+        joined walk for a regenerated pattern) and places ``footsteps[step + 2]``."""
+    @property
+    def kind(self) -> Literal["at", "before_touchdown"]: ...
+    @property
+    def time(self) -> Optional[float]:
+        """The time of an ``at`` connection (s), else None."""
+    @property
+    def step(self) -> Optional[int]:
+        """The step of a ``before_touchdown`` connection, else None."""
+    @property
+    def seconds(self) -> Optional[float]:
+        """How long before the touchdown (s), for ``before_touchdown``, else None."""
+
+@final
+class ConnectionPoint:
+    """A connection resolved on a pattern."""
+
+    @property
+    def time(self) -> float:
+        """The connection time (s), ``sample * dt``."""
+    @property
+    def sample(self) -> int:
+        """The first regenerated sample; earlier samples are the old pattern's."""
+    @property
+    def swing(self) -> _Side:
+        """The foot in the air: the new command's ``first_swing``."""
+    @property
+    def step(self) -> int:
+        """The step in progress (an index into the old pattern's steps)."""
+    @property
+    def support_footstep(self) -> int:
+        """Index of the support foot in the old pattern's ``footsteps``."""
+
+@final
+class Scenario:
+    """A scenario file: a base walk from standing and regenerations, each applied to the
+    pattern before it (format in ``scenarios/README.md``). Validated when loaded;
+    immutable."""
+
+    @staticmethod
+    def load(path: Union[str, "os.PathLike[str]"]) -> "Scenario":
+        """Load a scenario TOML; a bare name such as ``"sudden_stop"`` loads a bundled one
+        (see ``Scenario.bundled()``).
+
+        Raises ParameterError for an unknown bundled name (listing the bundled ones),
+        ScenarioNotFoundError for a file that cannot be read and InvalidScenarioError for an
+        invalid file.
+        """
+    @staticmethod
+    def from_toml(text: str) -> "Scenario":
+        """Parse a scenario from TOML text; raises InvalidScenarioError."""
+    @staticmethod
+    def bundled() -> List[str]:
+        """Names of the bundled scenarios."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    @property
+    def path(self) -> Optional[Path]:
+        """The file it was read from, or None."""
+    @property
+    def command(self) -> WalkCommand:
+        """The base walk's command."""
+    @property
+    def regenerations(self) -> List[Tuple[str, Connection, WalkCommand]]:
+        """``(label, connection, command)`` of each regeneration, in order. A command's
+        ``first_swing`` is the file's or, when the file leaves it out, the foot that lands
+        at a ``before_touchdown`` connection's step (``run`` uses the foot in the air at the
+        connection; for an ``at`` connection without ``first_swing`` only
+        ``Generator.connection_point`` tells it)."""
+    def run(self, generator: Generator) -> Dict[str, "Pattern"]:
+        """Generate the base walk (label ``'base'``) and every regeneration in order, each
+        from the pattern before it; ``{label: pattern}`` in that order. Releases the GIL.
+
+        Raises what ``Generator.generate`` and ``Generator.regenerate`` raise.
+        """

@@ -1,78 +1,67 @@
-"""The scenarios ``gait generate`` runs, by name.
+"""Where the scenarios bundled with gait live, and how ``Scenario.load`` resolves a name.
 
-A scenario is anything with a ``name``, a ``description`` and ``run(generator)`` returning
-its patterns by label (``{"regular": pattern, ...}``), in the order they were generated.
-The scenarios bundled here are walking commands known by name; scenario files, with their
-regenerations, are read by the Rust scenario loader when the package has one (it is looked
-up as ``gait._gait.Scenario``, which supersedes the table below).
+A scenario (``gait.Scenario``, read by the Rust loader ``gait_core::scenario``) is a TOML
+file with a base walk and the regenerations applied to it; the format is described in
+``scenarios/README.md``.
 """
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
-from typing import Any, Dict, List, Union
+from pathlib import Path
+from typing import List, Union
 
 from . import _gait
 
 PathLike = Union[str, "os.PathLike[str]"]
 
 
-@dataclass(frozen=True)
-class CommandScenario:
-    """A scenario that is a single walking command, generated once."""
+def scenarios_dir() -> Path:
+    """The directory of the bundled scenarios (``gait/scenarios`` in the installed package).
 
-    name: str
-    description: str
-    command: _gait.WalkCommand
-
-    def run(self, generator: _gait.Generator) -> Dict[str, _gait.Pattern]:
-        """Generate the command; returns ``{name: pattern}``."""
-        return {self.name: generator.generate(self.command)}
-
-
-def _commands() -> Dict[str, CommandScenario]:
-    regular = _gait.WalkCommand.uniform(
-        steps=14, step_length=0.15, step_width=0.19, apex_velocity=0.082
-    )
-    return {
-        "regular": CommandScenario(
-            "regular",
-            "the paper's regular walk (6.1): 14 steps of 0.15 m, 0.19 m wide, apex velocity 0.082 m/s",
-            regular,
-        ),
-    }
-
-
-def _loader() -> Any:
-    """The Rust scenario class, if this build has one."""
-    return getattr(_gait, "Scenario", None)
+    In a source checkout ``python/gait/scenarios`` is a symbolic link to the repository's
+    ``scenarios/`` directory; the wheel carries real copies of the TOML files.
+    """
+    return (Path(__file__).parent / "scenarios").resolve()
 
 
 def bundled_scenarios() -> List[str]:
-    """Names of the bundled scenarios, for ``load_scenario(name)`` and ``gait generate``."""
-    loader = _loader()
-    if loader is not None:
-        return list(loader.bundled())
-    return sorted(_commands())
+    """Names of the bundled scenarios, for ``Scenario.load(name)`` and ``gait generate``."""
+    directory = scenarios_dir()
+    if not directory.is_dir():
+        return []
+    return sorted(p.stem for p in directory.glob("*.toml"))
 
 
-def load_scenario(name: PathLike) -> Any:
-    """The scenario called ``name`` (see :func:`bundled_scenarios`).
+def _is_bare_name(text: str) -> bool:
+    return bool(text) and "/" not in text and os.sep not in text and Path(text).suffix == ""
 
-    Raises ParameterError for an unknown name.
+
+def resolve_scenario(path: PathLike) -> Path:
+    """The file ``Scenario.load(path)`` reads.
+
+    A bare name (no directory separator, no suffix), such as ``"sudden_stop"``, names a
+    bundled scenario (ParameterError, listing them, if there is none of that name); anything
+    else is a path to a scenario TOML, used as given.
     """
-    loader = _loader()
-    if loader is not None:
-        return loader.load(name)
     try:
-        key = os.fsdecode(os.fspath(name))
+        text = os.fsdecode(os.fspath(path))
     except TypeError:
         raise _gait.ParameterError(
-            f"a scenario is named by a str, got {type(name).__name__}"
+            f"Scenario.load expects a path (str or os.PathLike) or a bundled scenario name, "
+            f"got {type(path).__name__}"
         ) from None
-    table = _commands()
-    if key not in table:
+    if not _is_bare_name(text):
+        return Path(text)
+    candidate = scenarios_dir() / f"{text}.toml"
+    if not candidate.is_file():
+        known = ", ".join(bundled_scenarios()) or "none found"
         raise _gait.ParameterError(
-            f"unknown scenario {key!r}; bundled scenarios: {', '.join(sorted(table))}"
+            f"Scenario.load: unknown scenario '{text}'; bundled scenarios: {known} "
+            f"(to load a file, pass its path, e.g. './{text}.toml')"
         )
-    return table[key]
+    return candidate
+
+
+def load_scenario(name: PathLike) -> "_gait.Scenario":
+    """``gait.Scenario.load(name)``: a bundled scenario by name, or a scenario file."""
+    return _gait.Scenario.load(name)

@@ -9,6 +9,9 @@
 //! ├── PlanError(ValueError)           the walking command cannot be planned
 //! │   └── IkError                     a pose the legs cannot reach
 //! ├── ConvergenceError                the filter missed its tolerance (strict mode only)
+//! ├── ScenarioError                   a scenario file
+//! │   ├── ScenarioNotFoundError(FileNotFoundError)
+//! │   └── InvalidScenarioError(ValueError)
 //! └── OutputError(OSError)            a file (MCAP) cannot be written
 //! ```
 //!
@@ -17,7 +20,9 @@
 
 use gait_core::filter::FilterError;
 use gait_core::multibody::StateError;
+use gait_core::regen::RegenError;
 use gait_core::robot::ModelError;
+use gait_core::scenario::ScenarioError;
 use gait_core::stage1::PlanError;
 use pyo3::exceptions::{PyException, PyFileNotFoundError, PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -33,6 +38,12 @@ const HIERARCHY: &[(&str, &[&str])] = &[
     ("PlanError", &["GaitError", "ValueError"]),
     ("IkError", &["PlanError"]),
     ("ConvergenceError", &["GaitError"]),
+    ("ScenarioError", &["GaitError"]),
+    (
+        "ScenarioNotFoundError",
+        &["ScenarioError", "FileNotFoundError"],
+    ),
+    ("InvalidScenarioError", &["ScenarioError", "ValueError"]),
     ("OutputError", &["GaitError", "OSError"]),
 ];
 
@@ -122,8 +133,31 @@ fn class_of(e: &gait_core::Error) -> &'static str {
         E::Filter(
             FilterError::Parameter { .. } | FilterError::Preview(_) | FilterError::Size(_),
         ) => "ParameterError",
+        E::Scenario(ScenarioError::Io { .. }) => "ScenarioNotFoundError",
+        E::Scenario(_) => "InvalidScenarioError",
+        // The same rule for regenerations: a connection outside the pattern (or not a number)
+        // or a pattern from another generator is a bad argument; a connection in a double
+        // support, a swing that cannot make it or a plan that does not exist from the state
+        // there is an infeasible regeneration.
+        E::Regen(RegenError::Plan(p)) => class_of(&E::Plan(*p)),
+        E::Regen(
+            RegenError::NotFinite { .. }
+            | RegenError::BeforeStart { .. }
+            | RegenError::AfterEnd { .. }
+            | RegenError::NoSuchStep { .. }
+            | RegenError::Incompatible { .. },
+        ) => "ParameterError",
+        E::Regen(_) => "PlanError",
         _ => "GaitError",
     }
+}
+
+/// The Python exception for core error `e`, its message prefixed with `context` (the
+/// function that raised it).
+pub fn core_error(context: &str, e: impl Into<gait_core::Error>) -> PyErr {
+    let e = e.into();
+    let class = class_of(&e);
+    Python::attach(|py| raise(py, class, format!("{context}: {e}")))
 }
 
 /// An exception of class `name` with `message` (for errors raised by the binding itself).

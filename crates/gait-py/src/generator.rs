@@ -15,8 +15,9 @@ use pyo3::types::PyDict;
 
 use crate::command::WalkCommand;
 use crate::convert::{boolean_or, count_or, describe, real_or};
-use crate::errors::{parameter_error, GaitPyError};
+use crate::errors::{core_error, parameter_error, GaitPyError};
 use crate::pattern::Pattern;
+use crate::regen::{connection_from, ConnectionPoint};
 use crate::robot::Robot;
 
 /// Most samples a generator is sized for (`max_duration / dt`).
@@ -47,6 +48,55 @@ fn lock<'a>(
             inner.clear_poison();
             Ok(guard)
         }
+    }
+}
+
+impl Generator {
+    /// Runs `f` on the core generator with the GIL released.
+    pub fn with_core<R: Send>(
+        &self,
+        py: Python<'_>,
+        f: impl FnOnce(&mut CoreGenerator) -> Result<R, GaitPyError> + Send,
+    ) -> Result<R, GaitPyError> {
+        let robot = Arc::clone(&self.robot.get().inner);
+        let config = self.config;
+        let inner = &self.inner;
+        py.detach(move || {
+            let mut generator = lock(inner, &robot, config)?;
+            f(&mut generator)
+        })
+    }
+
+    /// The robot (Python object).
+    pub fn robot_object(&self, py: Python<'_>) -> Py<Robot> {
+        self.robot.clone_ref(py)
+    }
+
+    /// The core pattern of `pattern`, which must be a `gait.Pattern` of this generator's robot.
+    fn own_pattern(
+        &self,
+        context: &str,
+        pattern: &Bound<'_, PyAny>,
+    ) -> PyResult<Arc<gait_core::generator::Pattern>> {
+        let pattern = pattern.cast::<Pattern>().map_err(|_| {
+            parameter_error(format!(
+                "{context}: pattern must be a gait.Pattern, got {}",
+                describe(pattern)
+            ))
+        })?;
+        let pattern = pattern.get();
+        let (own, theirs) = (&self.robot.get().inner, &pattern.robot.get().inner);
+        if !Arc::ptr_eq(own, theirs)
+            && (own.description().name != theirs.description().name
+                || own.model().nq() != theirs.model().nq())
+        {
+            return Err(parameter_error(format!(
+                "{context}: the pattern is for robot '{}', this generator for '{}'",
+                theirs.description().name,
+                own.description().name
+            )));
+        }
+        Ok(Arc::clone(&pattern.inner))
     }
 }
 
@@ -170,6 +220,54 @@ impl Generator {
             Ok(generator.generate(&command)?)
         })?;
         Pattern::new(py, pattern, self.robot.clone_ref(py))
+    }
+
+    /// Regenerates `pattern` from the connection `at` (a time in seconds or a
+    /// `gait.Connection`) with `command`, the walk from the step in progress on (paper
+    /// section 5; `gait_core::regen`). The GIL is released while it runs.
+    fn regenerate(
+        &self,
+        py: Python<'_>,
+        pattern: &Bound<'_, PyAny>,
+        at: &Bound<'_, PyAny>,
+        command: &Bound<'_, PyAny>,
+    ) -> PyResult<Pattern> {
+        const C: &str = "Generator.regenerate";
+        let old = self.own_pattern(C, pattern)?;
+        let at = connection_from(C, at)?;
+        let command = command
+            .cast::<WalkCommand>()
+            .map_err(|_| {
+                parameter_error(format!(
+                    "{C}: command must be a gait.WalkCommand, got {}",
+                    describe(command)
+                ))
+            })?
+            .get()
+            .inner
+            .clone();
+        let pattern = self
+            .with_core(py, move |g| Ok(g.regenerate(&old, at, &command)?))
+            .map_err(|e| core_error(C, e.0))?;
+        Pattern::new(py, pattern, self.robot.clone_ref(py))
+    }
+
+    /// Resolves the connection `at` on `pattern`: the first regenerated sample, the foot in
+    /// the air and the step in progress. Raises like `regenerate` for a connection that
+    /// cannot be used.
+    fn connection_point(
+        &self,
+        py: Python<'_>,
+        pattern: &Bound<'_, PyAny>,
+        at: &Bound<'_, PyAny>,
+    ) -> PyResult<ConnectionPoint> {
+        const C: &str = "Generator.connection_point";
+        let old = self.own_pattern(C, pattern)?;
+        let at = connection_from(C, at)?;
+        let inner = self
+            .with_core(py, move |g| Ok(g.connection_point(&old, at)?))
+            .map_err(|e| core_error(C, e.0))?;
+        Ok(ConnectionPoint { inner })
     }
 
     /// The robot.

@@ -9,7 +9,9 @@ mod errors;
 mod generator;
 mod multibody;
 mod pattern;
+mod regen;
 mod robot;
+mod scenario;
 
 /// The compiled module `gait._gait`.
 #[pymodule]
@@ -23,5 +25,8 @@ fn _gait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<pattern::Pattern>()?;
     m.add_class::<pattern::Footstep>()?;
     m.add_class::<pattern::PassStats>()?;
+    m.add_class::<regen::Connection>()?;
+    m.add_class::<regen::ConnectionPoint>()?;
+    m.add_class::<scenario::Scenario>()?;
     Ok(())
 }

@@ -11,6 +11,7 @@ use pyo3::types::PyList;
 
 use crate::convert::{array1, array2, describe, points2, points3, side_name};
 use crate::errors::{error, parameter_error};
+use crate::regen::ConnectionPoint;
 use crate::robot::Robot;
 
 /// The largest and RMS multibody ZMP error of one filter pass (m).
@@ -90,6 +91,7 @@ struct Arrays {
     v: Py<PyAny>,
     a: Py<PyAny>,
     com: Py<PyAny>,
+    com_lipm: Py<PyAny>,
     waist: Py<PyAny>,
     waist_velocity: Py<PyAny>,
     waist_acceleration: Py<PyAny>,
@@ -141,6 +143,7 @@ impl Pattern {
             v: array2(py, &inner.v, inner.nv)?.into_any().unbind(),
             a: array2(py, &inner.a, inner.nv)?.into_any().unbind(),
             com: points3(py, &inner.com)?.into_any().unbind(),
+            com_lipm: points3(py, &inner.stage1.com)?.into_any().unbind(),
             waist: points3(py, &inner.waist)?.into_any().unbind(),
             waist_velocity: points3(py, &inner.waist_velocity)?.into_any().unbind(),
             waist_acceleration: points3(py, &inner.waist_acceleration)?.into_any().unbind(),
@@ -197,6 +200,12 @@ impl Pattern {
     #[getter]
     fn com(&self, py: Python<'_>) -> Py<PyAny> {
         self.arrays.com.clone_ref(py)
+    }
+
+    /// Stage-1 CoM `(N, 3)` (m): the linear inverted pendulum's, at the CoM height.
+    #[getter]
+    fn com_lipm(&self, py: Python<'_>) -> Py<PyAny> {
+        self.arrays.com_lipm.clone_ref(py)
     }
 
     /// Waist (base) position `(N, 3)` (m).
@@ -286,6 +295,14 @@ impl Pattern {
                 rms_error: p.rms_error,
             })
             .collect()
+    }
+
+    /// For a regenerated pattern, where it joins the pattern it was regenerated from (samples
+    /// before `connection.sample` are that pattern's, and `passes` cover the regenerated
+    /// samples only); `None` for a pattern generated from standing.
+    #[getter]
+    fn connection(&self) -> Option<ConnectionPoint> {
+        self.inner.connection.map(|inner| ConnectionPoint { inner })
     }
 
     /// Whether the last pass met the filter's tolerance.
@@ -393,8 +410,12 @@ impl Pattern {
             (Some(first), _) => format!("max ZMP error {:.2} mm", 1e3 * first.max_error),
             _ => "no passes".to_owned(),
         };
+        let regenerated = match p.connection {
+            Some(c) => format!(", regenerated from t = {:.2} s", c.time),
+            None => String::new(),
+        };
         format!(
-            "Pattern('{}', {} samples at {} ms = {:.2} s, {} footsteps, {} filter pass(es): {}, {})",
+            "Pattern('{}', {} samples at {} ms = {:.2} s{regenerated}, {} footsteps, {} filter pass(es): {}, {})",
             self.robot.get().inner.description().name,
             p.len(),
             1e3 * p.dt,
