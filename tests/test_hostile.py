@@ -114,8 +114,11 @@ def test_missing_files_and_models(tmp_path) -> None:
     assert isinstance(info.value, FileNotFoundError)
     with pytest.raises(gait.ParameterError, match="unknown scenario 'nowhere'"):
         gait.load_scenario("nowhere")
-    with pytest.raises(gait.ParameterError, match="a scenario is named by a str"):
+    with pytest.raises(gait.ParameterError, match="a bundled scenario name, got int"):
         gait.load_scenario(3)  # type: ignore[arg-type]
+    with pytest.raises(gait.ScenarioNotFoundError) as info:
+        gait.load_scenario(tmp_path / "absent.toml")
+    assert isinstance(info.value, FileNotFoundError)
     assert "regular" in gait.bundled_scenarios()
 
 

@@ -177,7 +177,7 @@ def test_gait_generate_writes_mcap_and_png(tmp_path, capsys) -> None:
     assert cli.main(["generate", "regular", "-o", str(out), "--plot", str(png)]) == 0
     text = capsys.readouterr().out
     assert "scenario regular" in text and "unfiltered" in text
-    row = next(line for line in text.splitlines() if line.strip().startswith("regular "))
+    row = next(line for line in text.splitlines() if line.strip().startswith("base "))
     assert row.split()[1] == "14"  # steps
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 50_000
     with open(out, "rb") as f:
@@ -188,7 +188,10 @@ def test_gait_generate_writes_mcap_and_png(tmp_path, capsys) -> None:
 
 def test_gait_command_errors_are_one_line(tmp_path, capsys) -> None:
     assert cli.main(["generate", "no-such-scenario"]) == 2
-    assert "ParameterError: unknown scenario 'no-such-scenario'; bundled scenarios: regular" in capsys.readouterr().err
+    assert (
+        "ParameterError: Scenario.load: unknown scenario 'no-such-scenario'; "
+        "bundled scenarios: regular, step_change, sudden_stop" in capsys.readouterr().err
+    )
     assert cli.main(["generate", "regular", "--robot", str(tmp_path / "none.toml")]) == 2
     assert "ModelNotFoundError" in capsys.readouterr().err
     assert cli.main(["generate", "regular", "--dt", "-1"]) == 2

@@ -1,9 +1,11 @@
-"""The ``gait`` command: generate the bundled scenarios, list them, write MCAP and figures."""
+"""The ``gait`` command: generate scenarios (a walk and its regenerations), list the bundled
+ones, write MCAP and figures."""
 from __future__ import annotations
 
 import argparse
 import sys
 import time
+from pathlib import Path
 from typing import Dict, List, Optional, Sequence
 
 
@@ -16,28 +18,45 @@ def _table(rows: List[List[str]], right: Sequence[bool]) -> List[str]:
     return out
 
 
-def summary(name: str, patterns: Dict[str, object], seconds: float, commanded: Optional[int]) -> str:
-    """The summary printed by ``gait generate``: one row per pattern, then every pass."""
+def _steps(commanded: Optional[Dict[str, int]], label: str) -> str:
+    if commanded is None or label not in commanded:
+        return "-"
+    return str(commanded[label])
+
+
+def summary(
+    name: str,
+    patterns: Dict[str, object],
+    seconds: float,
+    commanded: Optional[Dict[str, int]] = None,
+) -> str:
+    """The summary printed by ``gait generate``: one row per pattern (``steps`` are the
+    commanded steps of the whole walk, without the planner's capture and closing steps),
+    then the errors of every pass (for a regenerated pattern, over its regenerated
+    samples)."""
     lines = [f"scenario {name}: {len(patterns)} pattern(s) in {1e3 * seconds:.1f} ms"]
-    rows = [["pattern", "steps", "footsteps", "duration", "samples", "passes", "max ZMP error", "converged"]]
+    rows = [["pattern", "steps", "footsteps", "duration", "samples", "regenerated from",
+             "passes", "max ZMP error", "converged"]]
     for label, pat in patterns.items():
-        steps = str(commanded) if commanded is not None else "-"
+        cp = pat.connection
         rows.append(
             [
                 label,
-                steps,
+                _steps(commanded, label),
                 str(len(pat.footsteps)),
                 f"{pat.t[-1] - pat.t[0]:.2f} s",
                 f"{len(pat)} x {1e3 * pat.dt:g} ms",
+                "-" if cp is None else f"t = {cp.time:.2f} s (step {cp.step}, {cp.swing} foot up)",
                 str(len(pat.passes) - 1),
                 f"{1e3 * pat.passes[-1].max_error:.3f} mm",
                 "yes" if pat.converged else "NO",
             ]
         )
-    lines += _table(rows, [False, True, True, True, True, True, True, False])
+    lines += _table(rows, [False, True, True, True, True, False, True, True, False])
     for label, pat in patterns.items():
         lines.append("")
-        lines.append(f"  {label}: multibody ZMP error per pass")
+        scope = " (regenerated samples)" if pat.connection is not None else ""
+        lines.append(f"  {label}: multibody ZMP error per pass{scope}")
         rows = [["pass", "max", "rms", ""]]
         for k, p in enumerate(pat.passes):
             rows.append(
@@ -52,25 +71,42 @@ def summary(name: str, patterns: Dict[str, object], seconds: float, commanded: O
     return "\n".join(lines)
 
 
+def _commanded_steps(scenario, patterns: Dict[str, object]) -> Dict[str, int]:
+    """Commanded steps of each pattern's whole walk: a regeneration keeps the steps before
+    the one in progress and walks its own command from there."""
+    out = {"base": len(scenario.command)}
+    for label, _, command in scenario.regenerations:
+        pat = patterns.get(label)
+        if pat is not None and pat.connection is not None:
+            out[label] = pat.connection.step + len(command)
+    return out
+
+
+def _parent(path: str) -> None:
+    """Creates the directory an output file goes into."""
+    Path(path).expanduser().resolve().parent.mkdir(parents=True, exist_ok=True)
+
+
 def _cmd_generate(args: argparse.Namespace) -> int:
     import gait
 
     robot = gait.Robot.load(args.robot)
-    scenario = gait.load_scenario(args.scenario)
+    scenario = gait.Scenario.load(args.scenario)
     generator = gait.Generator(robot, dt=args.dt)
     t0 = time.perf_counter()
     patterns = scenario.run(generator)
     seconds = time.perf_counter() - t0
-    command = getattr(scenario, "command", None)
-    print(summary(scenario.name, patterns, seconds, len(command) if command is not None else None))
+    print(summary(scenario.name, patterns, seconds, _commanded_steps(scenario, patterns)))
     final = list(patterns.values())[-1]
     if args.output:
+        _parent(args.output)
         final.save_mcap(args.output, robot=robot)
-        print(f"wrote {args.output}")
+        print(f"wrote {args.output} ({list(patterns)[-1]})")
     if args.plot:
         from . import plot
 
-        plot.overview(list(patterns.values()), labels=list(patterns.keys()), path=args.plot)
+        _parent(args.plot)
+        plot.scenario_figure(patterns, path=args.plot)
         print(f"wrote {args.plot}")
     return 0
 
@@ -78,8 +114,10 @@ def _cmd_generate(args: argparse.Namespace) -> int:
 def _cmd_scenarios(args: argparse.Namespace) -> int:
     import gait
 
-    for name in gait.bundled_scenarios():
-        print(f"{name:14s} {gait.load_scenario(name).description}")
+    names = gait.Scenario.bundled()
+    width = max((len(n) for n in names), default=0)
+    for name in names:
+        print(f"{name:{width}s}  {gait.Scenario.load(name).description}")
     return 0
 
 
@@ -88,11 +126,15 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="gait", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     g = sub.add_parser("generate", help="generate a scenario's patterns")
-    g.add_argument("scenario", help="a bundled scenario name (see `gait scenarios`)")
+    g.add_argument("scenario", help="a bundled scenario name (see `gait scenarios`) or a scenario TOML file")
     g.add_argument("--robot", default="gaitbot", help="robot description (bundled name or TOML path)")
     g.add_argument("--dt", type=float, default=0.01, help="sampling period (s)")
-    g.add_argument("-o", "--output", help="write the final pattern as MCAP (for Foxglove)")
-    g.add_argument("--plot", help="write an overview figure (PNG, PDF, SVG)")
+    g.add_argument("-o", "--output", help="write the last pattern as MCAP (for Foxglove)")
+    g.add_argument(
+        "--plot",
+        help="write the scenario's figure (PNG, PDF, SVG): the overview of a single walk, or the "
+        "top view of all patterns and the ZMP per pass of the last one around its connection",
+    )
     g.set_defaults(func=_cmd_generate)
     s = sub.add_parser("scenarios", help="list the bundled scenarios")
     s.set_defaults(func=_cmd_scenarios)

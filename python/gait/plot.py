@@ -15,7 +15,16 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from . import Pattern
 
-__all__ = ["overview", "top_view", "zmp_passes", "time_plot"]
+__all__ = [
+    "overview",
+    "top_view",
+    "zmp_passes",
+    "zmp_passes_xy",
+    "time_plot",
+    "walk_top_view",
+    "scenario_top_view",
+    "scenario_figure",
+]
 
 
 def _pyplot():
@@ -242,4 +251,332 @@ def overview(
     ax_err.grid(True, which="both", axis="y", lw=0.3)
     ax_err.legend(fontsize=7)
     ax_err.set_title("ZMP error per pass", fontsize=10)
+    return _finish(fig, path)
+
+
+# --- Figures after the paper (Figs. 3, 5 and 8) and of scenarios ------------------------------
+
+#: Colours of the patterns of a scenario figure: the base walk first, then the regenerations.
+_PATTERN_COLOURS = ["#404040", "#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e"]
+
+
+def _com_of(pat: "Pattern", com: str) -> np.ndarray:
+    if com == "lipm":
+        return np.asarray(pat.com_lipm)
+    if com == "multibody":
+        return np.asarray(pat.com)
+    raise ValueError(f"com must be 'lipm' or 'multibody', got {com!r}")
+
+
+def _com_label(com: str) -> str:
+    return "CoM (LIPM, stage 1)" if com == "lipm" else "CoM (multibody)"
+
+
+def _footprint(ax, step, length: float, width: float, *, colour: str, fill: bool, label=None,
+               ls: str = "-") -> None:
+    from matplotlib.patches import Rectangle
+
+    x, y = float(step.position[0]), float(step.position[1])
+    ax.add_patch(
+        Rectangle(
+            (x - length / 2, y - width / 2), length, width,
+            facecolor=colour if fill else "none", edgecolor=colour,
+            alpha=0.22 if fill else 0.95, lw=1.0 if fill else 1.4, ls=ls, label=label,
+        )
+    )
+    if fill:  # a crisp outline over the translucent fill
+        ax.add_patch(
+            Rectangle((x - length / 2, y - width / 2), length, width, facecolor="none",
+                      edgecolor=colour, lw=0.8, ls=ls)
+        )
+
+
+def walk_top_view(
+    pattern: "Pattern",
+    *,
+    com: str = "lipm",
+    zmp: bool = True,
+    path: Optional[str] = None,
+    title: Optional[str] = None,
+) -> "Figure":
+    """Top view of one walk like the paper's Fig. 3: the numbered footprints (soles at their
+    placements, left blue, right red), the CoM (the stage-1 pendulum's by default, or
+    ``com="multibody"``) and, with ``zmp``, the ZMP reference."""
+    plt = _pyplot()
+    length, width = pattern.sole_size
+    fs = pattern.footsteps
+    xs = np.array([f.position[0] for f in fs])
+    span = float(xs.max() - xs.min()) + length
+    fig, ax = plt.subplots(figsize=(min(16.0, 3.0 + 5.0 * span), 4.0), constrained_layout=True)
+    for i, step in enumerate(fs):
+        c = _SIDE_COLOURS[step.side]
+        _footprint(ax, step, length, width, colour=c, fill=True,
+                   label=f"{step.side} footprint" if i < 2 else None)
+        y = float(step.position[1])
+        ax.text(float(step.position[0]), y + np.sign(y) * (width / 2 + 0.008), str(i),
+                ha="center", va="bottom" if y > 0 else "top", fontsize=7, color=c)
+    if zmp:
+        ref = np.asarray(pattern.zmp_reference)
+        ax.plot(ref[:, 0], ref[:, 1], color="k", lw=0.8, ls="--", alpha=0.7, label="ZMP reference")
+    c = _com_of(pattern, com)
+    ax.plot(c[:, 0], c[:, 1], color="#f0a30a", lw=2.0, label=_com_label(com))
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_ylim(-0.24, 0.30)
+    ax.grid(True, lw=0.3)
+    ax.legend(loc="upper left", fontsize=8, ncol=4, framealpha=0.9)
+    duration = float(pattern.t[-1] - pattern.t[0])
+    ax.set_title(title or f"{pattern.robot_name}: {len(fs) - 2} steps, {duration:.2f} s — top view")
+    return _finish(fig, path)
+
+
+def _split(patterns, labels):
+    if isinstance(patterns, dict):
+        labels = list(patterns.keys()) if labels is None else list(labels)
+        patterns = list(patterns.values())
+    elif not isinstance(patterns, (list, tuple)):
+        patterns = [patterns]
+    else:
+        patterns = list(patterns)
+    labels = list(labels) if labels is not None else [f"pattern {i}" for i in range(len(patterns))]
+    return patterns, labels
+
+
+def _number(ax, step, index: int, width: float, colour: str, inner: bool = False) -> None:
+    y = float(step.position[1])
+    side = -np.sign(y) if inner else np.sign(y)
+    offset = (width / 2 - 0.022) if inner else (width / 2 + 0.008)
+    ax.text(float(step.position[0]), y + side * offset, str(index), ha="center",
+            va="bottom" if side > 0 else "top", fontsize=6.5, color=colour, clip_on=True)
+
+
+def _draw_walk(ax, pat, label: str, colour: str, com: str) -> None:
+    """A pattern from standing: filled, numbered footprints and its CoM."""
+    length, width = pat.sole_size
+    for i, step in enumerate(pat.footsteps):
+        side_c = _SIDE_COLOURS[step.side]
+        _footprint(ax, step, length, width, colour=side_c, fill=True,
+                   label=(f"{step.side} footprint" if i < 2 else None))
+        _number(ax, step, i, width, side_c)
+    c = _com_of(pat, com)
+    ax.plot(c[:, 0], c[:, 1], color=colour, lw=1.8, label=f"{label}: {_com_label(com)}")
+
+
+def _draw_regenerated(ax, pat, label: str, colour: str, com: str, reference,
+                      reference_label: str) -> None:
+    """A regenerated pattern: the footprints before the connection filled, the new ones
+    outlined in its colour (numbers inside), its CoM from the connection, and the pattern
+    ``reference`` it departs from (thin grey, its footprints still to come dashed)."""
+    length, width = pat.sole_size
+    cp = pat.connection
+    c = _com_of(pat, com)
+    if reference is not None:
+        rc = _com_of(reference, com)
+        ax.plot(rc[cp.sample:, 0], rc[cp.sample:, 1], color="#777777", lw=1.0, ls="--",
+                label=f"{reference_label} walked on: CoM")
+        for i, step in enumerate(reference.footsteps[cp.support_footstep + 1:]):
+            _footprint(ax, step, length, width, colour="#9a9a9a", fill=False, ls=":",
+                       label=(f"{reference_label} walked on: footprints" if i == 0 else None))
+    for i, step in enumerate(pat.footsteps):
+        if i <= cp.support_footstep:
+            side_c = _SIDE_COLOURS[step.side]
+            _footprint(ax, step, length, width, colour=side_c, fill=True,
+                       label=(f"{step.side} footprint" if i < 2 else None))
+            _number(ax, step, i, width, side_c)
+        else:
+            _footprint(ax, step, length, width, colour=colour, fill=False,
+                       label=(f"{label}: new footprints" if i == cp.support_footstep + 1 else None))
+            _number(ax, step, i, width, colour, inner=True)
+    ax.plot(c[:cp.sample + 1, 0], c[:cp.sample + 1, 1], color="#404040", lw=1.8,
+            label=f"CoM up to the connection")
+    ax.plot(c[cp.sample:, 0], c[cp.sample:, 1], color=colour, lw=2.0,
+            label=f"{label}: CoM from the connection")
+    ax.plot(c[cp.sample, 0], c[cp.sample, 1], "o", ms=6, mfc="white", mec=colour, mew=1.8,
+            zorder=5, label=f"connection, t = {cp.time:.2f} s ({cp.swing} foot in the air)")
+
+
+def _draw_scenario_top(ax, patterns, labels, com: str) -> None:
+    """All patterns on one axis (for :func:`scenario_figure`): the patterns from standing,
+    and each regenerated one departing from the pattern before it."""
+    for k, (pat, label) in enumerate(zip(patterns, labels)):
+        colour = _PATTERN_COLOURS[k % len(_PATTERN_COLOURS)]
+        if pat.connection is None:
+            _draw_walk(ax, pat, label, colour, com)
+        else:
+            cp = pat.connection
+            length, width = pat.sole_size
+            for i, step in enumerate(pat.footsteps[cp.support_footstep + 1:]):
+                _footprint(ax, step, length, width, colour=colour, fill=False,
+                           label=(f"{label}: new footprints" if i == 0 else None))
+                _number(ax, step, cp.support_footstep + 1 + i, width, colour, inner=True)
+            c = _com_of(pat, com)
+            ax.plot(c[cp.sample:, 0], c[cp.sample:, 1], color=colour, lw=2.0,
+                    label=f"{label}: CoM from the connection")
+            ax.plot(c[cp.sample, 0], c[cp.sample, 1], "o", ms=6, mfc="white", mec=colour,
+                    mew=1.8, zorder=5, label=f"{label}: connection, t = {cp.time:.2f} s")
+
+
+def scenario_top_view(
+    patterns,
+    *,
+    labels: Optional[Sequence[str]] = None,
+    com: str = "lipm",
+    path: Optional[str] = None,
+    title: Optional[str] = None,
+    xlim: Optional[Tuple[float, float]] = None,
+) -> "Figure":
+    """Top views of a walk and its regenerations like the paper's Fig. 5, one panel per
+    pattern, stacked on a common ``x`` axis (aspect 1:1). ``patterns`` is a list (or
+    ``{label: pattern}``, e.g. ``Scenario.run``'s result). A pattern from standing shows its
+    numbered footprints (left blue, right red) and CoM; a regenerated pattern shows the
+    footprints before its connection filled, its new ones outlined (numbered inside), its
+    CoM before (grey) and after (its colour) the connection (circle), and, thin and grey,
+    how the first pattern would have gone on. The CoM is the stage-1 pendulum's unless
+    ``com="multibody"``."""
+    plt = _pyplot()
+    patterns, labels = _split(patterns, labels)
+    xs = np.concatenate([[f.position[0] for f in p.footsteps] for p in patterns])
+    lo, hi = (float(xs.min()) - 0.15, float(xs.max()) + 0.15) if xlim is None else xlim
+    n = len(patterns)
+    width_in = min(16.0, 2.0 + 5.5 * (hi - lo))
+    fig, axes = plt.subplots(n, 1, figsize=(width_in, 0.6 + n * (0.62 * width_in * 0.56 / (hi - lo) + 0.35)),
+                             sharex=True, squeeze=False, constrained_layout=True)
+    first = patterns[0]
+    for k, (ax, pat, label) in enumerate(zip(axes[:, 0], patterns, labels)):
+        colour = _PATTERN_COLOURS[k % len(_PATTERN_COLOURS)]
+        if pat.connection is None:
+            _draw_walk(ax, pat, label, colour, com)
+            info = f"{len(pat.footsteps) - 2} steps, {float(pat.t[-1]):.2f} s"
+        else:
+            _draw_regenerated(ax, pat, label, colour, com, first if first is not pat else None,
+                              labels[0])
+            cp = pat.connection
+            info = (f"regenerated at t = {cp.time:.2f} s, step {cp.step} in progress; "
+                    f"{len(pat.footsteps) - 2} steps, {float(pat.t[-1]):.2f} s")
+        ax.set_aspect("equal")
+        ax.set_xlim(lo, hi)
+        ax.set_ylim(-0.26, 0.36)
+        ax.set_ylabel("y (m)")
+        ax.grid(True, lw=0.3)
+        ax.legend(loc="upper left", fontsize=7, ncol=4, framealpha=0.92)
+        ax.set_title(f"{label}: {info}", fontsize=10, loc="left")
+    axes[-1, 0].set_xlabel("x (m)")
+    fig.suptitle(title or f"{first.robot_name}: top views of " + ", ".join(labels))
+    return _finish(fig, path)
+
+
+def _window_of(pattern: "Pattern", window: Optional[Tuple[float, float]]) -> np.ndarray:
+    t = np.asarray(pattern.t)
+    if window is None:
+        return np.ones_like(t, dtype=bool)
+    return (t >= window[0]) & (t <= window[1])
+
+
+def _draw_passes(axes, pattern: "Pattern", sel: np.ndarray, *, legend: bool) -> None:
+    """ZMP x, y and the error norm of every pass over the samples ``sel`` on three axes."""
+    t = np.asarray(pattern.t)
+    ref = np.asarray(pattern.zmp_reference)
+    per_pass = np.asarray(pattern.zmp_passes)
+    cmap = _pyplot().get_cmap("viridis")
+    n = per_pass.shape[0]
+    regen = pattern.connection is not None
+    for i, ax in enumerate(axes[:2]):
+        ax.plot(t[sel], ref[sel, i], color="k", lw=2.2, label="ZMP reference")
+    for k in range(n):
+        colour = "#d62728" if k == 0 else cmap(0.9 * (k - 1) / max(1, n - 2))
+        s = pattern.passes[k]
+        scope = " (regenerated samples)" if regen and k == 0 else ""
+        label = (f"pass {k}{' unfiltered' if k == 0 else ''}: max {1e3 * s.max_error:.1f} mm, "
+                 f"RMS {1e3 * s.rms_error:.2f} mm{scope}")
+        for i, ax in enumerate(axes[:2]):
+            ax.plot(t[sel], per_pass[k, sel, i], color=colour, lw=1.0 if k else 0.9,
+                    alpha=0.95, label=label if i == 0 else None)
+        err = 1e3 * np.linalg.norm(per_pass[k] - ref, axis=1)
+        axes[2].plot(t[sel], np.maximum(err[sel], 1e-4), color=colour, lw=0.9)
+    if pattern.connection is not None:
+        tc = pattern.connection.time
+        for ax in axes:
+            if t[sel][0] <= tc <= t[sel][-1]:
+                ax.axvline(tc, color="#555555", lw=0.9, ls=":",
+                           label="connection" if ax is axes[0] else None)
+    axes[0].set_ylabel("ZMP x (m)")
+    axes[1].set_ylabel("ZMP y (m)")
+    axes[2].set_ylabel("|multibody - ref| (mm)")
+    axes[2].set_yscale("log")
+    axes[2].set_ylim(1e-2, 300)
+    axes[2].axhline(1.0, color="k", lw=0.6, ls="--")
+    axes[2].set_xlabel("t (s)")
+    for ax in axes:
+        ax.grid(True, lw=0.3)
+    if legend:
+        fig = axes[0].get_figure()
+        fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncol=4,
+                   fontsize=8, frameon=False)
+
+
+def zmp_passes_xy(
+    pattern: "Pattern",
+    *,
+    window: Optional[Tuple[float, float]] = None,
+    zoom: Optional[Tuple[float, float]] = None,
+    path: Optional[str] = None,
+    title: Optional[str] = None,
+) -> "Figure":
+    """The ZMP reference and the multibody ZMP of every filter pass, ``x`` and ``y``, and
+    each pass's error against the reference (log scale; the dashed line is 1 mm), like the
+    paper's Fig. 8. ``window`` limits the left column, ``zoom`` adds a right column over a
+    shorter window. Pass 0 is the unfiltered pattern (waist on the LIPM CoM). For a
+    regenerated pattern the statistics in the legend cover the regenerated samples and a
+    dotted line marks the connection."""
+    plt = _pyplot()
+    cols = 2 if zoom is not None else 1
+    fig, axes = plt.subplots(
+        3, cols, figsize=(7.0 * cols + 1.0, 8.0), sharex="col", squeeze=False,
+        gridspec_kw={"height_ratios": [1, 1, 0.8]}, constrained_layout=True,
+    )
+    _draw_passes(axes[:, 0], pattern, _window_of(pattern, window), legend=True)
+    if zoom is not None:
+        _draw_passes(axes[:, 1], pattern, _window_of(pattern, zoom), legend=False)
+        axes[0, 1].set_title(f"zoom: {zoom[0]:.2f} to {zoom[1]:.2f} s", fontsize=10)
+        for i in range(2):  # mark the zoom on the full view
+            axes[i, 0].axvspan(zoom[0], zoom[1], color="#999999", alpha=0.12, lw=0)
+    fig.suptitle(title or f"{pattern.robot_name}: ZMP reference and multibody ZMP per filter pass")
+    return _finish(fig, path)
+
+
+def scenario_figure(
+    patterns,
+    *,
+    labels: Optional[Sequence[str]] = None,
+    path: Optional[str] = None,
+    title: Optional[str] = None,
+    before: float = 1.0,
+    after: float = 2.5,
+) -> "Figure":
+    """The figure of a scenario with regenerations (what ``gait generate --plot`` draws for
+    one): the top view of all its patterns (as :func:`scenario_top_view`) above the ZMP
+    reference and multibody ZMP of every pass of the last pattern from ``before`` seconds
+    before its connection to ``after`` seconds after it. A scenario without regenerations
+    gets :func:`overview`."""
+    patterns, labels = _split(patterns, labels)
+    last = patterns[-1]
+    if last.connection is None:
+        return overview(patterns, labels=labels, path=path, title=title)
+    plt = _pyplot()
+    fig = plt.figure(figsize=(13, 11), constrained_layout=True)
+    grid = fig.add_gridspec(4, 1, height_ratios=[1.35, 1, 1, 0.8])
+    ax_top = fig.add_subplot(grid[0])
+    _draw_scenario_top(ax_top, patterns, labels, "lipm")
+    ax_top.set_aspect("equal", adjustable="datalim")
+    ax_top.set_xlabel("x (m)")
+    ax_top.set_ylabel("y (m)")
+    ax_top.grid(True, lw=0.3)
+    ax_top.legend(loc="upper left", fontsize=7, ncol=3, framealpha=0.92)
+    ax_top.set_title(title or f"{last.robot_name}: " + ", ".join(labels) + " — top view")
+    axes = [fig.add_subplot(grid[1])]
+    axes += [fig.add_subplot(grid[i], sharex=axes[0]) for i in (2, 3)]
+    tc = last.connection.time
+    _draw_passes(axes, last, _window_of(last, (tc - before, tc + after)), legend=True)
+    axes[0].set_title(f"{labels[-1]}: ZMP per filter pass around the connection", fontsize=10)
     return _finish(fig, path)
