@@ -55,7 +55,7 @@ def main() -> None:
     zoom = (step.touchdown - 0.3, step.touchdown + 1.9)
     plot.zmp_passes_xy(
         regular, zoom=zoom, path=str(out / "fig8_regular_zmp_passes.png"),
-        title=f"Regular walk (paper Fig. 8): ZMP reference and multibody ZMP per filter pass",
+        title="Regular walk (paper Fig. 8): ZMP reference and multibody ZMP per filter pass",
     )
 
     # Fig. 5: the three scenarios.

@@ -389,7 +389,7 @@ def _draw_regenerated(ax, pat, label: str, colour: str, com: str, reference,
                        label=(f"{label}: new footprints" if i == cp.support_footstep + 1 else None))
             _number(ax, step, i, width, colour, inner=True)
     ax.plot(c[:cp.sample + 1, 0], c[:cp.sample + 1, 1], color="#404040", lw=1.8,
-            label=f"CoM up to the connection")
+            label="CoM up to the connection")
     ax.plot(c[cp.sample:, 0], c[cp.sample:, 1], color=colour, lw=2.0,
             label=f"{label}: CoM from the connection")
     ax.plot(c[cp.sample, 0], c[cp.sample, 1], "o", ms=6, mfc="white", mec=colour, mew=1.8,
