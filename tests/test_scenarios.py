@@ -206,8 +206,12 @@ def test_regenerate_keeps_the_old_pattern_before_the_connection(regular, generat
 
 
 def test_regenerating_the_same_walk_reproduces_it(regular, generator) -> None:
+    # The join's least-squares fix changes the first samples after a join on purpose; without
+    # it the continuation is exact.
+    exact = gait.Generator(generator.robot, **{**generator.config, "join_fix": False})
+    regular = exact.generate(gait.WalkCommand.uniform(steps=14, step_length=0.15, step_width=0.19, apex_velocity=0.082))
     rest = gait.WalkCommand.uniform(steps=8, step_length=0.15, step_width=0.19, apex_velocity=0.082)
-    again = generator.regenerate(regular, STOP_AT, rest)
+    again = exact.regenerate(regular, STOP_AT, rest)
     assert len(again) == len(regular)
     # Round-off (measured: 1.4e-12 m, the x drift of the restarted pendulum over 12 s).
     for name in ("com_lipm", "left_foot", "right_foot", "zmp_reference", "waist", "com", "zmp_multibody", "q"):

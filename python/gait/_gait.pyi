@@ -265,12 +265,15 @@ class Generator:
         max_duration: float = 40.0,
         max_steps: int = 64,
         strict: bool = False,
+        join_fix: bool = True,
     ) -> "Generator":
         """Times in seconds, lengths in metres. ``qe``, ``qx``, ``r``: preview-control
         weights (Kajita 2003); ``tolerance``: largest multibody ZMP error (m) at which the
         filter stops; ``max_passes``: most filter passes (1 to 100); ``max_duration``,
         ``max_steps``: the longest pattern and command the buffers are sized for;
-        ``strict``: raise ConvergenceError instead of returning an unconverged pattern.
+        ``strict``: raise ConvergenceError instead of returning an unconverged pattern;
+        ``join_fix``: the least-squares fix of a regenerated pattern's first samples after
+        the join (off, regenerating with the old command reproduces the old pattern).
 
         Raises ParameterError for an invalid value.
         """
