@@ -38,10 +38,10 @@
 //! # Limitations
 //! * The largest multibody ZMP error of a regenerated pattern sits in the first samples
 //!   after `k_c`: the waist before `k_c` is fixed, so the filter can only start compensating
-//!   the new swing's disturbance at `k_c`, and the preview servo's optimal start puts a jerk
-//!   at `k_c` whose ZMP error later passes cannot remove (on the bundled robot ~30 to 55 mm
-//!   at one or two samples for the paper's scenarios, RMS under 2 mm). Connecting earlier,
-//!   or a smaller change, makes it smaller.
+//!   the new swing's disturbance at `k_c`. The preview servo alone leaves ~30 to 55 mm there
+//!   on the bundled robot; the filter's join fix (`FilterConfig::join_fix`, see
+//!   `docs/method.md`) brings the paper's scenarios to 2.6 and 2.8 mm after 5 passes, and
+//!   200 random regenerations to a median of 1.9 mm, worst 6.9 mm.
 //! * Only the LIPM state, the feet and the filter states are continued: the command of the
 //!   old pattern is not needed, but a regeneration cannot change the past (a connection in a
 //!   double support, when the pendulum changes support, is refused).
