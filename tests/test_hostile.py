@@ -74,7 +74,7 @@ def test_bad_commands() -> None:
         (dict(dt=0.0), "dt = 0 is invalid"),
         (dict(dt=math.nan), "dt = nan is not finite"),
         (dict(dt="fast"), "dt must be a real number \\(s\\), got str 'fast'"),
-        (dict(max_passes=0), "max_passes = 0 is invalid"),
+        (dict(max_passes=101), "max_passes = 101 is invalid"),
         (dict(max_passes=-3), "max_passes = -3 is negative"),
         (dict(max_passes=1.5), "max_passes must be an integer"),
         (dict(max_duration=1e9), "samples is more than"),

@@ -251,7 +251,8 @@ class Generator:
     ) -> "Generator":
         """Times in seconds, lengths in metres. ``qe``, ``qx``, ``r``: preview-control
         weights (Kajita 2003); ``tolerance``: largest multibody ZMP error (m) at which the
-        filter stops; ``max_passes``: most filter passes (1 to 100); ``max_duration``,
+        filter stops; ``max_passes``: most filter passes (0 to 100; 0 gives the unfiltered
+        stage-1 pattern, pass 0, the waist on the LIPM CoM); ``max_duration``,
         ``max_steps``: the longest pattern and command the buffers are sized for;
         ``strict``: raise ConvergenceError instead of returning an unconverged pattern.
 

@@ -54,7 +54,8 @@ pub struct FilterConfig {
     pub horizon: f64,
     /// Largest multibody ZMP error (m) at which the passes stop. Default 1e-3.
     pub tolerance: f64,
-    /// Most filter passes (pass 0, the unfiltered pattern, not counted). Default 5.
+    /// Most filter passes (pass 0, the unfiltered pattern, not counted). Default 5; 0 stops
+    /// after pass 0 (stage 1 only: the waist on the LIPM CoM, for comparison).
     pub max_passes: usize,
     /// How the preview sum is evaluated. Default [`PreviewSum::Recursive`] (cost independent
     /// of the horizon; equal to the windowed form within the gains' tail, see
@@ -339,11 +340,11 @@ impl DynamicsFilter {
                 expected: "a finite number > 0 (m)",
             });
         }
-        if config.max_passes == 0 || config.max_passes > 50 {
+        if config.max_passes > 50 {
             return Err(FilterError::Parameter {
                 name: "max_passes",
                 value: config.max_passes as f64,
-                expected: "between 1 and 50",
+                expected: "between 0 (stage 1 only) and 50",
             });
         }
         if !waist_offset.iter().all(|x| x.is_finite()) {
@@ -469,6 +470,13 @@ impl DynamicsFilter {
         }
         let stats = self.evaluate(model, whole_body, wd, input, out, 0, &mut on_state)?;
         out.passes.push(stats);
+        if self.config.max_passes == 0 {
+            // Stage 1 only: the pattern is pass 0. No pass-1 controller states exist.
+            out.start_x[..n].fill(PreviewState::default());
+            out.start_y[..n].fill(PreviewState::default());
+            out.converged = stats.max_error <= self.config.tolerance;
+            return Ok(());
+        }
 
         // Pass 1 (eq. 13): the multibody ZMP error of the current sample in the integral.
         let sc = &mut self.scratch;

@@ -116,9 +116,9 @@ impl Generator {
             strict: boolean_or(C, "strict", strict, d.strict)?,
             swing_limits: d.swing_limits,
         };
-        if config.filter.max_passes == 0 || config.filter.max_passes > 100 {
+        if config.filter.max_passes > 100 {
             return Err(parameter_error(format!(
-                "{C}: max_passes = {} is invalid; expected 1 to 100 filter passes",
+                "{C}: max_passes = {} is invalid; expected 0 (stage 1 only) to 100 filter passes",
                 config.filter.max_passes
             )));
         }

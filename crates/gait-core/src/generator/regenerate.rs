@@ -49,6 +49,8 @@ impl Generator {
             && !old.passes.is_empty()
             && old.zmp_passes.len() == n * old.passes.len()
             && old.passes.len() <= self.config.filter.max_passes + 1
+            // a stage-1-only pattern (pass 0 alone) has no filter states to continue
+            && (old.passes.len() >= 2) == (self.config.filter.max_passes >= 1)
             && old.corrections_x.len() == n * old.correction_gains.len()
             && old.corrections_y.len() == n * old.correction_gains.len();
         if !consistent {
