@@ -1,19 +1,18 @@
-"""Tests of gait.sim, the MuJoCo replay of a pattern, on a standing sway built here.
+"""Tests of gait.sim, the MuJoCo replay of a pattern.
 
-The generator is not needed: ``gait._sim_testing.standing_sway`` builds a pattern of gaitbot
-standing on both soles while the waist sways and leans (leg joints from Pinocchio IK, exact
-velocities and accelerations, reference ZMP = Pinocchio's multibody ZMP). Replaying it with
-the joints driven exactly (``ideal``) must reproduce that ZMP as the measured CoP: this checks
-the whole chain (model import, state conversions, joint mapping, interpolation, contact,
-measurement) against an independent reference (Pinocchio).
+Two kinds of patterns. ``gait._sim_testing`` builds patterns of gaitbot without the generator
+(a standing sway, a foot lift: leg joints from Pinocchio IK, exact velocities and
+accelerations, reference ZMP = Pinocchio's multibody ZMP); replaying them with the joints
+driven exactly (``ideal``) must reproduce that ZMP as the measured CoP, which checks the
+whole chain (model import, state conversions, joint mapping, interpolation, contact,
+measurement) against an independent reference. Then a 4-step walk of the generator, filtered
+and unfiltered (stage 1 only, ``max_passes=0``), in both modes. The full scenarios run from
+``scripts/validate_sim.py`` (results in ``docs/sim.md``).
 """
 from __future__ import annotations
 
-import importlib
 import math
-import sys
 import tomllib
-import types
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -23,33 +22,13 @@ import pytest
 pytest.importorskip("mujoco")
 pin = pytest.importorskip("pinocchio")
 
+import gait  # noqa: E402
+from gait import _sim_testing as simtest  # noqa: E402
+from gait import cli, sim  # noqa: E402
+
 ROOT = Path(__file__).resolve().parent.parent
 URDF = ROOT / "models" / "gaitbot.urdf"
 TOML = ROOT / "models" / "gaitbot.toml"
-
-
-def _import_sim():
-    """gait.sim and gait._sim_testing; without loading gait/__init__ (and gait._gait) if the
-    compiled package is not built yet. The sim modules are pure Python by design."""
-    try:
-        import gait  # noqa: F401
-        return importlib.import_module("gait.sim"), importlib.import_module("gait._sim_testing")
-    except ImportError:
-        pass
-    saved = sys.modules.get("gait")
-    stub = types.ModuleType("gait")
-    stub.__path__ = [str(ROOT / "python" / "gait")]
-    sys.modules["gait"] = stub
-    try:
-        return importlib.import_module("gait.sim"), importlib.import_module("gait._sim_testing")
-    finally:
-        if saved is None:
-            del sys.modules["gait"]
-        else:
-            sys.modules["gait"] = saved
-
-
-sim, simtest = _import_sim()
 
 
 @pytest.fixture(scope="module")
@@ -223,7 +202,8 @@ def test_wrong_joint_count_is_a_clear_error(sway, desc):
                           zmp_reference=sway.zmp_reference, zmp_multibody=sway.zmp_multibody)
     with pytest.raises(sim.SimError, match=r"29 joints.*30 joints.*\(201, 37\)"):
         sim.simulate(bad, urdf_path=URDF, description=desc)
-    assert issubclass(sim.SimError, ValueError)
+    assert issubclass(sim.SimError, ValueError) and issubclass(sim.SimError, gait.ParameterError)
+    assert issubclass(sim.SimError, gait.GaitError)
 
 
 def test_not_a_pattern_is_a_clear_error(desc, sway):
@@ -237,14 +217,120 @@ def test_not_a_pattern_is_a_clear_error(desc, sway):
 
 
 def test_cli_prints_the_table_and_plots(sway, tmp_path, capsys):
-    """``main`` (the future ``gait simulate``) on a pattern saved as .npz."""
+    """``gait simulate FILE.npz`` on a pattern saved with ``sim.save_pattern``."""
     pytest.importorskip("matplotlib")
     npz = tmp_path / "sway.npz"
-    np.savez(npz, dt=sway.dt, t=sway.t, q=sway.q, v=sway.v, a=sway.a,
-             zmp_reference=sway.zmp_reference, zmp_multibody=sway.zmp_multibody)
+    sim.save_pattern(SimpleNamespace(dt=sway.dt, t=sway.t, q=sway.q, v=sway.v, a=sway.a,
+                                     zmp_reference=sway.zmp_reference,
+                                     zmp_multibody=sway.zmp_multibody, robot_name="gaitbot"), npz)
     png = tmp_path / "cop.png"
-    assert sim.main([str(npz), "--robot", str(TOML), "--mode", "ideal", "--plot", str(png)]) == 0
+    assert cli.main(["simulate", str(npz), "--mode", "ideal", "--plot", str(png)]) == 0
     out = capsys.readouterr().out
     assert "multibody ZMP" in out and "fell: no" in out
     assert png.stat().st_size > 1000
-    assert sim.main([str(tmp_path / "missing.npz"), "--robot", str(TOML)]) == 2
+    assert cli.main(["simulate", str(tmp_path / "missing.npz"), "--robot", str(TOML)]) == 2
+    assert "pattern file not found" in capsys.readouterr().err
+    text = tmp_path / "notes.npz"
+    text.write_text("not a pattern")
+    assert cli.main(["simulate", str(text)]) == 2
+    assert "is not a pattern file" in capsys.readouterr().err
+    other = tmp_path / "other.npz"
+    np.savez(other, x=np.zeros(3))
+    with pytest.raises(sim.SimError, match=r"not a pattern file: it has no dt, t, q, v, a, zmp_reference"):
+        sim.load_pattern(other)
+
+
+# --------------------------------------------------------------------------------------------
+# A 4-step walk of the generator, filtered and unfiltered
+# --------------------------------------------------------------------------------------------
+
+WALK = dict(steps=4, step_length=0.15, step_width=0.19, apex_velocity=0.082)
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return gait.Robot.load("gaitbot")
+
+
+@pytest.fixture(scope="module")
+def walk(robot):
+    return gait.Generator(robot).generate(gait.WalkCommand.uniform(**WALK))
+
+
+@pytest.fixture(scope="module")
+def unfiltered(robot):
+    """Stage 1 only: the waist on the LIPM CoM (pass 0 of the filter)."""
+    return gait.Generator(robot, max_passes=0).generate(gait.WalkCommand.uniform(**WALK))
+
+
+@pytest.fixture(scope="module")
+def walk_ideal(walk):
+    return sim.simulate(walk, mode="ideal")  # the robot from the pattern
+
+
+def test_the_unfiltered_pattern_is_pass_0(walk, unfiltered):
+    assert len(unfiltered.passes) == 1 and len(walk.passes) > 2
+    np.testing.assert_array_equal(unfiltered.zmp_multibody, walk.zmp_passes[0])
+    np.testing.assert_array_equal(unfiltered.zmp_reference, walk.zmp_reference)
+
+
+def test_ideal_walk_follows_the_reference_zmp(walk, walk_ideal):
+    """Measured 0.27 mm RMS away from contact changes, 1.1 mm RMS overall (docs/sim.md)."""
+    res = walk_ideal
+    assert not res.fell
+    e = res.errors["reference"]
+    assert e["away"]["rms"] < 1e-3 and e["all"]["rms"] < 5e-3, res.summary()
+    assert set(res.support) == {"double", "left", "right"}
+    # it ends standing at the planned final pose, at rest
+    assert res.final_base_position_error < 1e-4 and res.final_sole_position_error < 1e-4
+    assert res.final_base_speed < 1e-3
+    assert res.foot_slip < 1e-4 and res.max_joint_error < 1e-6
+    assert res.trace["force"].shape == (len(res.trace["t"]), 2, 3)
+
+
+def test_ideal_unfiltered_walk_is_clearly_worse(unfiltered, walk_ideal):
+    """Same settings, the stage-1 pattern: it also stands, but its CoP is ~17 mm RMS off the
+    reference (the LIPM ignores the legs' dynamics), 15 times the filtered pattern's."""
+    res = sim.simulate(unfiltered, mode="ideal")
+    assert not res.fell
+    raw, filt = res.errors["reference"], walk_ideal.errors["reference"]
+    assert raw["all"]["rms"] > 5 * filt["all"]["rms"] and raw["away"]["rms"] > 10 * filt["away"]["rms"]
+    assert raw["all"]["rms"] > 5e-3, res.summary()
+    # it follows its own multibody ZMP away from contact changes (the ZMP is dynamically
+    # consistent); the error is what the filter removes
+    assert res.errors["multibody"]["single"]["rms"] < 1e-3, res.summary()
+
+
+def test_servo_walk_with_feedforward(walk):
+    """Servos within the URDF effort limits with the inverse-dynamics torques: no fall
+    (measured 5.7 mm RMS against the reference, base 5 mm off at the end)."""
+    res = sim.simulate(walk, mode="servo")
+    assert not res.fell, res.summary()
+    assert res.max_torque_ratio <= 1.0 + 1e-9
+    assert res.errors["reference"]["all"]["rms"] < 0.02, res.summary()
+    assert res.final_base_position_error < 0.02
+
+
+def test_servo_walk_without_feedforward_falls(walk):
+    """The same servos without feed-forward sag under gravity and fall during the walk
+    (measured at t = 6.4 s, the third step)."""
+    res = sim.simulate(walk, mode="servo", feedforward=False)
+    assert res.fell and walk.t[0] < res.fall_time < walk.t[-1], res.summary()
+
+
+def test_a_pattern_of_another_robot_is_a_clear_error(walk, desc, tmp_path):
+    other = dict(desc, name="otherbot")
+    with pytest.raises(sim.SimError, match=r"pattern is for robot 'gaitbot'.*model is 'otherbot'"):
+        sim.simulate(walk, urdf_path=URDF, description=other)
+    # same name, another URDF (one link heavier)
+    text = URDF.read_text()
+    i = text.index('<mass value="')
+    j = text.index('"', i + len('<mass value="'))
+    heavier = text[:j] + "1" + text[j:]  # appends a digit to the first link's mass
+    (tmp_path / "heavy.urdf").write_text(heavier)
+    with pytest.raises(sim.SimError, match=r"weighs .* kg but the simulated model .* not the same robot"):
+        sim.simulate(walk, urdf_path=tmp_path / "heavy.urdf", description=desc)
+    with pytest.raises(sim.SimError, match="not a bundled model name|no bundled model"):
+        sim.simulate(walk, robot="nobot")
+    with pytest.raises(gait.GaitError, match="not a pattern"):
+        sim.simulate(gait.Robot.load("gaitbot"))

@@ -83,6 +83,32 @@ def _cmd_scenarios(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    """``gait simulate``: replay a scenario's final pattern (or a saved one) in MuJoCo."""
+    import gait
+    from . import sim
+
+    source = str(args.pattern)
+    if source.endswith(".npz"):
+        pattern = sim.load_pattern(source)
+        robot = args.robot or getattr(pattern, "robot_name", None) or "gaitbot"
+        label = source
+    else:
+        robot_model = gait.Robot.load(args.robot or "gaitbot")
+        kwargs = {} if args.max_passes is None else {"max_passes": args.max_passes}
+        generator = gait.Generator(robot_model, dt=args.dt, **kwargs)
+        patterns = gait.load_scenario(source).run(generator)
+        label, pattern = list(patterns.items())[-1]
+        robot = args.robot or robot_model
+    result = sim.simulate(pattern, robot=robot, mode=args.mode, feedforward=not args.no_feedforward)
+    print(f"{label}:")
+    print(result.summary())
+    if args.plot:
+        result.plot(args.plot)
+        print(f"wrote {args.plot}")
+    return 1 if result.fell else 0
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Entry point of the ``gait`` console script."""
     parser = argparse.ArgumentParser(prog="gait", description=__doc__)
@@ -96,6 +122,26 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     g.set_defaults(func=_cmd_generate)
     s = sub.add_parser("scenarios", help="list the bundled scenarios")
     s.set_defaults(func=_cmd_scenarios)
+    m = sub.add_parser(
+        "simulate",
+        help="replay a pattern in MuJoCo and compare the measured CoP with the ZMP",
+        description="Generate a scenario (its final pattern) or read a pattern saved with "
+        "gait.sim.save_pattern, replay it in MuJoCo (gait.sim) and print the CoP error. "
+        "Exit status 1 if the robot falls.",
+    )
+    m.add_argument("pattern", help="a scenario name (see `gait scenarios`) or a pattern FILE.npz")
+    m.add_argument("--robot", help="robot description (bundled name or TOML path); "
+                   "default gaitbot, or the robot a FILE.npz names")
+    m.add_argument("--mode", choices=("ideal", "servo"), default="ideal",
+                   help="ideal: joints follow the plan exactly; servo: position servos within "
+                   "the URDF effort limits")
+    m.add_argument("--no-feedforward", action="store_true",
+                   help="servo mode without the inverse-dynamics joint torques")
+    m.add_argument("--dt", type=float, default=0.01, help="sampling period of a generated pattern (s)")
+    m.add_argument("--max-passes", type=int, default=None,
+                   help="filter passes of a generated pattern (0: stage 1 only, unfiltered)")
+    m.add_argument("--plot", help="write the measured CoP against the reference ZMP (PNG, PDF, SVG)")
+    m.set_defaults(func=_cmd_simulate)
     args = parser.parse_args(argv)
     import gait
 

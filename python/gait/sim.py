@@ -34,11 +34,11 @@ The settings, the measurement and the figures are documented in ``docs/sim.md``.
 from __future__ import annotations
 
 import math
-import sys
+import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Tuple
 
 import numpy as np
 
@@ -50,18 +50,25 @@ __all__ = [
     "build_model",
     "simulate",
     "load_description",
+    "resolve_robot",
+    "save_pattern",
+    "load_pattern",
     "pinocchio_joint_order",
-    "run_cli",
-    "main",
 ]
 
 GRAVITY = 9.81  # m/s^2, the same as Pinocchio's default model.gravity
 
 
-# TODO(bindings): re-parent to gait.GaitError (keeping ValueError) once gait._gait exists:
-# ``class SimError(GaitError, ValueError)``.
-class SimError(ValueError):
-    """A pattern, description or option that the simulator cannot use (says what was expected)."""
+try:
+    from ._gait import ParameterError as _ParameterError
+except ImportError:  # pragma: no cover - the compiled module is not built: duck-typed use only
+    _ParameterError = ValueError  # type: ignore[misc,assignment]
+
+
+class SimError(_ParameterError):  # type: ignore[valid-type,misc]
+    """A pattern, robot, description or option that the simulator cannot use (says what was
+    expected). A :class:`gait.ParameterError`, hence a :class:`gait.GaitError` and a
+    ``ValueError``."""
 
 
 @dataclass(frozen=True)
@@ -144,8 +151,115 @@ def load_description(path) -> Tuple[Path, dict]:
     with path.open("rb") as f:
         desc = tomllib.load(f)
     if "urdf" not in desc:
-        raise SimError(f"{path}: the description has no 'urdf' key")
+        raise SimError(f"{path}: the description has no 'urdf' key; pass urdf_path= and "
+                       "description= to simulate this robot")
     return (path.parent / desc["urdf"]).resolve(), desc
+
+
+def _description_path(robot) -> Path:
+    """The description TOML of ``robot``: a ``gait.Robot`` (found among the bundled models by
+    its name), a bundled model name, or a path to a TOML."""
+    from . import _models
+
+    if isinstance(robot, (str, os.PathLike)):
+        try:
+            path = _models.resolve_description(robot)
+        except Exception as exc:  # gait.ModelNotFoundError, gait.ParameterError
+            raise SimError(str(exc)) from exc
+        if not path.is_file():
+            raise SimError(f"robot description not found: {path}")
+        return path
+    name = getattr(robot, "name", None)
+    if not isinstance(name, str):
+        raise SimError(
+            f"robot must be a gait.Robot, a bundled model name or a description TOML path, "
+            f"got {type(robot).__name__}"
+        )
+    path = _models.models_dir() / f"{name}.toml"
+    if not path.is_file():
+        raise SimError(
+            f"the robot {name!r} is not a bundled model, so its files are unknown to gait.sim: "
+            f"pass robot='path/to/{name}.toml' (the description it was loaded from)"
+        )
+    return path
+
+
+def resolve_robot(pattern=None, robot=None, urdf_path=None, description=None) -> Tuple[Path, dict]:
+    """The ``(urdf_path, description)`` to simulate, as :func:`simulate` chooses them.
+
+    In order: ``urdf_path`` with ``description`` (a mapping, as read from a description
+    TOML); ``robot`` (a ``gait.Robot`` of a bundled model, a bundled model name, or a
+    description TOML path); the pattern's own robot (``pattern.robot`` of a ``gait.Pattern``,
+    else its ``robot_name``).
+    """
+    if urdf_path is not None or description is not None:
+        if urdf_path is None or description is None:
+            raise SimError("give both urdf_path and description, or neither (then robot=...)")
+        if not isinstance(description, Mapping):
+            raise SimError(f"description must be a mapping (a parsed TOML), got {type(description).__name__}")
+        return Path(urdf_path), dict(description)
+    if robot is None:
+        robot = getattr(pattern, "robot", None)
+    if robot is None:
+        robot = getattr(pattern, "robot_name", None) or None
+    if robot is None:
+        raise SimError(
+            "no robot: the pattern names none (no 'robot' or 'robot_name'); pass robot= (a "
+            "gait.Robot, a bundled model name or a description TOML) or urdf_path= and description="
+        )
+    return load_description(_description_path(robot))
+
+
+def save_pattern(pattern, path) -> None:
+    """Write the arrays :func:`simulate` reads (``dt, t, q, v, a, zmp_reference`` and, when
+    present, ``zmp_multibody, phase, tau, joint_names, robot_name``) to an ``.npz`` file, for
+    ``gait simulate FILE.npz`` and :func:`load_pattern`."""
+    arrays: Dict[str, Any] = {"dt": np.float64(getattr(pattern, "dt"))}
+    for name in ("t", "q", "v", "a", "zmp_reference", "zmp_multibody", "tau"):
+        value = getattr(pattern, name, None)
+        if value is not None:
+            arrays[name] = np.asarray(value, dtype=float)
+    for name in ("phase", "joint_names"):
+        value = getattr(pattern, name, None)
+        if value is not None:
+            arrays[name] = np.asarray([str(x) for x in value])
+    name = getattr(pattern, "robot_name", None)
+    if name:
+        arrays["robot_name"] = np.asarray(str(name))
+    np.savez(path, **arrays)
+
+
+def load_pattern(path):
+    """A pattern read back from :func:`save_pattern`'s ``.npz`` (a namespace of arrays).
+
+    Raises SimError for a file that is not such a pattern (and OSError if it cannot be read).
+    """
+    from types import SimpleNamespace
+
+    import zipfile
+
+    path = Path(path)
+    if not path.is_file():
+        raise SimError(f"pattern file not found: {path}")
+    if not zipfile.is_zipfile(path):
+        raise SimError(f"{path} is not a pattern file: not an .npz (as written by gait.sim.save_pattern)")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            fields = {k: z[k] for k in z.files}
+    except (ValueError, OSError, EOFError) as exc:
+        raise SimError(f"{path} is not a pattern file (an .npz written by gait.sim.save_pattern): {exc}") from exc
+    missing = [k for k in ("dt", "t", "q", "v", "a", "zmp_reference") if k not in fields]
+    if missing:
+        raise SimError(f"{path} is not a pattern file: it has no {', '.join(missing)} "
+                       f"(it holds {', '.join(sorted(fields)) or 'nothing'})")
+    pat = SimpleNamespace(**fields)
+    pat.dt = float(np.asarray(pat.dt))
+    if "robot_name" in fields:
+        pat.robot_name = str(np.asarray(fields["robot_name"]))
+    for name in ("phase", "joint_names"):
+        if name in fields:
+            setattr(pat, name, [str(x) for x in fields[name]])
+    return pat
 
 
 @dataclass
@@ -457,6 +571,29 @@ class _Quintic:
         return p, d1 / h, d2 / (h * h)
 
 
+def _grid(dt: float, n: int, h: float, count: int) -> Tuple[np.ndarray, np.ndarray]:
+    """Interval index and local coordinate of the times ``k h``, ``k < count`` (past the last
+    sample the last interval continues)."""
+    per = dt / h
+    k = np.arange(count)
+    i = np.minimum(np.floor(k / per + 1e-9).astype(int), n - 2)
+    return i, (k * h - i * dt) / dt
+
+
+def _table(interp, h: float, count: int) -> Tuple[np.ndarray, np.ndarray]:
+    """Positions and velocities of ``interp`` at the times ``k h``, ``k < count`` (vectorised)."""
+    i, s = _grid(interp.dt, interp.n, h, count)
+    c = interp.c[:, i]  # (order, count, ncols)
+    s = s[:, None]
+    p = np.zeros_like(c[0])
+    d1 = np.zeros_like(c[0])
+    for j in range(len(c) - 1, -1, -1):  # Horner
+        p = p * s + c[j]
+        if j > 0:
+            d1 = d1 * s + j * c[j]
+    return p, d1 / interp.dt
+
+
 class _Cubic:
     """C1 piecewise cubic Hermite interpolation of (q, v) samples (for comparison only)."""
 
@@ -516,6 +653,10 @@ class SimResult:
     near_contact_change: np.ndarray
     errors: Dict[str, Dict[str, Dict[str, float]]]
     final_base_position_error: float
+    #: m, largest distance of a sole from its planned position, at the last sample.
+    final_sole_position_error: float
+    #: m/s, base speed when the simulation ended.
+    final_base_speed: float
     final_base_orientation_error: float
     final_base_position: np.ndarray
     planned_base_position: np.ndarray
@@ -526,6 +667,12 @@ class SimResult:
     initial_sink: float
     robot_name: str = ""
     settings: SimSettings = field(default=DEFAULT, repr=False)
+    #: Per physics step up to a fall, at times ``trace["t"]`` (s): ``force`` and ``moment``
+    #: (steps, 2, 3), the ground reaction on each sole (left, right) in world axes, the
+    #: moment about the world origin; ``contacts`` (steps, 2) the number of sole-floor contact
+    #: points; ``sole_position`` and ``sole_normal`` (steps, 2, 3); ``base`` (steps, 7) the
+    #: base pose ``[position, quaternion w x y z]`` (MuJoCo order).
+    trace: Dict[str, np.ndarray] = field(default_factory=dict, repr=False)
 
     def summary(self) -> str:
         """A text table of the figures."""
@@ -546,7 +693,9 @@ class SimResult:
             )
         lines += [
             f"  final base position error  {1e3 * self.final_base_position_error:.3f} mm, "
-            f"orientation error {math.degrees(self.final_base_orientation_error):.4f} deg",
+            f"orientation error {math.degrees(self.final_base_orientation_error):.4f} deg, "
+            f"speed {1e3 * self.final_base_speed:.3f} mm/s",
+            f"  final sole position error  {1e3 * self.final_sole_position_error:.3f} mm",
             f"  max joint tracking error   {self.max_joint_error:.3e} rad",
             f"  foot slip {1e3 * self.foot_slip:.4f} mm, sole tilt {math.degrees(self.foot_tilt):.4f} deg",
             f"  max |torque| / effort      {self.max_torque_ratio:.3f}",
@@ -554,31 +703,54 @@ class SimResult:
         ]
         return "\n".join(lines)
 
-    def plot(self, path: Optional[str] = None):
-        """Measured CoP against the reference (and multibody) ZMP, x and y against time."""
+    def plot(self, path: Optional[str] = None, *, title: Optional[str] = None):
+        """Measured CoP against the reference (and multibody) ZMP, x and y against time, and
+        the distance between them (mm); double support shaded, a fall marked."""
         import matplotlib
 
         matplotlib.use("Agg", force=False)
         import matplotlib.pyplot as plt
 
-        fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
-        for k, (ax, lab) in enumerate(zip(axes, ("x", "y"))):
+        fig, axes = plt.subplots(3, 1, figsize=(9, 7.5), sharex=True,
+                                 gridspec_kw={"height_ratios": [1, 1, 0.8]})
+        double = np.array([s == "double" for s in self.support])
+        edges = np.flatnonzero(np.diff(np.r_[0, double.astype(int), 0]))
+        for ax in axes:
+            for lo, hi in zip(edges[::2], edges[1::2]):
+                ax.axvspan(self.t[lo], self.t[min(hi, len(self.t) - 1)], color="0.92", lw=0)
+        for k, (ax, lab) in enumerate(zip(axes[:2], ("x", "y"))):
             ax.plot(self.t, self.zmp_reference[:, k], color="k", lw=1.2, label="reference ZMP")
             if self.zmp_multibody is not None:
                 ax.plot(self.t, self.zmp_multibody[:, k], color="tab:blue", lw=1.0, ls="--",
                         label="multibody ZMP (plan)")
-            ax.plot(self.t, self.cop[:, k], color="tab:red", lw=1.0, label="measured CoP")
+            ax.plot(self.t, self.cop[:, k], color="tab:red", lw=0.9, label="measured CoP")
             ax.set_ylabel(f"{lab} (m)")
+        err = 1e3 * np.linalg.norm(self.cop - self.zmp_reference, axis=1)
+        axes[2].plot(self.t, err, color="tab:red", lw=0.8, label="|CoP - reference ZMP|")
+        if self.zmp_multibody is not None:
+            err_mb = 1e3 * np.linalg.norm(self.cop - self.zmp_multibody, axis=1)
+            axes[2].plot(self.t, err_mb, color="tab:blue", lw=0.8, alpha=0.8,
+                         label="|CoP - multibody ZMP|")
+        axes[2].set_ylabel("error (mm)")
+        axes[2].set_yscale("symlog", linthresh=1.0)
+        axes[2].set_ylim(bottom=0)
+        for ax in axes:
             ax.grid(alpha=0.3)
             if self.fell:
-                ax.axvline(self.fall_time, color="tab:red", ls=":", lw=1)
+                ax.axvline(self.fall_time, color="tab:red", ls=":", lw=1.2)
         axes[0].legend(loc="best", fontsize=8)
-        axes[1].set_xlabel("t (s)")
-        rms = self.errors["reference"]["all"]["rms"]
-        axes[0].set_title(f"{self.robot_name} {self.mode}: CoP vs ZMP, RMS {1e3 * rms:.2f} mm")
+        axes[2].legend(loc="upper left", fontsize=8)
+        axes[2].set_xlabel("t (s); shaded: double support")
+        e = self.errors["reference"]
+        head = title or f"{self.robot_name} {self.mode}" + (
+            f" (feed-forward {'on' if self.feedforward else 'off'})" if self.mode == "servo" else "")
+        fall = f", FELL at {self.fall_time:.2f} s" if self.fell else ""
+        axes[0].set_title(f"{head}: CoP - reference ZMP {1e3 * e['all']['rms']:.2f} mm RMS, "
+                          f"{1e3 * e['away']['rms']:.2f} mm away from contact changes{fall}", fontsize=10)
         fig.tight_layout()
         if path is not None:
-            fig.savefig(path, dpi=130, bbox_inches="tight")
+            fig.savefig(path, dpi=110, bbox_inches="tight")
+            plt.close(fig)
         return fig
 
 
@@ -601,6 +773,7 @@ class _Robot:
         self.sites = [m.site(s).id for s in soles]
         self.sole_geoms = [m.geom(f"{s}_contact").id for s in soles]
         self.floor = m.geom("floor").id
+        self.elliptic = m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
         # URDF efforts (the import stores them as the joints' actuator force ranges)
         self.effort = np.array([m.jnt_actfrcrange[m.joint(n).id, 1] for n in plan_joint_names])
         self.effort[self.effort <= 0] = np.inf
@@ -630,40 +803,47 @@ class _Robot:
         return out
 
     def contact_wrench(self, m, d, buf):
-        """Ground reaction force and moment about the world origin, per sole (world frame)."""
+        """Ground reaction force and moment about the world origin, per sole (world frame),
+        and the number of sole-floor contact points per sole."""
         forces = np.zeros((2, 3))
         moments = np.zeros((2, 3))
-        for i in range(d.ncon):
-            c = d.contact[i]
-            g1, g2 = c.geom[0], c.geom[1]
-            if g1 == self.floor:
-                other, sign = g2, 1.0
-            elif g2 == self.floor:
-                other, sign = g1, -1.0
-            else:
-                continue
-            if other == self.sole_geoms[0]:
-                k = 0
-            elif other == self.sole_geoms[1]:
-                k = 1
-            else:
-                continue
-            self.mujoco.mj_contactForce(m, d, i, buf)
-            # mj_contactForce gives the force that geom[0] exerts on geom[1] in the contact
-            # frame (rows of c.frame, the first is the normal from geom[0] to geom[1]).
-            fr = c.frame
-            f0, f1, f2 = sign * buf[0], sign * buf[1], sign * buf[2]
-            fx = fr[0] * f0 + fr[3] * f1 + fr[6] * f2
-            fy = fr[1] * f0 + fr[4] * f1 + fr[7] * f2
-            fz = fr[2] * f0 + fr[5] * f1 + fr[8] * f2
-            px, py, pz = c.pos
-            forces[k, 0] += fx
-            forces[k, 1] += fy
-            forces[k, 2] += fz
-            moments[k, 0] += py * fz - pz * fy
-            moments[k, 1] += pz * fx - px * fz
-            moments[k, 2] += px * fy - py * fx
-        return forces, moments
+        count = np.zeros(2, dtype=int)
+        ncon = d.ncon
+        if ncon == 0:
+            return forces, moments, count
+        con = d.contact
+        geom = con.geom[:ncon]
+        floor_first = geom[:, 0] == self.floor
+        other = np.where(floor_first, geom[:, 1], geom[:, 0])
+        floor = floor_first | (geom[:, 1] == self.floor)
+        side = np.full(ncon, -1)
+        side[floor & (other == self.sole_geoms[0])] = 0
+        side[floor & (other == self.sole_geoms[1])] = 1
+        adr = con.efc_address[:ncon]
+        use = (side >= 0) & (adr >= 0)
+        if not use.any():
+            return forces, moments, count
+        if self.elliptic:
+            # elliptic cones: the first three constraint rows are the normal and the two
+            # tangential forces in the contact frame (what mj_contactForce returns)
+            local = d.efc_force[adr[use, None] + np.arange(3)]
+        else:
+            local = np.zeros((int(use.sum()), 3))
+            for j, i in enumerate(np.flatnonzero(use)):
+                self.mujoco.mj_contactForce(m, d, int(i), buf)
+                local[j] = buf[:3]
+        # the force that geom[0] exerts on geom[1], contact frame rows = axes in world; the
+        # ground's force on the sole has the sign of "floor first"
+        sign = np.where(floor_first[use], 1.0, -1.0)
+        frame = con.frame[use].reshape(-1, 3, 3)
+        f_world = sign[:, None] * np.einsum("ki,kij->kj", local, frame)
+        pos = con.pos[use]
+        px, py, pz = pos[:, 0], pos[:, 1], pos[:, 2]
+        fx, fy, fz = f_world[:, 0], f_world[:, 1], f_world[:, 2]
+        wrench = np.stack([fx, fy, fz, py * fz - pz * fy, pz * fx - px * fz, px * fy - py * fx], axis=1)
+        onehot = np.stack([side[use] == 0, side[use] == 1]).astype(float)  # (2, contacts)
+        total = onehot @ wrench
+        return total[:, :3], total[:, 3:], onehot.sum(axis=1).astype(int)
 
 
 def _cop_on_ground(force, moment):
@@ -785,7 +965,7 @@ def _planned_support(m, plan: _Plan, robot: _Robot, settings: SimSettings):
             l, r = on[i]
             support.append("double" if l and r else "left" if l else "right" if r else "none")
     in_contact = np.array([[s in ("left", "double"), s in ("right", "double")] for s in support])
-    return support, in_contact
+    return support, in_contact, pos
 
 
 class _IdealDrive:
@@ -802,9 +982,10 @@ class _IdealDrive:
     h^2`` lands each joint on its reference at the next step.
     """
 
-    def __init__(self, m, d, robot: _Robot, interp: "_Quintic", settings: SimSettings):
+    def __init__(self, m, d, robot: _Robot, q_ref: np.ndarray, settings: SimSettings):
         mujoco = robot.mujoco
-        self.m, self.d, self.robot, self.interp = m, d, robot, interp
+        self.m, self.d, self.robot = m, d, robot
+        self.q_ref = q_ref  # (steps + 1, nj): the references at every physics step
         self.A = settings.ideal_armature
         self.h = m.opt.timestep
         m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_ACTUATION)
@@ -812,14 +993,13 @@ class _IdealDrive:
         mujoco.mj_setConst(m, d)
         self.tau = np.zeros(len(robot.dadr))
 
-    def apply(self, tk: float) -> Tuple[np.ndarray, np.ndarray]:
+    def apply(self, k: int) -> Tuple[np.ndarray, np.ndarray]:
+        """Drive physics step ``k`` (time ``k h``); returns the reference and the joints."""
         d, r, h = self.d, self.robot, self.h
-        q_ref = self.interp(tk)[0]
-        q_next = self.interp(tk + h)[0]
         q_j = d.qpos[r.qadr]
-        a_star = (q_next - q_j - h * d.qvel[r.dadr]) / (h * h)
+        a_star = (self.q_ref[k + 1] - q_j - h * d.qvel[r.dadr]) / (h * h)
         d.qfrc_applied[r.dadr] = self.A * a_star + self.tau
-        return q_ref, q_j
+        return self.q_ref[k], q_j
 
     def torque(self) -> np.ndarray:
         """Physical joint torque of the last forward pass; becomes the next feed-forward."""
@@ -834,26 +1014,27 @@ class _ServoDrive:
     ``ctrl = tau_ff + kp q_ref + kd v_ref``; ``tau_ff`` linearly interpolated between samples.
     """
 
-    def __init__(self, m, d, robot: _Robot, interp: "_Quintic", plan: _Plan, tau_ff, settings):
-        self.m, self.d, self.robot, self.interp = m, d, robot, interp
+    def __init__(self, m, d, robot: _Robot, q_ref: np.ndarray, v_ref: np.ndarray, plan: _Plan,
+                 tau_ff, settings):
+        self.m, self.d, self.robot = m, d, robot
         robot.set_state(m, d, plan.q[0], plan.v[0])
         self.kp, self.kd = _servo_gains(m, d, robot, settings)
         m.actuator_biasprm[robot.act, 0] = 0.0
         m.actuator_biasprm[robot.act, 1] = -self.kp
         m.actuator_biasprm[robot.act, 2] = -self.kd
-        self.tau_ff = tau_ff
-        self.dt = plan.dt
-        self.n = len(plan.t)
+        self.q_ref = q_ref
+        # ctrl per physics step: feed-forward (linear between samples, held after the last)
+        # plus the servo's reference terms
+        ctrl = self.kp * q_ref + self.kd * v_ref
+        if tau_ff is not None:
+            i, s = _grid(plan.dt, len(plan.t), m.opt.timestep, len(q_ref))
+            s = np.minimum(s, 1.0)[:, None]
+            ctrl = ctrl + (1 - s) * tau_ff[i] + s * tau_ff[i + 1]
+        self.ctrl = ctrl
 
-    def apply(self, tk: float) -> Tuple[np.ndarray, np.ndarray]:
-        q_ref, v_ref, _ = self.interp(tk)
-        ff = 0.0
-        if self.tau_ff is not None:
-            i = min(int(tk / self.dt), self.n - 2)
-            s = min(tk / self.dt - i, 1.0)
-            ff = (1 - s) * self.tau_ff[i] + s * self.tau_ff[i + 1]
-        self.d.ctrl[self.robot.act] = ff + self.kp * q_ref + self.kd * v_ref
-        return q_ref, self.d.qpos[self.robot.qadr]
+    def apply(self, k: int) -> Tuple[np.ndarray, np.ndarray]:
+        self.d.ctrl[self.robot.act] = self.ctrl[k]
+        return self.q_ref[k], self.d.qpos[self.robot.qadr]
 
     def torque(self) -> np.ndarray:
         return self.d.actuator_force[self.robot.act]
@@ -876,7 +1057,7 @@ def _settle(m, d, robot: _Robot, plan: _Plan, drive: _IdealDrive) -> float:
     def residual(depth: float, passes: int = 3) -> float:
         d.qpos[bq + 2] = z - depth
         for _ in range(passes):  # converge the ideal drive's torque estimate at this depth
-            drive.apply(0.0)
+            drive.apply(0)
             mujoco.mj_forward(m, d)
             drive.torque()
         return float(d.qacc[bv + 2] - target)
@@ -904,13 +1085,20 @@ def _settle(m, d, robot: _Robot, plan: _Plan, drive: _IdealDrive) -> float:
 def simulate(
     pattern,
     *,
-    urdf_path,
-    description: Mapping,
+    robot=None,
+    urdf_path=None,
+    description: Optional[Mapping] = None,
     mode: str = "ideal",
     feedforward: bool = True,
     settings: SimSettings = DEFAULT,
 ) -> SimResult:
     """Replay ``pattern`` on the robot in MuJoCo and measure the CoP.
+
+    ``pattern`` is a :class:`gait.Pattern` or any object with its arrays (module docs). The
+    robot is the pattern's own (``pattern.robot``, found among the bundled models by name)
+    unless ``robot`` (a ``gait.Robot``, bundled name or description TOML path) or
+    ``urdf_path`` with ``description`` name one (:func:`resolve_robot`); a pattern of another
+    robot than the one simulated (name, joints or mass) raises :class:`SimError`.
 
     The simulation starts in the pattern's first state (base pose and velocity, joints) and
     runs to its last sample, or until a fall (base height below ``fall_height_ratio`` of the
@@ -933,21 +1121,35 @@ def simulate(
     mujoco = _mujoco()
     if mode not in ("ideal", "servo"):
         raise SimError(f"mode must be 'ideal' or 'servo', got {mode!r}")
+    if not (hasattr(pattern, "q") and hasattr(pattern, "t")):
+        raise SimError(
+            f"not a pattern: {type(pattern).__name__} has no 't'/'q' attributes "
+            "(expected a gait.Pattern, or dt, t, q, v, a, zmp_reference)"
+        )
+    urdf_path, description = resolve_robot(pattern, robot, urdf_path, description)
     soles = (str(_get(description, "feet.left_sole")), str(_get(description, "feet.right_sole")))
-    urdf_path = Path(urdf_path)
     joint_order = pinocchio_joint_order(urdf_path)
     robot_name = str(description.get("name", "")) or _parse_urdf(urdf_path)[0]
-    plan = _check_pattern(pattern, joint_order, robot_name)
     pname = getattr(pattern, "robot_name", None)
     if pname and robot_name and str(pname) != robot_name:
-        raise SimError(f"the pattern is for robot {pname!r}, the model is {robot_name!r}")
+        raise SimError(f"the pattern is for robot {str(pname)!r}, but the simulated model is "
+                       f"{robot_name!r} ({urdf_path})")
+    plan = _check_pattern(pattern, joint_order, robot_name)
 
     m = build_model(urdf_path, description, settings=settings)
+    probot = getattr(pattern, "robot", None)
+    pmass = getattr(probot, "mass", None)
+    if isinstance(pmass, float):
+        mass = float(m.body_subtreemass[0])
+        if abs(mass - pmass) > 1e-6 * max(pmass, 1.0):
+            raise SimError(f"the pattern's robot {getattr(probot, 'name', '?')!r} weighs {pmass:.6g} kg "
+                           f"but the simulated model {robot_name!r} ({urdf_path}) {mass:.6g} kg: "
+                           "not the same robot")
     d = mujoco.MjData(m)
     robot = _Robot(m, plan.joint_names, soles)
     # The index maps follow plan.joint_names (pattern.joint_names if given, else Pinocchio's
     # order), so the pattern's joint columns need no permutation.
-    support, planned_contact = _planned_support(m, plan, robot, settings)
+    support, planned_contact, planned_soles = _planned_support(m, plan, robot, settings)
 
     if settings.interpolation == "quintic":
         interp = _Quintic(plan.dt, plan.q[:, 7:], plan.v[:, 6:], plan.a[:, 6:])
@@ -970,20 +1172,21 @@ def simulate(
     # polynomial) so that the last sample has a full, centred averaging window.
     nsteps = (n - 1) * per + half + 1
     t0 = float(plan.t[0])
+    q_tab, v_tab = _table(interp, h, nsteps + 1)
 
     # The initial sink into the floor is found with the joints held exactly (ideal drive),
     # whatever the mode, so that both modes start from the same state.
     if mode == "ideal":
-        drive = _IdealDrive(m, d, robot, interp, settings)
+        drive = _IdealDrive(m, d, robot, q_tab, settings)
         sink = _settle(m, d, robot, plan, drive)
     else:
         m2 = build_model(urdf_path, description, settings=settings)
         d2 = mujoco.MjData(m2)
-        sink = _settle(m2, d2, robot, plan, _IdealDrive(m2, d2, robot, interp, settings))
+        sink = _settle(m2, d2, robot, plan, _IdealDrive(m2, d2, robot, q_tab, settings))
         tau_ff = None
         if feedforward:
             tau_ff = plan.tau if plan.tau is not None else _planned_torques(m, plan, robot, support)
-        drive = _ServoDrive(m, d, robot, interp, plan, tau_ff, settings)
+        drive = _ServoDrive(m, d, robot, q_tab, v_tab, plan, tau_ff, settings)
         robot.set_state(m, d, plan.q[0], plan.v[0])
         d.qpos[robot.base_q + 2] -= sink
         mujoco.mj_forward(m, d)
@@ -993,34 +1196,36 @@ def simulate(
     moment = np.zeros((nsteps, 2, 3))
     sole_pos = np.zeros((nsteps, 2, 3))
     sole_z = np.zeros((nsteps, 2, 3))
-    joint_err = np.zeros(nsteps)
+    contacts = np.zeros((nsteps, 2), dtype=int)
+    q_rec = np.zeros((nsteps, len(robot.qadr)))
+    tau_rec = np.zeros((nsteps, len(robot.qadr)))
     base_rec = np.zeros((nsteps, 7))
-    torque_ratio = np.zeros(nsteps)
+    base_now = np.zeros((nsteps, 7))
     buf = np.zeros(6)
     fell, fall_time, valid_steps = False, None, nsteps
     cos_tilt = math.cos(settings.fall_tilt)
     bq = robot.base_q
 
+    sites = robot.sites
+    z_fall = settings.fall_height_ratio * z0
     for k in range(nsteps):
-        tk = k * h
         mujoco.mj_step1(m, d)
-        q_ref, q_j = drive.apply(tk)
-        joint_err[k] = float(np.max(np.abs(q_ref - q_j)))
+        _, q_rec[k] = drive.apply(k)
+        base_now[k] = d.qpos[bq:bq + 7]
         mujoco.mj_step2(m, d)
-        # d.contact, d.efc_force, d.qacc and the site poses are still those of time tk.
-        torque = drive.torque()
-        torque_ratio[k] = float(np.max(np.abs(torque) / robot.effort))
-        force[k], moment[k] = robot.contact_wrench(m, d, buf)
-        base_rec[k] = d.qpos[bq:bq + 7]  # the state at time tk + h
-        for s_i, s in enumerate(robot.sites):
-            sole_pos[k, s_i] = d.site_xpos[s]
-            sole_z[k, s_i] = d.site_xmat[s][2::3]
-        # Fall check on the new state.
-        quat = d.qpos[bq + 3:bq + 7]
-        up = 1.0 - 2.0 * (quat[1] ** 2 + quat[2] ** 2)  # (R)_zz: cosine of the base tilt
-        if d.qpos[bq + 2] < settings.fall_height_ratio * z0 or up < cos_tilt or not np.all(np.isfinite(d.qpos)):
+        # d.contact, d.efc_force, d.qacc and the site poses are still those of time k h.
+        tau_rec[k] = drive.torque()
+        force[k], moment[k], contacts[k] = robot.contact_wrench(m, d, buf)
+        qb = d.qpos[bq:bq + 7]
+        base_rec[k] = qb  # the state at time (k + 1) h
+        sole_pos[k] = d.site_xpos[sites]
+        sole_z[k] = d.site_xmat[sites][:, 2::3]
+        # Fall check on the new state: (R)_zz is the cosine of the base tilt.
+        if qb[2] < z_fall or 1.0 - 2.0 * (qb[4] * qb[4] + qb[5] * qb[5]) < cos_tilt or not math.isfinite(qb[2]):
             fell, fall_time, valid_steps = True, t0 + (k + 1) * h, k  # drop the falling step
             break
+    joint_err = np.max(np.abs(q_tab[:valid_steps] - q_rec[:valid_steps]), axis=1) if valid_steps else np.zeros(0)
+    torque_ratio = np.max(np.abs(tau_rec[:valid_steps]) / robot.effort, axis=1) if valid_steps else np.zeros(0)
 
     # ---- per-sample measurement: the CoP of the mean ground wrench over
     # [t_i - dt/2, t_i + dt/2] (trapezoid weights; the first sample's window is one-sided).
@@ -1095,6 +1300,11 @@ def simulate(
     q_plan = _quat_xyzw_to_wxyz(plan.q[i_end, 3:7])
     dot = abs(float(np.dot(q_plan, base_q[3:7]) / np.linalg.norm(base_q[3:7])))
     ori_err = 2.0 * math.acos(min(1.0, dot))
+    # soles at the last simulated step against the plan at the same sample
+    k_last = max(min(valid_steps - 1, (n - 1) * per), 0)
+    i_last = min(int(round(k_last / per)), n - 1)
+    sole_err = float(np.max(np.linalg.norm(sole_pos[k_last] - planned_soles[i_last], axis=1)))
+    base_speed = float(np.linalg.norm(d.qvel[robot.base_v:robot.base_v + 3]))
 
     return SimResult(
         mode=mode,
@@ -1109,6 +1319,8 @@ def simulate(
         near_contact_change=near,
         errors=errors,
         final_base_position_error=pos_err,
+        final_sole_position_error=sole_err,
+        final_base_speed=base_speed,
         final_base_orientation_error=ori_err,
         final_base_position=base_q[0:3],
         planned_base_position=planned_pos.copy(),
@@ -1119,68 +1331,13 @@ def simulate(
         initial_sink=sink,
         robot_name=robot_name,
         settings=settings,
+        trace={
+            "t": t0 + h * np.arange(valid_steps),
+            "force": force[:valid_steps],
+            "moment": moment[:valid_steps],
+            "contacts": contacts[:valid_steps],
+            "sole_position": sole_pos[:valid_steps],
+            "sole_normal": sole_z[:valid_steps],
+            "base": base_now[:valid_steps],
+        },
     )
-
-
-# --------------------------------------------------------------------------------------------
-# Command line
-# --------------------------------------------------------------------------------------------
-
-
-def run_cli(
-    pattern,
-    *,
-    urdf_path,
-    description: Mapping,
-    mode: str = "ideal",
-    feedforward: bool = True,
-    plot: Optional[str] = None,
-    settings: SimSettings = DEFAULT,
-    out=None,
-) -> SimResult:
-    """Simulate, print the summary table and optionally write the CoP figure.
-
-    For the future ``gait simulate SCENARIO|FILE --mode ideal|servo --plot out.png``.
-    """
-    out = out if out is not None else sys.stdout
-    res = simulate(pattern, urdf_path=urdf_path, description=description, mode=mode,
-                   feedforward=feedforward, settings=settings)
-    print(res.summary(), file=out)
-    if plot:
-        res.plot(plot)
-        print(f"wrote {plot}", file=out)
-    return res
-
-
-def main(argv: Optional[Sequence[str]] = None) -> int:
-    """``simulate PATTERN.npz --robot TOML --mode ideal|servo [--no-feedforward] [--plot P]``.
-
-    Until the generator lands this reads a pattern from an ``.npz`` holding the pattern's
-    arrays (``dt, t, q, v, a, zmp_reference`` and optional ``zmp_multibody, tau, phase``);
-    the ``gait simulate SCENARIO`` subcommand will generate it instead.
-    """
-    import argparse
-    from types import SimpleNamespace
-
-    p = argparse.ArgumentParser(prog="gait simulate", description="Replay a pattern in MuJoCo.")
-    p.add_argument("pattern", help="a pattern saved as .npz")
-    p.add_argument("--robot", required=True, help="robot description TOML")
-    p.add_argument("--mode", choices=("ideal", "servo"), default="ideal")
-    p.add_argument("--no-feedforward", action="store_true", help="servo mode without joint torques")
-    p.add_argument("--plot", help="write the CoP figure (PNG)")
-    args = p.parse_args(argv)
-    try:
-        urdf, desc = load_description(args.robot)
-        with np.load(args.pattern, allow_pickle=False) as z:
-            pat = SimpleNamespace(**{k: z[k] for k in z.files})
-        pat.dt = float(np.asarray(pat.dt))
-        run_cli(pat, urdf_path=urdf, description=desc, mode=args.mode,
-                feedforward=not args.no_feedforward, plot=args.plot)
-    except (SimError, OSError) as exc:
-        print(f"gait simulate: {exc}", file=sys.stderr)
-        return 2
-    return 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
