@@ -1,7 +1,7 @@
 //! `max_passes = 0`: the generator stops after pass 0, the unfiltered stage-1 pattern (waist on
 //! the LIPM CoM), for comparison with the filtered one (physics validation, `docs/sim.md`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use gait_core::generator::{Generator, GeneratorConfig};
 use gait_core::regen::{Connection, RegenError};
@@ -11,7 +11,7 @@ use gait_core::Error;
 
 fn gaitbot() -> Robot {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    Robot::load(PathBuf::from(root).join("models/gaitbot.toml")).expect("bundled model loads")
+    Robot::load(root.join("models/gaitbot.toml")).expect("bundled model loads")
 }
 
 fn config(max_passes: usize) -> GeneratorConfig {
