@@ -30,21 +30,11 @@ import pinocchio as pin  # type: ignore[import-untyped]
 import pytest
 
 import gait
+from _support import talos_urdf
 
 REPO = Path(__file__).resolve().parent.parent
 N_STATES = 1000
 RTOL = 1e-9
-
-
-def talos_urdf() -> Path:
-    for p in sys.path:
-        candidate = (
-            Path(p)
-            / "cmeel.prefix/share/example-robot-data/robots/talos_data/robots/talos_reduced.urdf"
-        )
-        if candidate.is_file():
-            return candidate
-    pytest.skip("example-robot-data's TALOS is not installed")
 
 
 def talos_robot(urdf: Path) -> "gait.Robot":

@@ -13,21 +13,11 @@ import pinocchio as pin  # type: ignore[import-untyped]
 import pytest
 
 import gait
+from _support import talos_urdf
 
 REPO = Path(__file__).resolve().parent.parent
 MODELS = REPO / "models"
 MASS_RTOL = 1e-9
-
-
-def _talos_urdf() -> Path:
-    for p in sys.path:
-        candidate = (
-            Path(p)
-            / "cmeel.prefix/share/example-robot-data/robots/talos_data/robots/talos_reduced.urdf"
-        )
-        if candidate.is_file():
-            return candidate
-    pytest.skip("example-robot-data's TALOS is not installed")
 
 
 def talos_kwargs() -> Dict[str, Any]:
@@ -107,7 +97,7 @@ def test_bundled_files_are_the_repository_files() -> None:
 
 
 def test_talos_matches_pinocchio() -> None:
-    urdf = _talos_urdf()
+    urdf = talos_urdf()
     robot = gait.Robot.from_urdf(urdf, **talos_kwargs())
     model = pinocchio_model(urdf)
     assert math.isclose(robot.mass, pin.computeTotalMass(model), rel_tol=MASS_RTOL)
@@ -227,19 +217,19 @@ def test_nan_in_a_joint_origin(tmp_path: Path) -> None:
 
 
 def test_nan_in_the_description() -> None:
-    urdf = _talos_urdf()
+    urdf = talos_urdf()
     with pytest.raises(gait.InvalidModelError, match="com_height"):
         gait.Robot.from_urdf(urdf, **{**talos_kwargs(), "com_height": float("nan")})
 
 
 def test_non_positive_sole_size() -> None:
-    urdf = _talos_urdf()
+    urdf = talos_urdf()
     with pytest.raises(ValueError, match="sole_length"):
         gait.Robot.from_urdf(urdf, **{**talos_kwargs(), "sole_length": -0.2})
 
 
 def test_nominal_joint_out_of_limits() -> None:
-    urdf = _talos_urdf()
+    urdf = talos_urdf()
     kwargs = {**talos_kwargs(), "nominal_joints": {"leg_left_4_joint": 10.0}}
     with pytest.raises(gait.InvalidModelError, match="leg_left_4_joint"):
         gait.Robot.from_urdf(urdf, **kwargs)
@@ -249,26 +239,26 @@ def test_missing_keyword() -> None:
     kwargs = talos_kwargs()
     del kwargs["com_height"], kwargs["left_sole"]
     with pytest.raises(gait.ParameterError, match="com_height") as info:
-        gait.Robot.from_urdf(_talos_urdf(), **kwargs)
+        gait.Robot.from_urdf(talos_urdf(), **kwargs)
     assert "left_sole" in str(info.value)
     assert isinstance(info.value, ValueError)
 
 
 def test_unknown_keyword() -> None:
     with pytest.raises(gait.ParameterError, match="sole_lenght"):
-        gait.Robot.from_urdf(_talos_urdf(), sole_lenght=0.2, **talos_kwargs())  # type: ignore[call-arg]
+        gait.Robot.from_urdf(talos_urdf(), sole_lenght=0.2, **talos_kwargs())  # type: ignore[call-arg]
 
 
 def test_mistyped_keyword() -> None:
     with pytest.raises(gait.ParameterError, match="left_leg"):
-        gait.Robot.from_urdf(_talos_urdf(), **{**talos_kwargs(), "left_leg": 3})
+        gait.Robot.from_urdf(talos_urdf(), **{**talos_kwargs(), "left_leg": 3})
 
 
 def test_one_hand_only() -> None:
     kwargs = talos_kwargs()
     del kwargs["right_hand"]
     with pytest.raises(gait.ParameterError, match="right_hand"):
-        gait.Robot.from_urdf(_talos_urdf(), **kwargs)
+        gait.Robot.from_urdf(talos_urdf(), **kwargs)
 
 
 def test_wrong_path_type() -> None:
