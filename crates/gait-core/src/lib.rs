@@ -33,9 +33,11 @@ pub mod preview;
 pub mod regen;
 pub mod robot;
 pub mod scenario;
+pub mod side;
 pub mod stage1;
 
 pub use error::{Error, SizeError};
+pub use side::Side;
 
 /// The README's Rust example, compiled by `cargo test` so that it stays true.
 #[cfg(doctest)]

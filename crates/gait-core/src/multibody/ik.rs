@@ -43,23 +43,7 @@ use thiserror::Error;
 /// Largest residual (m, rad; norm of the 6-vector) of an accepted IK solution.
 pub const IK_TOLERANCE: f64 = 1e-10;
 
-/// Which leg.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Side {
-    /// The left leg.
-    Left,
-    /// The right leg.
-    Right,
-}
-
-impl std::fmt::Display for Side {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            Side::Left => "left",
-            Side::Right => "right",
-        })
-    }
-}
+pub use crate::side::Side;
 
 /// Inverse kinematics failed.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]

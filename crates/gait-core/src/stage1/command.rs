@@ -2,32 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// A foot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Side {
-    /// The left foot (`+y`).
-    Left,
-    /// The right foot (`-y`).
-    Right,
-}
-
-impl Side {
-    /// `+1` for the left foot, `-1` for the right: the side of the walking line it stands on.
-    pub fn sign(self) -> f64 {
-        match self {
-            Side::Left => 1.0,
-            Side::Right => -1.0,
-        }
-    }
-
-    /// The other foot.
-    pub fn other(self) -> Side {
-        match self {
-            Side::Left => Side::Right,
-            Side::Right => Side::Left,
-        }
-    }
-}
+pub use crate::side::Side;
 
 /// One step: the swing that places a foot, and the CoM apex over that foot.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
