@@ -2,42 +2,14 @@
 //! *calls* with a global allocator (this binary holds only this test), on the first and on
 //! repeated calls of `generate_into` and `regenerate_into`.
 
+mod counting_alloc;
 mod regen_support;
+
+use counting_alloc::calls;
 
 use gait_core::generator::GeneratorConfig;
 use gait_core::regen::Connection;
 use gait_core::stage1::{Side, StepCommand, WalkCommand};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-
-static CALLS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        CALLS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        CALLS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        CALLS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn calls() -> usize {
-    CALLS.load(Ordering::SeqCst)
-}
 
 #[test]
 fn generate_and_regenerate_allocate_nothing_after_construction() {
