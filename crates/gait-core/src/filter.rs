@@ -273,8 +273,6 @@ struct Scratch {
     reference_x: Vec<f64>,
     /// Same, y axis.
     reference_y: Vec<f64>,
-    /// Multibody ZMP of the previous pass, one axis at a time.
-    achieved: Vec<f64>,
     /// Preview feed-forward, x axis.
     feedforward_x: Vec<f64>,
     /// Preview feed-forward, y axis.
@@ -497,7 +495,6 @@ impl DynamicsFilter {
         let scratch = Scratch {
             reference_x: vec![0.0; capacity],
             reference_y: vec![0.0; capacity],
-            achieved: vec![0.0; capacity],
             feedforward_x: vec![0.0; capacity],
             feedforward_y: vec![0.0; capacity],
             dzmp_cart_x: vec![0.0; capacity],

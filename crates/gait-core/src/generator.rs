@@ -21,8 +21,7 @@ use crate::filter::{
 };
 use crate::math::{Iso3, Vec3};
 use crate::multibody::{
-    center_of_mass, frame_placements, BodyReference, Data, LegChain, Pose3, Side, WholeBody,
-    WholeBodyData,
+    center_of_mass, BodyReference, Data, LegChain, Pose3, Side, WholeBody, WholeBodyData,
 };
 use crate::preview::PreviewState;
 use crate::regen::ConnectionPoint;
@@ -235,8 +234,6 @@ pub struct Generator {
     filter: DynamicsFilter,
     whole_body: WholeBody,
     wd: WholeBodyData,
-    /// Forward-kinematics workspace for the final pattern's CoM and frames.
-    data: Data,
     /// Stage-1 plan of the current call.
     plan: Stage1Plan,
     /// Sole references of every sample, left then right.
@@ -325,8 +322,7 @@ impl Generator {
         )?;
         let nominal = robot.nominal_joint_positions();
         let whole_body = WholeBody::new(model, left, right, &nominal).map_err(invalid_nominal)?;
-        let mut data = Data::new(model);
-        let waist_offset = nominal_waist_offset(&robot, &mut data, &nominal)?;
+        let waist_offset = nominal_waist_offset(&robot)?;
         let capacity = (config.max_duration / config.dt).ceil() as usize + 1;
         let filter = DynamicsFilter::new(
             config.filter,
@@ -354,7 +350,6 @@ impl Generator {
             filter,
             whole_body,
             wd,
-            data,
             plan: Stage1Plan::with_capacity(capacity, config.max_steps + 4),
             soles: [
                 vec![sole_reference(&Vec3::zeros(), &Vec3::zeros(), &Vec3::zeros()); capacity],
@@ -642,7 +637,6 @@ impl Generator {
             .correction_gains
             .extend_from_slice(&out.correction_gains);
         pattern.connection = None;
-        let _ = &mut self.data;
         if self.config.strict && !out.converged {
             let last = out.passes.last().copied().unwrap_or_default();
             return Err(FilterError::NotConverged {
@@ -674,19 +668,15 @@ fn invalid_nominal(e: crate::multibody::MultibodyError) -> Error {
 }
 
 /// The waist's offset from the CoM in the nominal posture (horizontal), with the waist height
-/// above the soles as `z`: the base at the origin, both soles flat below it.
-fn nominal_waist_offset(robot: &Robot, data: &mut Data, nominal: &[f64]) -> Result<Vec3, Error> {
+/// above the soles as `z`: [`Robot::nominal_configuration`] stands the robot with the sole
+/// midpoint at the origin, so the base position there is that offset plus the CoM.
+fn nominal_waist_offset(robot: &Robot) -> Result<Vec3, Error> {
     let model = robot.model();
-    let mut q = vec![0.0; model.nq()];
-    q[6] = 1.0;
-    q[7..].copy_from_slice(nominal);
+    let q = robot.nominal_configuration().map_err(invalid_nominal)?;
     let zeros = vec![0.0; model.nv()];
-    let com = center_of_mass(model, data, &q, &zeros, &zeros)
+    let mut data = Data::new(model);
+    let com = center_of_mass(model, &mut data, &q, &zeros, &zeros)
         .map_err(invalid_nominal)?
         .position;
-    let frames = frame_placements(model, data, &q).map_err(invalid_nominal)?;
-    let l = frames[robot.left_sole_frame()].translation.vector;
-    let r = frames[robot.right_sole_frame()].translation.vector;
-    let sole_z = 0.5 * (l.z + r.z);
-    Ok(Vec3::new(-com.x, -com.y, -sole_z))
+    Ok(Vec3::new(q[0] - com.x, q[1] - com.y, q[2]))
 }
