@@ -315,10 +315,10 @@ impl ResponseModel {
         }
     }
 
-    /// The predicted ZMP of cart state `x` on `axis`.
+    /// The predicted ZMP of cart state `x` on `axis`, under gravity `g`.
     #[inline]
-    fn zmp(&self, axis: usize, x: &Vector3<f64>) -> f64 {
-        self.gain[axis] * (x[0] - self.height[axis] / crate::math::GRAVITY * x[2])
+    fn zmp(&self, axis: usize, x: &Vector3<f64>, g: f64) -> f64 {
+        self.gain[axis] * (x[0] - self.height[axis] / g * x[2])
     }
 }
 
@@ -715,9 +715,10 @@ impl DynamicsFilter {
             &mut sc.feedforward_y[..n],
         )?;
         let response = self.response;
+        let g = self.gains.config().gravity;
         for k in 0..n {
-            sc.dzmp_cart_x[k] = -response.zmp(0, &out.cart_x[k]);
-            sc.dzmp_cart_y[k] = -response.zmp(1, &out.cart_y[k]);
+            sc.dzmp_cart_x[k] = -response.zmp(0, &out.cart_x[k], g);
+            sc.dzmp_cart_y[k] = -response.zmp(1, &out.cart_y[k], g);
         }
         let (mut sx, mut sy) = (start.x, start.y);
         wd.reset_seeds(whole_body);
@@ -728,8 +729,8 @@ impl DynamicsFilter {
             out.start_y[k] = sy;
             out.cart_x[k] = sx.x;
             out.cart_y[k] = sy.x;
-            self.scratch.dzmp_cart_x[k] += response.zmp(0, &sx.x);
-            self.scratch.dzmp_cart_y[k] += response.zmp(1, &sy.x);
+            self.scratch.dzmp_cart_x[k] += response.zmp(0, &sx.x, g);
+            self.scratch.dzmp_cart_y[k] += response.zmp(1, &sy.x, g);
             let p = self.zmp_at(model, whole_body, wd, input, &sx.x, &sy.x, 1, k)?;
             out.zmp_passes[base + k] = p;
             let r = input.zmp_reference[k];
