@@ -19,16 +19,29 @@ def models_dir() -> Path:
     return (Path(__file__).parent / "models").resolve()
 
 
-def bundled_models() -> List[str]:
-    """Names of the bundled models, for ``Robot.load(name)``."""
-    directory = models_dir()
+def toml_names(directory: Path) -> List[str]:
+    """Stems of the TOML files in ``directory`` (none if it does not exist), sorted."""
     if not directory.is_dir():
         return []
     return sorted(p.stem for p in directory.glob("*.toml"))
 
 
-def _is_bare_name(text: str) -> bool:
-    return bool(text) and "/" not in text and os.sep not in text and Path(text).suffix == ""
+def bundled_models() -> List[str]:
+    """Names of the bundled models, for ``Robot.load(name)``."""
+    return toml_names(models_dir())
+
+
+def bare_name(path: PathLike, expects: str) -> "str | None":
+    """``path`` as text if it is a bare name (no directory separator, no suffix), which names a
+    bundled file, else ``None``. ``expects`` completes the ParameterError for a non-path,
+    e.g. ``"Robot.load expects a path (str or os.PathLike) or a bundled model name"``."""
+    try:
+        text = os.fsdecode(os.fspath(path))
+    except TypeError:
+        raise _gait.ParameterError(f"{expects}, got {type(path).__name__}") from None
+    if text and "/" not in text and os.sep not in text and Path(text).suffix == "":
+        return text
+    return None
 
 
 def resolve_description(path: PathLike) -> Path:
@@ -37,15 +50,11 @@ def resolve_description(path: PathLike) -> Path:
     A bare name (no directory separator, no suffix), such as ``"gaitbot"``, names a bundled
     model; anything else is a path to a description TOML, used as given.
     """
-    try:
-        text = os.fsdecode(os.fspath(path))
-    except TypeError:
-        raise _gait.ParameterError(
-            f"Robot.load expects a path (str or os.PathLike) or a bundled model name, "
-            f"got {type(path).__name__}"
-        ) from None
-    if not _is_bare_name(text):
-        return Path(text)
+    text = bare_name(
+        path, "Robot.load expects a path (str or os.PathLike) or a bundled model name"
+    )
+    if text is None:
+        return Path(os.fsdecode(os.fspath(path)))
     candidate = models_dir() / f"{text}.toml"
     if not candidate.is_file():
         known = ", ".join(bundled_models()) or "none found"

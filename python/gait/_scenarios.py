@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import List, Union
 
 from . import _gait
+from ._models import bare_name, toml_names
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -26,14 +27,7 @@ def scenarios_dir() -> Path:
 
 def bundled_scenarios() -> List[str]:
     """Names of the bundled scenarios, for ``Scenario.load(name)`` and ``gait generate``."""
-    directory = scenarios_dir()
-    if not directory.is_dir():
-        return []
-    return sorted(p.stem for p in directory.glob("*.toml"))
-
-
-def _is_bare_name(text: str) -> bool:
-    return bool(text) and "/" not in text and os.sep not in text and Path(text).suffix == ""
+    return toml_names(scenarios_dir())
 
 
 def resolve_scenario(path: PathLike) -> Path:
@@ -43,15 +37,11 @@ def resolve_scenario(path: PathLike) -> Path:
     bundled scenario (ParameterError, listing them, if there is none of that name); anything
     else is a path to a scenario TOML, used as given.
     """
-    try:
-        text = os.fsdecode(os.fspath(path))
-    except TypeError:
-        raise _gait.ParameterError(
-            f"Scenario.load expects a path (str or os.PathLike) or a bundled scenario name, "
-            f"got {type(path).__name__}"
-        ) from None
-    if not _is_bare_name(text):
-        return Path(text)
+    text = bare_name(
+        path, "Scenario.load expects a path (str or os.PathLike) or a bundled scenario name"
+    )
+    if text is None:
+        return Path(os.fsdecode(os.fspath(path)))
     candidate = scenarios_dir() / f"{text}.toml"
     if not candidate.is_file():
         known = ", ".join(bundled_scenarios()) or "none found"
