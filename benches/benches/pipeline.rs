@@ -1,7 +1,8 @@
 //! The whole generator and its parts on the regular walk (paper 6.1): full generation at
-//! 10 ms and 1 ms sampling on the bundled humanoid and TALOS, with and without pass 0, stage 1 alone, the Riccati
-//! gains, one preview pass; and the sweeps that show how the cost grows: pattern length
-//! (4 to 32 steps) and preview horizon (0.4 to 3.2 s).
+//! 10 ms and 1 ms sampling on the bundled humanoid and TALOS, with and without pass 0 and in
+//! the real-time setting, stage 1 alone, the Riccati gains, one preview pass; and the sweeps
+//! that show how the cost grows: pattern length (4 to 32 steps) and preview horizon (0.4 to
+//! 3.2 s).
 //!
 //! Run: `cargo bench -p gait-benches --bench pipeline` (on a quiet core:
 //! `taskset -c 1 cargo bench ...`). Throughput is in samples of pattern. Results and their
@@ -55,26 +56,33 @@ fn generate(c: &mut Criterion) {
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(4));
     for (name, robot) in robots() {
-        // With pass 0 (the default, its error reported) and without (the real-time setting:
-        // two whole-body evaluations per sample instead of three).
-        for (dt, pass0) in [(0.01, true), (0.01, false), (0.001, true), (0.001, false)] {
-            let mut cfg = config(dt, 1.6);
-            cfg.filter.evaluate_unfiltered = pass0;
-            let Ok(mut generator) = Generator::new(&robot, cfg) else {
-                continue;
-            };
-            let mut pattern = generator.new_pattern();
-            let command = regular(14);
-            if generator.generate_into(&command, &mut pattern).is_err() {
-                eprintln!("{name}: the regular walk failed at dt = {dt}");
-                continue;
+        // With pass 0 (the default, its error reported), without (two whole-body evaluations
+        // per sample instead of three), and the real-time setting: without pass 0 and with
+        // pass 1 evaluated every 30 ms (`pass1_spacing`).
+        for dt in [0.01, 0.001] {
+            for (pass0, spacing, label) in [
+                (true, 0.0, ""),
+                (false, 0.0, "_no_pass0"),
+                (false, 0.03, "_real_time"),
+            ] {
+                let mut cfg = config(dt, 1.6);
+                cfg.filter.evaluate_unfiltered = pass0;
+                cfg.filter.pass1_spacing = spacing;
+                let Ok(mut generator) = Generator::new(&robot, cfg) else {
+                    continue;
+                };
+                let mut pattern = generator.new_pattern();
+                let command = regular(14);
+                if generator.generate_into(&command, &mut pattern).is_err() {
+                    eprintln!("{name}: the regular walk failed at dt = {dt}");
+                    continue;
+                }
+                group.throughput(Throughput::Elements(pattern.len() as u64));
+                let id = BenchmarkId::new(name, format!("dt{}ms{label}", dt * 1e3));
+                group.bench_function(id, |b| {
+                    b.iter(|| black_box(generator.generate_into(&command, &mut pattern).is_ok()))
+                });
             }
-            group.throughput(Throughput::Elements(pattern.len() as u64));
-            let label = if pass0 { "" } else { "_no_pass0" };
-            let id = BenchmarkId::new(name, format!("dt{}ms{label}", dt * 1e3));
-            group.bench_function(id, |b| {
-                b.iter(|| black_box(generator.generate_into(&command, &mut pattern).is_ok()))
-            });
         }
     }
     group.finish();

@@ -72,6 +72,17 @@ pub struct FilterConfig {
     /// pass-0 ZMP are then NaN (not computed) and pass 2 divides by the calibrated gain of
     /// [`DynamicsFilter::calibrate`] instead of the measured one.
     pub evaluate_unfiltered: bool,
+    /// Spacing (s) of pass 1's multibody evaluations. Default 0: every sample, as the paper.
+    /// A spacing of `m` samples (`floor(pass1_spacing / dt)`, at least 1) evaluates pass 1 at
+    /// every `m`-th sample and the last; in between, the error integral of eq. 13 holds the
+    /// last evaluated error and the multibody ZMP that pass 2 corrects is interpolated (cubic
+    /// Hermite). The multibody ZMP of a pass is smooth at the scale of its walk (its fastest
+    /// parts are the swing's quintics, of about a second), so 20 ms (10 ms sampling) or 10 ms
+    /// (1 ms sampling) leaves the final pass's error the same to a few hundredths of a mm
+    /// (BENCHMARKS.md) at up to half the cost of pass 1. Only a pass that is not the last is
+    /// thinned: with it, pass 1 never ends the passes (and `max_passes >= 2` is required),
+    /// and pass 1's statistics are over its evaluated samples. At most 0.1 s.
+    pub pass1_spacing: f64,
 }
 
 impl Default for FilterConfig {
@@ -86,6 +97,7 @@ impl Default for FilterConfig {
             preview_sum: PreviewSum::WindowedRecursive,
             join_fix: true,
             evaluate_unfiltered: true,
+            pass1_spacing: 0.0,
         }
     }
 }
@@ -439,6 +451,8 @@ pub struct DynamicsFilter {
     /// Waist position minus CoM position in the nominal posture (world axes), and the nominal
     /// waist height in `z`.
     waist_offset: Vec3,
+    /// Samples between pass 1's multibody evaluations ([`FilterConfig::pass1_spacing`]).
+    pass1_stride: usize,
     scratch: Scratch,
     capacity: usize,
 }
@@ -480,6 +494,26 @@ impl DynamicsFilter {
                 name: "max_passes",
                 value: config.max_passes as f64,
                 expected: "between 0 (stage 1 only) and 50",
+            });
+        }
+        if !(config.pass1_spacing.is_finite() && (0.0..=0.1).contains(&config.pass1_spacing)) {
+            return Err(FilterError::Parameter {
+                name: "pass1_spacing",
+                value: config.pass1_spacing,
+                expected: "between 0 (every sample) and 0.1 s",
+            });
+        }
+        // Samples between pass 1's evaluations (dt is checked by the preview gains below).
+        let pass1_stride = if dt > 0.0 {
+            ((config.pass1_spacing / dt + 1e-9).floor() as usize).max(1)
+        } else {
+            1
+        };
+        if pass1_stride > 1 && config.max_passes < 2 {
+            return Err(FilterError::Parameter {
+                name: "pass1_spacing",
+                value: config.pass1_spacing,
+                expected: "0 when max_passes < 2: only a pass that is not the last is thinned",
             });
         }
         if !waist_offset.iter().all(|x| x.is_finite()) {
@@ -527,6 +561,7 @@ impl DynamicsFilter {
             ],
             correction_gains,
             waist_offset,
+            pass1_stride,
             scratch,
             capacity,
         })
@@ -741,24 +776,46 @@ impl DynamicsFilter {
         wd.reset_seeds(whole_body);
         let base = out.capacity;
         let mut acc = ErrorAccumulator::default();
+        let stride = self.pass1_stride;
+        // Between evaluations, the multibody ZMP is the response model's ZMP of the waist plus
+        // the model's discrepancy at the last evaluation (`held`).
+        let mut held = [0.0; 2];
+        let mut evaluated = 0;
         for k in 0..n {
             out.start_x[k] = sx;
             out.start_y[k] = sy;
             out.cart_x[k] = sx.x;
             out.cart_y[k] = sy.x;
-            self.scratch.dzmp_cart_x[k] += response.zmp(0, &sx.x, g);
-            self.scratch.dzmp_cart_y[k] += response.zmp(1, &sy.x, g);
-            let p = self.zmp_at(model, whole_body, wd, input, &sx.x, &sy.x, 1, k)?;
-            out.zmp_passes[base + k] = p;
+            let modelled = [response.zmp(0, &sx.x, g), response.zmp(1, &sy.x, g)];
+            self.scratch.dzmp_cart_x[k] += modelled[0];
+            self.scratch.dzmp_cart_y[k] += modelled[1];
+            let p = if k % stride == 0 || k + 1 == n {
+                let p = self.zmp_at(model, whole_body, wd, input, &sx.x, &sy.x, 1, k)?;
+                evaluated += 1;
+                let r = input.zmp_reference[k];
+                acc.add(p[0] - r[0], p[1] - r[1]);
+                on_state(k, wd);
+                held = [p[0] - modelled[0], p[1] - modelled[1]];
+                out.zmp_passes[base + k] = if stride > 1 { held } else { p };
+                p
+            } else {
+                [modelled[0] + held[0], modelled[1] + held[1]]
+            };
             let r = input.zmp_reference[k];
-            let (ex, ey) = (p[0] - r[0], p[1] - r[1]);
-            acc.add(ex, ey);
-            on_state(k, wd);
-            sx.step_feedforward(&self.gains, self.scratch.feedforward_x[k], ex);
-            sy.step_feedforward(&self.gains, self.scratch.feedforward_y[k], ey);
+            sx.step_feedforward(&self.gains, self.scratch.feedforward_x[k], p[0] - r[0]);
+            sy.step_feedforward(&self.gains, self.scratch.feedforward_y[k], p[1] - r[1]);
         }
-        out.passes.push(acc.stats(n));
-        if out.passes[1].max_error <= self.config.tolerance && min_passes <= 1 {
+        // The discrepancy interpolated between evaluations, the modelled ZMP added back.
+        if stride > 1 {
+            interpolate_between_evaluations(&mut out.zmp_passes[base..base + n], stride);
+            for k in 0..n {
+                let z = &mut out.zmp_passes[base + k];
+                z[0] += response.zmp(0, &out.cart_x[k], g);
+                z[1] += response.zmp(1, &out.cart_y[k], g);
+            }
+        }
+        out.passes.push(acc.stats(evaluated));
+        if out.passes[1].max_error <= self.config.tolerance && min_passes <= 1 && stride == 1 {
             out.converged = true;
             return Ok(());
         }
@@ -933,6 +990,55 @@ fn response_gain(dzmp_cart: &[f64], before: &[[f64; 2]], after: &[[f64; 2]], axi
     (num / den).clamp(0.25, 2.0)
 }
 
+/// Fills the samples of `zmp` between the evaluated ones (every `stride`-th and the last) by
+/// cubic Hermite interpolation, with slopes from the neighbouring evaluated samples (central
+/// differences inside, one-sided at the ends).
+fn interpolate_between_evaluations(zmp: &mut [[f64; 2]], stride: usize) {
+    let n = zmp.len();
+    if n < 2 || stride < 2 {
+        return;
+    }
+    let last = n - 1;
+    // The evaluated sample after `i` (itself evaluated), if any.
+    let next = |i: usize| (i < last).then(|| ((i / stride + 1) * stride).min(last));
+    let prev = |i: usize| {
+        (i > 0).then(|| {
+            if i == last {
+                (last - 1) / stride * stride
+            } else {
+                i - stride
+            }
+        })
+    };
+    let slope = |zmp: &[[f64; 2]], i: usize, axis: usize| -> f64 {
+        let (a, b) = (prev(i).unwrap_or(i), next(i).unwrap_or(i));
+        (zmp[b][axis] - zmp[a][axis]) / (b - a) as f64
+    };
+    let mut i0 = 0;
+    while let Some(i1) = next(i0) {
+        let h = (i1 - i0) as f64;
+        let (s0, s1) = (
+            [slope(zmp, i0, 0), slope(zmp, i0, 1)],
+            [slope(zmp, i1, 0), slope(zmp, i1, 1)],
+        );
+        let (p0, p1) = (zmp[i0], zmp[i1]);
+        for (j, z) in zmp[i0 + 1..i1].iter_mut().enumerate() {
+            let t = (j + 1) as f64 / h;
+            let (t2, t3) = (t * t, t * t * t);
+            let (h00, h10, h01, h11) = (
+                2.0 * t3 - 3.0 * t2 + 1.0,
+                t3 - 2.0 * t2 + t,
+                -2.0 * t3 + 3.0 * t2,
+                t3 - t2,
+            );
+            for axis in 0..2 {
+                z[axis] = h00 * p0[axis] + h10 * h * s0[axis] + h01 * p1[axis] + h11 * h * s1[axis];
+            }
+        }
+        i0 = i1;
+    }
+}
+
 /// Running largest and squared-sum ZMP error of a pass.
 #[derive(Debug, Clone, Copy, Default)]
 struct ErrorAccumulator {
@@ -952,6 +1058,51 @@ impl ErrorAccumulator {
         PassStats {
             max_error: self.max,
             rms_error: (self.sum_sq / n.max(1) as f64).sqrt(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::interpolate_between_evaluations;
+
+    /// The interpolation between evaluated samples keeps them, reproduces a straight line
+    /// everywhere and a parabola between interior evaluations (central-difference slopes are
+    /// exact for parabolas on a uniform grid), to round-off; the last interval, shorter when
+    /// the length is not a multiple of the stride, is included.
+    #[test]
+    fn interpolation_is_exact_for_lines_and_interior_parabolas() {
+        for (n, stride) in [(10, 3), (11, 3), (12, 5), (2, 4), (7, 2)] {
+            let line = |k: usize| [0.3 + 0.01 * k as f64, -0.2 - 0.003 * k as f64];
+            let parabola = |k: usize| [1e-3 * (k * k) as f64, 0.5 - 2e-4 * (k * k) as f64];
+            for (f, interior) in [
+                (&line as &dyn Fn(usize) -> [f64; 2], false),
+                (&parabola, true),
+            ] {
+                let mut zmp: Vec<[f64; 2]> = (0..n)
+                    .map(|k| {
+                        if k % stride == 0 || k + 1 == n {
+                            f(k)
+                        } else {
+                            [f64::NAN; 2]
+                        }
+                    })
+                    .collect();
+                interpolate_between_evaluations(&mut zmp, stride);
+                let interior_end = ((n - 1) / stride) * stride;
+                for (k, z) in zmp.iter().enumerate() {
+                    let exact = !interior || (k >= stride && k + stride <= interior_end);
+                    if exact || k % stride == 0 || k + 1 == n {
+                        let e = f(k);
+                        assert!(
+                            (z[0] - e[0]).abs() < 1e-12 && (z[1] - e[1]).abs() < 1e-12,
+                            "n {n}, stride {stride}, sample {k}: {z:?} vs {e:?}"
+                        );
+                    } else {
+                        assert!(z.iter().all(|x| x.is_finite()));
+                    }
+                }
+            }
         }
     }
 }

@@ -13,8 +13,18 @@ use gait_core::stage1::{Side, StepCommand, WalkCommand};
 
 #[test]
 fn generate_and_regenerate_allocate_nothing_after_construction() {
+    check(GeneratorConfig::default(), "default");
+    // The real-time setting: no pass 0, two passes, pass 1 evaluated every 30 ms.
+    let mut real_time = GeneratorConfig::default();
+    real_time.filter.max_passes = 2;
+    real_time.filter.evaluate_unfiltered = false;
+    real_time.filter.pass1_spacing = 0.03;
+    check(real_time, "real time");
+}
+
+fn check(config: GeneratorConfig, label: &str) {
     // Everything that may allocate happens here: robot, generator, pattern buffers, commands.
-    let mut g = regen_support::generator(GeneratorConfig::default());
+    let mut g = regen_support::generator(config);
     let mut old = g.new_pattern();
     let mut new = g.new_pattern();
     let mut again = g.new_pattern();
@@ -42,12 +52,12 @@ fn generate_and_regenerate_allocate_nothing_after_construction() {
 
     let before = calls();
     g.generate_into(&regular, &mut old).expect("regular walk");
-    assert_eq!(calls() - before, 0, "first generate_into");
+    assert_eq!(calls() - before, 0, "{label}: first generate_into");
 
     let before = calls();
     g.regenerate_into(&old, at, &stop, &mut new)
         .expect("sudden stop");
-    assert_eq!(calls() - before, 0, "first regenerate_into");
+    assert_eq!(calls() - before, 0, "{label}: first regenerate_into");
 
     let before = calls();
     for _ in 0..2 {
@@ -66,5 +76,5 @@ fn generate_and_regenerate_allocate_nothing_after_construction() {
             .regenerate_into(&old, Connection::At(-1.0), &stop, &mut again)
             .is_err());
     }
-    assert_eq!(calls() - before, 0, "repeated calls");
+    assert_eq!(calls() - before, 0, "{label}: repeated calls");
 }

@@ -186,6 +186,74 @@ fn skipping_pass_0_keeps_pass_1_and_the_two_pass_result() {
     assert_eq!(without.zmp_multibody, without.zmp_of_pass(2));
 }
 
+/// Pass 1 evaluated every 30 ms (`pass1_spacing`, three samples at 10 ms), in the real-time
+/// setting: between evaluations the multibody ZMP is the response model's plus the held
+/// discrepancy, and pass 2 corrects the interpolated one. The final pass is still evaluated
+/// at every sample, so its reported error is exact; it may grow by what the interpolation
+/// misses. Measured: 2.636 -> 2.701 mm; the bound 0.15 mm is a little over twice that, and
+/// the paper's 3 mm must still hold.
+#[test]
+fn a_thinned_pass_1_moves_the_final_error_by_less_than_0_15_mm() {
+    let robot = gaitbot();
+    let run = |spacing| {
+        let mut config = GeneratorConfig::default();
+        config.filter.max_passes = 2;
+        config.filter.evaluate_unfiltered = false;
+        config.filter.pass1_spacing = spacing;
+        let mut generator = Generator::new(&robot, config).expect("generator");
+        generator.generate(&regular()).expect("regular walk")
+    };
+    let (every, thinned) = (run(0.0), run(0.03));
+    print_passes("pass 1 at every sample", &every);
+    print_passes("pass 1 every 30 ms", &thinned);
+    let (e, t) = (every.passes[2].max_error, thinned.passes[2].max_error);
+    assert!(t < 3e-3 && (t - e).abs() < 0.15e-3, "{e} m -> {t} m");
+    // Pass 1's statistics are over its evaluated samples: of the same size.
+    let (e1, t1) = (every.passes[1].max_error, thinned.passes[1].max_error);
+    assert!((t1 - e1).abs() < 2e-3, "pass 1: {e1} m -> {t1} m");
+    // Every sample's state is pass 2's, evaluated: the ZMP recomputed from the stored
+    // (q, v, a) is the reported one, at evaluated and skipped samples of pass 1 alike.
+    assert_eq!(thinned.zmp_multibody, thinned.zmp_of_pass(2));
+    let model = robot.model();
+    let mut data = gait_core::multibody::Data::new(model);
+    for k in [300, 301, 302, 1000, 1001, 1002] {
+        let zmp = gait_core::multibody::multibody_zmp(
+            model,
+            &mut data,
+            thinned.q_at(k),
+            thinned.v_at(k),
+            thinned.a_at(k),
+        )
+        .expect("zmp");
+        let p = thinned.zmp_multibody[k];
+        assert!((zmp.point.x - p[0]).abs() < 1e-9 && (zmp.point.y - p[1]).abs() < 1e-9);
+    }
+}
+
+/// A spacing that is negative, not finite or over 0.1 s, or one that would thin the last
+/// pass, is refused by name.
+#[test]
+fn a_bad_pass_1_spacing_is_refused() {
+    let robot = gaitbot();
+    for (spacing, passes) in [(-0.01, 2), (f64::NAN, 2), (0.2, 2), (0.03, 1)] {
+        let mut config = GeneratorConfig::default();
+        config.filter.max_passes = passes;
+        config.filter.pass1_spacing = spacing;
+        match Generator::new(&robot, config) {
+            Err(Error::Filter(FilterError::Parameter { name, expected, .. })) => {
+                assert_eq!(name, "pass1_spacing");
+                eprintln!("{spacing} s, {passes} passes: {expected}");
+            }
+            other => panic!("{spacing} s with {passes} passes: {other:?}"),
+        }
+    }
+    // Below one sample it thins nothing, with any number of passes.
+    let mut config = GeneratorConfig::default();
+    config.filter.max_passes = 1;
+    config.filter.pass1_spacing = 0.005;
+    assert!(Generator::new(&robot, config).is_ok());
+}
+
 #[test]
 fn regular_walk_converges_on_talos() {
     let Some(robot) = talos() else { return };
