@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! cargo run --release -p gait-benches --example bench_regenerate -- \
-//!     [--passes 2] [--pass0 0] [--points 1000] [--reps 20] [--seed 1]
+//!     [--passes 2] [--pass0 0] [--pass1-spacing 0] [--points 1000] [--reps 20] [--seed 1]
 //! ```
 //!
 //! The random points: connection times uniform over the regular walk, each with the sudden
@@ -30,6 +30,7 @@ use gait_core::stage1::{Side, WalkCommand};
 struct Options {
     passes: usize,
     pass0: bool,
+    pass1_spacing: f64,
     points: usize,
     reps: usize,
     seed: u64,
@@ -39,6 +40,7 @@ fn options() -> Result<Options, String> {
     let mut o = Options {
         passes: 2,
         pass0: false,
+        pass1_spacing: 0.0,
         points: 1000,
         reps: 20,
         seed: 1,
@@ -50,6 +52,7 @@ fn options() -> Result<Options, String> {
         match flag.as_str() {
             "--passes" => o.passes = num(&value)? as usize,
             "--pass0" => o.pass0 = num(&value)? != 0.0,
+            "--pass1-spacing" => o.pass1_spacing = num(&value)?,
             "--points" => o.points = num(&value)? as usize,
             "--reps" => o.reps = (num(&value)? as usize).max(1),
             "--seed" => o.seed = num(&value)? as u64,
@@ -89,6 +92,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut config = GeneratorConfig::default();
     config.filter.max_passes = o.passes;
     config.filter.evaluate_unfiltered = o.pass0;
+    config.filter.pass1_spacing = o.pass1_spacing;
     let mut g = Generator::new(&robot, config)?;
     let regular = WalkCommand::uniform(14, 0.15, 0.19, 0.082);
     let old = g.generate(&regular)?;
@@ -168,7 +172,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|(k, v)| format!("\"{k}\": {v}"))
         .collect();
     println!(
-        "{{\"robot\": \"{}\", \"max_passes\": {}, \"evaluate_unfiltered\": {}, \
+        "{{\"robot\": \"{}\", \"max_passes\": {}, \"evaluate_unfiltered\": {}, \"pass1_spacing\": {}, \
          \"sudden_stop\": {{\"samples\": {}, \"passes\": {}, \"median_ms\": {:.4}, \
          \"min_ms\": {:.4}, \"max_error_mm\": {:.3}}}, \
          \"random\": {{\"points\": {}, \"attempts\": {}, \"median_ms\": {:.4}, \"p99_ms\": {:.4}, \
@@ -178,6 +182,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         robot.description().name,
         o.passes,
         o.pass0,
+        o.pass1_spacing,
         scenario_samples,
         scenario_passes,
         scenario_median,

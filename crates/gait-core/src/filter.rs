@@ -73,15 +73,19 @@ pub struct FilterConfig {
     /// [`DynamicsFilter::calibrate`] instead of the measured one.
     pub evaluate_unfiltered: bool,
     /// Spacing (s) of pass 1's multibody evaluations. Default 0: every sample, as the paper.
-    /// A spacing of `m` samples (`floor(pass1_spacing / dt)`, at least 1) evaluates pass 1 at
-    /// every `m`-th sample and the last; in between, the error integral of eq. 13 holds the
-    /// last evaluated error and the multibody ZMP that pass 2 corrects is interpolated (cubic
-    /// Hermite). The multibody ZMP of a pass is smooth at the scale of its walk (its fastest
-    /// parts are the swing's quintics, of about a second), so 20 ms (10 ms sampling) or 10 ms
-    /// (1 ms sampling) leaves the final pass's error the same to a few hundredths of a mm
-    /// (BENCHMARKS.md) at up to half the cost of pass 1. Only a pass that is not the last is
-    /// thinned: with it, pass 1 never ends the passes (and `max_passes >= 2` is required),
-    /// and pass 1's statistics are over its evaluated samples. At most 0.1 s.
+    /// A spacing of `m` samples (`floor(pass1_spacing / dt)`, at least 1) evaluates pass 1 on
+    /// the multibody model at every `m`-th sample and the last (and at every sample over the
+    /// first 0.4 s after a regeneration's join). In between, its multibody ZMP is taken as the
+    /// [`ResponseModel`]'s ZMP of the waist plus the discrepancy at the last evaluation (for
+    /// the error integral of eq. 13), and the discrepancy is interpolated (cubic Hermite) for
+    /// the ZMP that pass 2 corrects. Holding the error itself instead puts a ripple of period
+    /// `m` into pass 1's waist (the integral gain acts at once on the jerk). Measured on the
+    /// regular walk, two passes without pass 0: 30 ms moves the final error 2.64 -> 2.70 mm
+    /// (gaitbot), 1.87 -> 1.90 mm (TALOS), 40 ms to 2.83 mm; at 1 ms sampling 10 ms / 30 ms
+    /// move it by 0.006 / 0.15 mm; and pass 1 costs a third (30 ms at 10 ms sampling). Only a
+    /// pass that is not the last is thinned: pass 1 then never ends the passes
+    /// (`max_passes >= 2` is required), and its statistics are over its evaluated samples.
+    /// At most 0.1 s.
     pub pass1_spacing: f64,
 }
 
@@ -350,6 +354,13 @@ impl ResponseModel {
 fn join_window(gains: &PreviewGains) -> usize {
     gains.n_preview().clamp(1, JOIN_WINDOW_MAX)
 }
+
+/// Time (s) after a join over which a thinned pass 1 ([`FilterConfig::pass1_spacing`]) is
+/// still evaluated at every sample: the new swing's disturbance right after the join is
+/// faster than the spacing resolves. On sudden_stop (two passes, 30 ms spacing) the error
+/// after the join is 15.8 mm thinned from the join on, 12.57 mm with 0.4 s at every sample
+/// (0.8 s and 1.6 s: the same), 12.67 mm with every sample evaluated.
+const JOIN_DENSE: f64 = 0.4;
 
 /// Largest [`JoinFix`] window (samples): its matrix is formed once, in `O(W^3)`.
 const JOIN_WINDOW_MAX: usize = 240;
@@ -781,6 +792,12 @@ impl DynamicsFilter {
         // the model's discrepancy at the last evaluation (`held`).
         let mut held = [0.0; 2];
         let mut evaluated = 0;
+        // Joined to an old pattern: every sample over the join's transient.
+        let dense = if start.from_rest {
+            0
+        } else {
+            ((JOIN_DENSE / self.gains.config().dt).round() as usize).min(n)
+        };
         for k in 0..n {
             out.start_x[k] = sx;
             out.start_y[k] = sy;
@@ -789,7 +806,7 @@ impl DynamicsFilter {
             let modelled = [response.zmp(0, &sx.x, g), response.zmp(1, &sy.x, g)];
             self.scratch.dzmp_cart_x[k] += modelled[0];
             self.scratch.dzmp_cart_y[k] += modelled[1];
-            let p = if k % stride == 0 || k + 1 == n {
+            let p = if k < dense || (k - dense) % stride == 0 || k + 1 == n {
                 let p = self.zmp_at(model, whole_body, wd, input, &sx.x, &sy.x, 1, k)?;
                 evaluated += 1;
                 let r = input.zmp_reference[k];
@@ -807,7 +824,7 @@ impl DynamicsFilter {
         }
         // The discrepancy interpolated between evaluations, the modelled ZMP added back.
         if stride > 1 {
-            interpolate_between_evaluations(&mut out.zmp_passes[base..base + n], stride);
+            interpolate_between_evaluations(&mut out.zmp_passes[base + dense..base + n], stride);
             for k in 0..n {
                 let z = &mut out.zmp_passes[base + k];
                 z[0] += response.zmp(0, &out.cart_x[k], g);

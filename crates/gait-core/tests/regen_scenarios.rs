@@ -196,3 +196,31 @@ fn regen_with_the_same_command_reproduces_the_old_pattern() {
         assert!(dq < 1e-9 && dw < 1e-9 && dz < 1e-8);
     }
 }
+
+/// The real-time setting (two passes, no pass 0, pass 1 evaluated every 30 ms) on
+/// sudden_stop: after a join pass 1 is evaluated at every sample for 0.4 s, where the new
+/// swing's disturbance is too fast for the spacing, so the regenerated pattern's error is
+/// that of the same two passes at every sample (measured 12.67 mm every sample, 12.57 mm
+/// thinned; 15.8 mm if thinned from the join on). The bound, 0.5 mm, is five times the
+/// measured change and a sixth of what thinning the join would cost. Two passes are not
+/// enough after a join (three reach 2.75 mm); this checks the thinning, not the two passes.
+#[test]
+fn regen_sudden_stop_in_the_real_time_setting_matches_every_sample_pass_1() {
+    let run = |spacing| {
+        let mut config = GeneratorConfig::default();
+        config.filter.max_passes = 2;
+        config.filter.evaluate_unfiltered = false;
+        config.filter.pass1_spacing = spacing;
+        let mut g = generator(config);
+        let mut out = scenario("sudden_stop").run(&mut g).expect("scenario runs");
+        out.pop().expect("regenerated").1
+    };
+    let (every, thinned) = (run(0.0), run(0.03));
+    report("every sample", &every);
+    report("pass 1 every 30 ms", &thinned);
+    let (e, t) = (
+        every.passes.last().expect("passes").max_error,
+        thinned.passes.last().expect("passes").max_error,
+    );
+    assert!((t - e).abs() < 0.5e-3, "{e} m -> {t} m");
+}
