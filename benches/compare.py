@@ -7,10 +7,13 @@
 What runs:
 - gait through Rust: `benches/examples/bench_generate.rs` (release build), which times the
   whole generator (stage 1 + 2 filter passes with the multibody ZMP in the loop) and its
-  parts, and exports the stage-1 ZMP reference, the footsteps and the final (q, v, a); once
-  without pass 0 (`--pass0 0`, the real-time setting: the ratios are to this row) and once
-  with it (the default, which also reports the unfiltered error).
-- gait's regeneration: `benches/examples/bench_regenerate.rs` (no peer regenerates).
+  parts, and exports the stage-1 ZMP reference, the footsteps and the final (q, v, a); in
+  the real-time setting (`--pass0 0 --pass1-spacing 0.03`: pass 0 not evaluated, pass 1 on
+  the multibody model every 30 ms; the ratios are to this row), without pass 0 but with
+  pass 1 at every sample, and with pass 0 (the default, which also reports the unfiltered
+  error).
+- gait's regeneration in the real-time setting: `benches/examples/bench_regenerate.rs` (no
+  peer regenerates).
 - gait through Python: `gait.Generator`, if the installed `gait` package has it.
 - a numpy/scipy preview controller (Kajita 2003: gains from scipy's solve_discrete_are, then
   the loop) on our stage-1 ZMP reference.
@@ -57,9 +60,13 @@ def median_time(fn, reps: int) -> float:
     return statistics.median(times)
 
 
-def run_ours(robot: str, reps: int, core: int | None, export: Path, pass0: bool) -> dict | None:
+REAL_TIME_SPACING = 0.03  # s between pass 1's multibody evaluations in the real-time setting
+
+
+def run_ours(robot: str, reps: int, core: int | None, export: Path, pass0: bool,
+             spacing: float = 0.0) -> dict | None:
     cmd = [str(BIN), "--robot", robot, "--reps", str(reps), "--export", str(export)]
-    cmd += ["--pass0", "1" if pass0 else "0"]
+    cmd += ["--pass0", "1" if pass0 else "0", "--pass1-spacing", str(spacing)]
     if core is not None and shutil.which("taskset"):
         cmd = ["taskset", "-c", str(core)] + cmd
     out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
@@ -184,7 +191,8 @@ def python_gait(reps):
     if not hasattr(gait, "Generator"):
         raise RuntimeError("the installed gait package has no Generator (py branch not merged)")
     robot = gait.Robot.load(str(ROOT / "models" / "gaitbot.toml"))
-    gen = gait.Generator(robot, max_passes=2, evaluate_unfiltered=False)
+    gen = gait.Generator(robot, max_passes=2, evaluate_unfiltered=False,
+                         pass1_spacing=REAL_TIME_SPACING)
     command = gait.WalkCommand.uniform(steps=14, step_length=0.15, step_width=0.19, apex_velocity=0.082)
     return median_time(lambda: gen.generate(command), reps)
 
@@ -230,11 +238,13 @@ def main():
     print(f"load average before: {os.getloadavg()}")
     tmp = Path(tempfile.mkdtemp(prefix="gait-compare-"))
     ours = {}
+    every_sample = {}
     with_pass0 = {}
     for robot in ["gaitbot", "talos"]:
-        r = run_ours(robot, args.reps, core, tmp / robot, pass0=False)
+        r = run_ours(robot, args.reps, core, tmp / robot, pass0=False, spacing=REAL_TIME_SPACING)
         if r:
             ours[robot] = r
+            every_sample[robot] = run_ours(robot, args.reps, core, tmp / (robot + "-every"), False)
             with_pass0[robot] = run_ours(robot, args.reps, core, tmp / (robot + "-pass0"), True)
     g = ours["gaitbot"]
     rows = []  # (name, seconds for the walk or per state, what)
@@ -247,8 +257,13 @@ def main():
             f"ours/{name}: {r['samples']} samples ({r['duration_s']} s), {r['median_ms']:.2f} ms "
             f"median ({r['per_10s_ms']:.2f} ms per 10 s), passes (max, rms mm) {r['passes_mm']}"
         )
-        rows.append((f"gait (Rust) {name}, full pipeline", r["per_10s_ms"], g["per_10s_ms"],
-                     "stage 1 + IK + multibody ZMP, 2 filter passes"))
+        rows.append((f"gait (Rust) {name}, full pipeline, real time", r["per_10s_ms"],
+                     g["per_10s_ms"], "stage 1 + IK + multibody ZMP, 2 filter passes "
+                     f"(pass 1 evaluated every {1e3 * REAL_TIME_SPACING:.0f} ms), "
+                     f"final max error {r['passes_mm'][-1][0]:.2f} mm"))
+        e = every_sample[name]
+        rows.append((f"gait (Rust) {name}, pass 1 at every sample", e["per_10s_ms"],
+                     g["per_10s_ms"], f"the same, final max error {e['passes_mm'][-1][0]:.2f} mm"))
         w = with_pass0[name]
         rows.append((f"gait (Rust) {name}, full pipeline + pass 0", w["per_10s_ms"],
                      g["per_10s_ms"], "the same and the unfiltered pattern's multibody ZMP"))
@@ -278,8 +293,8 @@ def main():
         notes.append(f"Drake ZmpPlanner: skipped ({type(e).__name__}: {e})")
     try:
         s = python_gait(max(3, args.reps // 4))
-        rows.append(("gait (Python) gaitbot, full pipeline", per10(s, duration), g["per_10s_ms"],
-                     "the same as the Rust row, through the bindings"))
+        rows.append(("gait (Python) gaitbot, full pipeline, real time", per10(s, duration),
+                     g["per_10s_ms"], "the same as the Rust row, through the bindings"))
     except Exception as e:  # noqa: BLE001
         notes.append(f"gait through Python: skipped ({e})")
     placo_result = None
@@ -335,12 +350,13 @@ def main():
             notes.append(f"Pinocchio on {name}: skipped ({type(e).__name__}: {e})")
     print()
     try:
-        cmd = [str(REGEN_BIN), "--points", "1000"]
+        cmd = [str(REGEN_BIN), "--points", "1000", "--pass1-spacing", str(REAL_TIME_SPACING)]
         if core is not None and shutil.which("taskset"):
             cmd = ["taskset", "-c", str(core)] + cmd
         regen = json.loads(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
         st, rnd = regen["sudden_stop"], regen["random"]
-        print(f"regeneration (gaitbot, {regen['max_passes']} passes, no pass 0; no peer regenerates)")
+        print(f"regeneration (gaitbot, real time: {regen['max_passes']} passes, no pass 0, pass 1 "
+              f"every {1e3 * REAL_TIME_SPACING:.0f} ms; no peer regenerates)")
         print(f"  sudden_stop point: {st['samples']} regenerated samples, {st['median_ms']:.3f} ms median, "
               f"max ZMP error {st['max_error_mm']:.2f} mm")
         print(f"  {rnd['points']} random points: median {rnd['median_ms']:.3f} ms, p99 {rnd['p99_ms']:.3f} ms, "

@@ -41,13 +41,18 @@ fn bench(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("regenerate");
     group.sample_size(20);
-    // The default (five passes, pass 0 evaluated) and the real-time setting (two passes,
-    // pass 0 not evaluated).
-    for (passes, pass0) in [(5, true), (2, false)] {
+    // The default (five passes, pass 0 evaluated), two passes without pass 0, and the
+    // real-time setting (the same with pass 1 evaluated every 30 ms).
+    for (passes, pass0, spacing, label) in [
+        (5, true, 0.0, ""),
+        (2, false, 0.0, "_no_pass0"),
+        (2, false, 0.03, "_real_time"),
+    ] {
         let config = GeneratorConfig {
             filter: FilterConfig {
                 max_passes: passes,
                 evaluate_unfiltered: pass0,
+                pass1_spacing: spacing,
                 ..FilterConfig::default()
             },
             ..GeneratorConfig::default()
@@ -59,7 +64,6 @@ fn bench(c: &mut Criterion) {
         g.regenerate_into(&old, at, &stop, &mut new).expect("stop");
         let samples = new.len() - new.connection.map_or(0, |c| c.sample);
         group.throughput(Throughput::Elements(samples as u64));
-        let label = if pass0 { "" } else { "_no_pass0" };
         group.bench_function(format!("sudden_stop_{passes}_passes{label}"), |b| {
             b.iter(|| {
                 g.regenerate_into(black_box(&old), at, black_box(&stop), &mut new)
