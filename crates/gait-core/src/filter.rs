@@ -783,55 +783,23 @@ impl DynamicsFilter {
             sc.dzmp_cart_x[k] = -response.zmp(0, &out.cart_x[k], g);
             sc.dzmp_cart_y[k] = -response.zmp(1, &out.cart_y[k], g);
         }
-        let (mut sx, mut sy) = (start.x, start.y);
         wd.reset_seeds(whole_body);
-        let base = out.capacity;
-        let mut acc = ErrorAccumulator::default();
+        let dense = self.dense_after_join(&start, n);
+        let mut p1 = Pass1::new(&start);
+        for _ in 0..n {
+            self.pass1_step(
+                model,
+                whole_body,
+                wd,
+                input,
+                out,
+                &mut p1,
+                dense,
+                &mut on_state,
+            )?;
+        }
         let stride = self.pass1_stride;
-        // Between evaluations, the multibody ZMP is the response model's ZMP of the waist plus
-        // the model's discrepancy at the last evaluation (`held`).
-        let mut held = [0.0; 2];
-        let mut evaluated = 0;
-        // Joined to an old pattern: every sample over the join's transient.
-        let dense = if start.from_rest {
-            0
-        } else {
-            ((JOIN_DENSE / self.gains.config().dt).round() as usize).min(n)
-        };
-        for k in 0..n {
-            out.start_x[k] = sx;
-            out.start_y[k] = sy;
-            out.cart_x[k] = sx.x;
-            out.cart_y[k] = sy.x;
-            let modelled = [response.zmp(0, &sx.x, g), response.zmp(1, &sy.x, g)];
-            self.scratch.dzmp_cart_x[k] += modelled[0];
-            self.scratch.dzmp_cart_y[k] += modelled[1];
-            let p = if k < dense || (k - dense) % stride == 0 || k + 1 == n {
-                let p = self.zmp_at(model, whole_body, wd, input, &sx.x, &sy.x, 1, k)?;
-                evaluated += 1;
-                let r = input.zmp_reference[k];
-                acc.add(p[0] - r[0], p[1] - r[1]);
-                on_state(k, wd);
-                held = [p[0] - modelled[0], p[1] - modelled[1]];
-                out.zmp_passes[base + k] = if stride > 1 { held } else { p };
-                p
-            } else {
-                [modelled[0] + held[0], modelled[1] + held[1]]
-            };
-            let r = input.zmp_reference[k];
-            sx.step_feedforward(&self.gains, self.scratch.feedforward_x[k], p[0] - r[0]);
-            sy.step_feedforward(&self.gains, self.scratch.feedforward_y[k], p[1] - r[1]);
-        }
-        // The discrepancy interpolated between evaluations, the modelled ZMP added back.
-        if stride > 1 {
-            interpolate_between_evaluations(&mut out.zmp_passes[base + dense..base + n], stride);
-            for k in 0..n {
-                let z = &mut out.zmp_passes[base + k];
-                z[0] += response.zmp(0, &out.cart_x[k], g);
-                z[1] += response.zmp(1, &out.cart_y[k], g);
-            }
-        }
-        out.passes.push(acc.stats(evaluated));
+        out.passes.push(p1.acc.stats(p1.evaluated));
         if out.passes[1].max_error <= self.config.tolerance && min_passes <= 1 && stride == 1 {
             out.converged = true;
             return Ok(());
@@ -921,6 +889,81 @@ impl DynamicsFilter {
         Ok(())
     }
 
+    /// Samples after the start of a run joined to an old pattern over which a thinned pass 1
+    /// is still evaluated at every sample ([`JOIN_DENSE`]); 0 from rest.
+    fn dense_after_join(&self, start: &FilterStart<'_>, n: usize) -> usize {
+        if start.from_rest {
+            0
+        } else {
+            ((JOIN_DENSE / self.gains.config().dt).round() as usize).min(n)
+        }
+    }
+
+    /// Pass 1 (eq. 13) at its next sample `p1.k`: records the controller state and waist,
+    /// evaluates the multibody ZMP at the samples [`FilterConfig::pass1_spacing`] selects
+    /// (calling `on_state` there) and steps the servo. Between evaluations the multibody ZMP
+    /// is the response model's ZMP of the waist plus the discrepancy at the last evaluation;
+    /// the discrepancy is interpolated into `out.zmp_passes` as evaluations arrive
+    /// ([`GapFill`]), so samples `..p1.done` are final.
+    #[allow(clippy::too_many_arguments)]
+    fn pass1_step(
+        &mut self,
+        model: &Model,
+        whole_body: &WholeBody,
+        wd: &mut WholeBodyData,
+        input: &FilterInput<'_>,
+        out: &mut FilterOutput,
+        p1: &mut Pass1,
+        dense: usize,
+        on_state: &mut impl FnMut(usize, &WholeBodyData),
+    ) -> Result<(), FilterError> {
+        let (k, n, stride) = (p1.k, out.len, self.pass1_stride);
+        let (response, g) = (self.response, self.gains.config().gravity);
+        let base = out.capacity;
+        out.start_x[k] = p1.x;
+        out.start_y[k] = p1.y;
+        out.cart_x[k] = p1.x.x;
+        out.cart_y[k] = p1.y.x;
+        let modelled = [response.zmp(0, &p1.x.x, g), response.zmp(1, &p1.y.x, g)];
+        self.scratch.dzmp_cart_x[k] += modelled[0];
+        self.scratch.dzmp_cart_y[k] += modelled[1];
+        let p = if k < dense || (k - dense) % stride == 0 || k + 1 == n {
+            let p = self.zmp_at(model, whole_body, wd, input, &p1.x.x, &p1.y.x, 1, k)?;
+            p1.evaluated += 1;
+            let r = input.zmp_reference[k];
+            p1.acc.add(p[0] - r[0], p[1] - r[1]);
+            on_state(k, wd);
+            p1.held = [p[0] - modelled[0], p[1] - modelled[1]];
+            out.zmp_passes[base + k] = p;
+            if stride == 1 {
+                p1.done = k + 1;
+            } else {
+                let (zmp, cart_x, cart_y) = (&mut out.zmp_passes, &out.cart_x, &out.cart_y);
+                let mut fill = |j: usize, d: [f64; 2]| {
+                    zmp[base + j] = [
+                        d[0] + response.zmp(0, &cart_x[j], g),
+                        d[1] + response.zmp(1, &cart_y[j], g),
+                    ];
+                };
+                if let Some(done) = p1.gap.push(k, p1.held, &mut fill) {
+                    p1.done = done;
+                }
+                if k + 1 == n {
+                    p1.gap.finish(&mut fill);
+                    p1.done = n;
+                }
+            }
+            p
+        } else {
+            [modelled[0] + p1.held[0], modelled[1] + p1.held[1]]
+        };
+        let r = input.zmp_reference[k];
+        p1.x.step_feedforward(&self.gains, self.scratch.feedforward_x[k], p[0] - r[0]);
+        p1.y.step_feedforward(&self.gains, self.scratch.feedforward_y[k], p[1] - r[1]);
+        p1.k += 1;
+        Ok(())
+    }
+
     /// The multibody ZMP of sample `k` with the waist cart states `cx`, `cy`.
     #[allow(clippy::too_many_arguments)]
     #[inline]
@@ -1007,52 +1050,114 @@ fn response_gain(dzmp_cart: &[f64], before: &[[f64; 2]], after: &[[f64; 2]], axi
     (num / den).clamp(0.25, 2.0)
 }
 
-/// Fills the samples of `zmp` between the evaluated ones (every `stride`-th and the last) by
-/// cubic Hermite interpolation, with slopes from the neighbouring evaluated samples (central
-/// differences inside, one-sided at the ends).
-fn interpolate_between_evaluations(zmp: &mut [[f64; 2]], stride: usize) {
-    let n = zmp.len();
-    if n < 2 || stride < 2 {
-        return;
+/// Cubic Hermite interpolation between evaluated samples, fed in order: the slope at an
+/// evaluated sample is the difference quotient of its two evaluated neighbours (one-sided at
+/// the first and the last), so the interval before an evaluated sample is filled when the one
+/// after it arrives.
+#[derive(Debug, Clone, Copy, Default)]
+struct GapFill {
+    /// The older of the last two evaluated samples: index, value, slope there.
+    older: Option<(usize, [f64; 2], [f64; 2])>,
+    /// The newer one: index, value.
+    newer: Option<(usize, [f64; 2])>,
+}
+
+impl GapFill {
+    /// Sample `i` evaluated, with value `v`: fills the interval between the two evaluated
+    /// samples before it through `fill(j, value)` and returns the samples now final (all
+    /// those up to the newer of the two, itself included), if that moved.
+    fn push(
+        &mut self,
+        i: usize,
+        v: [f64; 2],
+        fill: &mut impl FnMut(usize, [f64; 2]),
+    ) -> Option<usize> {
+        let done = match (self.older, self.newer) {
+            (_, None) => None,
+            (None, Some((b, vb))) => {
+                self.older = Some((b, vb, slope(b, vb, i, v)));
+                None
+            }
+            (Some((a, va, sa)), Some((b, vb))) => {
+                let sb = slope(a, va, i, v);
+                hermite((a, va, sa), (b, vb, sb), fill);
+                self.older = Some((b, vb, sb));
+                Some(b + 1)
+            }
+        };
+        self.newer = Some((i, v));
+        done
     }
-    let last = n - 1;
-    // The evaluated sample after `i` (itself evaluated), if any.
-    let next = |i: usize| (i < last).then(|| ((i / stride + 1) * stride).min(last));
-    let prev = |i: usize| {
-        (i > 0).then(|| {
-            if i == last {
-                (last - 1) / stride * stride
-            } else {
-                i - stride
-            }
-        })
-    };
-    let slope = |zmp: &[[f64; 2]], i: usize, axis: usize| -> f64 {
-        let (a, b) = (prev(i).unwrap_or(i), next(i).unwrap_or(i));
-        (zmp[b][axis] - zmp[a][axis]) / (b - a) as f64
-    };
-    let mut i0 = 0;
-    while let Some(i1) = next(i0) {
-        let h = (i1 - i0) as f64;
-        let (s0, s1) = (
-            [slope(zmp, i0, 0), slope(zmp, i0, 1)],
-            [slope(zmp, i1, 0), slope(zmp, i1, 1)],
-        );
-        let (p0, p1) = (zmp[i0], zmp[i1]);
-        for (j, z) in zmp[i0 + 1..i1].iter_mut().enumerate() {
-            let t = (j + 1) as f64 / h;
-            let (t2, t3) = (t * t, t * t * t);
-            let (h00, h10, h01, h11) = (
-                2.0 * t3 - 3.0 * t2 + 1.0,
-                t3 - 2.0 * t2 + t,
-                -2.0 * t3 + 3.0 * t2,
-                t3 - t2,
-            );
-            for axis in 0..2 {
-                z[axis] = h00 * p0[axis] + h10 * h * s0[axis] + h01 * p1[axis] + h11 * h * s1[axis];
-            }
+
+    /// The last pushed sample is the last one: fills the interval before it.
+    fn finish(&mut self, fill: &mut impl FnMut(usize, [f64; 2])) {
+        if let (Some((a, va, sa)), Some((b, vb))) = (self.older, self.newer) {
+            hermite((a, va, sa), (b, vb, slope(a, va, b, vb)), fill);
         }
-        i0 = i1;
+        *self = GapFill::default();
+    }
+}
+
+/// The difference quotient between samples `a` and `b`.
+fn slope(a: usize, va: [f64; 2], b: usize, vb: [f64; 2]) -> [f64; 2] {
+    let h = (b - a) as f64;
+    [(vb[0] - va[0]) / h, (vb[1] - va[1]) / h]
+}
+
+/// The cubic Hermite interpolant of (index, value, slope) at `a` and `b > a`, at the
+/// samples between.
+fn hermite(
+    (a, va, sa): (usize, [f64; 2], [f64; 2]),
+    (b, vb, sb): (usize, [f64; 2], [f64; 2]),
+    fill: &mut impl FnMut(usize, [f64; 2]),
+) {
+    let h = (b - a) as f64;
+    for j in a + 1..b {
+        let t = (j - a) as f64 / h;
+        let (t2, t3) = (t * t, t * t * t);
+        let (h00, h10, h01, h11) = (
+            2.0 * t3 - 3.0 * t2 + 1.0,
+            t3 - 2.0 * t2 + t,
+            -2.0 * t3 + 3.0 * t2,
+            t3 - t2,
+        );
+        let at =
+            |axis: usize| h00 * va[axis] + h10 * h * sa[axis] + h01 * vb[axis] + h11 * h * sb[axis];
+        fill(j, [at(0), at(1)]);
+    }
+}
+
+/// Pass 1's state between samples ([`DynamicsFilter::pass1_step`]).
+#[derive(Debug, Clone, Copy)]
+struct Pass1 {
+    /// Controller state, x axis.
+    x: PreviewState,
+    /// Same, y axis.
+    y: PreviewState,
+    /// Multibody minus response-model ZMP at the last evaluation.
+    held: [f64; 2],
+    gap: GapFill,
+    acc: ErrorAccumulator,
+    /// Samples evaluated on the multibody model.
+    evaluated: usize,
+    /// The next sample.
+    k: usize,
+    /// Samples whose multibody ZMP is final in the output.
+    done: usize,
+}
+
+impl Pass1 {
+    fn new(start: &FilterStart<'_>) -> Self {
+        Pass1 {
+            x: start.x,
+            y: start.y,
+            held: [0.0; 2],
+            gap: GapFill::default(),
+            acc: ErrorAccumulator::default(),
+            evaluated: 0,
+            k: 0,
+            done: 0,
+        }
     }
 }
 
@@ -1081,12 +1186,13 @@ impl ErrorAccumulator {
 
 #[cfg(test)]
 mod tests {
-    use super::interpolate_between_evaluations;
+    use super::GapFill;
 
     /// The interpolation between evaluated samples keeps them, reproduces a straight line
     /// everywhere and a parabola between interior evaluations (central-difference slopes are
     /// exact for parabolas on a uniform grid), to round-off; the last interval, shorter when
-    /// the length is not a multiple of the stride, is included.
+    /// the length is not a multiple of the stride, is included. Fed in order, it declares
+    /// samples final only once they are.
     #[test]
     fn interpolation_is_exact_for_lines_and_interior_parabolas() {
         for (n, stride) in [(10, 3), (11, 3), (12, 5), (2, 4), (7, 2)] {
@@ -1096,16 +1202,20 @@ mod tests {
                 (&line as &dyn Fn(usize) -> [f64; 2], false),
                 (&parabola, true),
             ] {
-                let mut zmp: Vec<[f64; 2]> = (0..n)
-                    .map(|k| {
-                        if k % stride == 0 || k + 1 == n {
-                            f(k)
-                        } else {
-                            [f64::NAN; 2]
-                        }
-                    })
-                    .collect();
-                interpolate_between_evaluations(&mut zmp, stride);
+                let mut zmp = vec![[f64::NAN; 2]; n];
+                let mut gap = GapFill::default();
+                let mut done = 0;
+                for k in (0..n).filter(|k| k % stride == 0 || k + 1 == n) {
+                    zmp[k] = f(k);
+                    let mut fill = |j: usize, v: [f64; 2]| zmp[j] = v;
+                    if let Some(d) = gap.push(k, f(k), &mut fill) {
+                        // Final up to the evaluated sample before this one.
+                        assert!(d > done && d <= k);
+                        assert!(zmp[..d].iter().flatten().all(|x| x.is_finite()));
+                        done = d;
+                    }
+                }
+                gap.finish(&mut |j, v| zmp[j] = v);
                 let interior_end = ((n - 1) / stride) * stride;
                 for (k, z) in zmp.iter().enumerate() {
                     let exact = !interior || (k >= stride && k + stride <= interior_end);
