@@ -866,20 +866,24 @@ impl DynamicsFilter {
                 self.join_fix[0].apply(&sc.reference_x[..n], &mut sc.correction_x[..n]);
                 self.join_fix[1].apply(&sc.reference_y[..n], &mut sc.correction_y[..n]);
             }
-            let base = (pass - 2) * out.capacity;
-            let (mut sum_x, mut sum_y) = (init_x.error_sum, init_y.error_sum);
+            wd.reset_seeds(whole_body);
+            let mut sums = [init_x.error_sum, init_y.error_sum];
+            let mut acc = ErrorAccumulator::default();
             for k in 0..n {
-                let (cx, cy) = (sc.correction_x[k], sc.correction_y[k]);
-                out.cart_x[k] += cx.x;
-                out.cart_y[k] += cy.x;
-                sc.dzmp_cart_x[k] = self.response.gain[0] * cx.zmp;
-                sc.dzmp_cart_y[k] = self.response.gain[1] * cy.zmp;
-                out.corrections_x[base + k] = PreviewState::new(cx.x, sum_x);
-                out.corrections_y[base + k] = PreviewState::new(cy.x, sum_y);
-                sum_x += cx.error;
-                sum_y += cy.error;
+                let c = [self.scratch.correction_x[k], self.scratch.correction_y[k]];
+                self.correction_step(
+                    model,
+                    whole_body,
+                    wd,
+                    input,
+                    out,
+                    (pass, k),
+                    c,
+                    (&mut sums, &mut acc),
+                    &mut on_state,
+                )?;
             }
-            let stats = self.evaluate(model, whole_body, wd, input, out, pass, &mut on_state)?;
+            let stats = acc.stats(n);
             out.passes.push(stats);
             if stats.max_error <= self.config.tolerance && pass >= min_passes {
                 out.converged = true;
@@ -961,6 +965,40 @@ impl DynamicsFilter {
         p1.x.step_feedforward(&self.gains, self.scratch.feedforward_x[k], p[0] - r[0]);
         p1.y.step_feedforward(&self.gains, self.scratch.feedforward_y[k], p[1] - r[1]);
         p1.k += 1;
+        Ok(())
+    }
+
+    /// Correction pass `pass >= 2` (eq. 14) at sample `k`: adds the cart-table correction `c`
+    /// (x, y) to the waist, records the pass's controller state (error integrals in `sums`)
+    /// and evaluates the multibody ZMP into `acc`, calling `on_state`.
+    #[allow(clippy::too_many_arguments)]
+    fn correction_step(
+        &mut self,
+        model: &Model,
+        whole_body: &WholeBody,
+        wd: &mut WholeBodyData,
+        input: &FilterInput<'_>,
+        out: &mut FilterOutput,
+        (pass, k): (usize, usize),
+        c: [CartState; 2],
+        (sums, acc): (&mut [f64; 2], &mut ErrorAccumulator),
+        on_state: &mut impl FnMut(usize, &WholeBodyData),
+    ) -> Result<(), FilterError> {
+        let base = (pass - 2) * out.capacity;
+        out.cart_x[k] += c[0].x;
+        out.cart_y[k] += c[1].x;
+        self.scratch.dzmp_cart_x[k] = self.response.gain[0] * c[0].zmp;
+        self.scratch.dzmp_cart_y[k] = self.response.gain[1] * c[1].zmp;
+        out.corrections_x[base + k] = PreviewState::new(c[0].x, sums[0]);
+        out.corrections_y[base + k] = PreviewState::new(c[1].x, sums[1]);
+        sums[0] += c[0].error;
+        sums[1] += c[1].error;
+        let (cx, cy) = (out.cart_x[k], out.cart_y[k]);
+        let p = self.zmp_at(model, whole_body, wd, input, &cx, &cy, pass, k)?;
+        out.zmp_passes[pass * out.capacity + k] = p;
+        let r = input.zmp_reference[k];
+        acc.add(p[0] - r[0], p[1] - r[1]);
+        on_state(k, wd);
         Ok(())
     }
 
