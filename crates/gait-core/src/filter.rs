@@ -41,6 +41,8 @@ use crate::SizeError;
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
 use thiserror::Error;
 
+mod stream;
+
 /// Parameters of the dynamics filter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FilterConfig {
@@ -464,6 +466,8 @@ pub struct DynamicsFilter {
     waist_offset: Vec3,
     /// Samples between pass 1's multibody evaluations ([`FilterConfig::pass1_spacing`]).
     pass1_stride: usize,
+    /// A streamed run ([`DynamicsFilter::stream_start`]).
+    stream: stream::Stream,
     scratch: Scratch,
     capacity: usize,
 }
@@ -573,6 +577,7 @@ impl DynamicsFilter {
             correction_gains,
             waist_offset,
             pass1_stride,
+            stream: stream::Stream::new(capacity, config.max_passes, JOIN_WINDOW_MAX),
             scratch,
             capacity,
         })
@@ -704,25 +709,8 @@ impl DynamicsFilter {
         out: &mut FilterOutput,
         mut on_state: impl FnMut(usize, &WholeBodyData),
     ) -> Result<(), FilterError> {
-        let n = input.zmp_reference.len();
-        let capacity = self.capacity.min(out.capacity);
-        if n == 0 || n > capacity {
-            return Err(SizeError {
-                name: "pattern samples (at most the filter's capacity)",
-                expected: capacity,
-                got: n,
-            }
-            .into());
-        }
-        for (name, len) in [
-            ("com", input.com.len()),
-            ("com_velocity", input.com_velocity.len()),
-            ("com_acceleration", input.com_acceleration.len()),
-            ("left_sole", input.left_sole.len()),
-            ("right_sole", input.right_sole.len()),
-        ] {
-            SizeError::check(name, n, len)?;
-        }
+        self.stream.active = false;
+        let n = self.check_input(input, out)?;
         out.len = n;
         out.passes.clear();
         out.correction_gains.clear();
@@ -901,6 +889,34 @@ impl DynamicsFilter {
         } else {
             ((JOIN_DENSE / self.gains.config().dt).round() as usize).min(n)
         }
+    }
+
+    /// The number of samples of `input`, checked against the buffers and the other inputs.
+    fn check_input(
+        &self,
+        input: &FilterInput<'_>,
+        out: &FilterOutput,
+    ) -> Result<usize, FilterError> {
+        let n = input.zmp_reference.len();
+        let capacity = self.capacity.min(out.capacity);
+        if n == 0 || n > capacity {
+            return Err(SizeError {
+                name: "pattern samples (at most the filter's capacity)",
+                expected: capacity,
+                got: n,
+            }
+            .into());
+        }
+        for (name, len) in [
+            ("com", input.com.len()),
+            ("com_velocity", input.com_velocity.len()),
+            ("com_acceleration", input.com_acceleration.len()),
+            ("left_sole", input.left_sole.len()),
+            ("right_sole", input.right_sole.len()),
+        ] {
+            SizeError::check(name, n, len)?;
+        }
+        Ok(n)
     }
 
     /// Pass 1 (eq. 13) at its next sample `p1.k`: records the controller state and waist,

@@ -141,6 +141,11 @@ pub struct Pattern {
     pub corrections_y: Vec<PreviewState>,
     /// Response gains `[x, y]` of every correction pass run, pass 2 first.
     pub correction_gains: Vec<[f64; 2]>,
+    /// Samples final: all of them ([`Pattern::len`]) except while a streamed regeneration
+    /// ([`Generator::regenerate_start`]) is under way, when only `t`, the feet, the ZMP
+    /// reference, `stage1` and `connection` are whole and `q`, `v`, `a`, `com` and the hands
+    /// are final for samples `..ready`.
+    pub ready: usize,
     /// For a regenerated pattern ([`Generator::regenerate_into`]), where it joins the pattern
     /// it was regenerated from: samples before `connection.sample` are that pattern's, and
     /// [`Pattern::passes`] are the statistics of the regenerated samples only. `None` for a
@@ -219,6 +224,7 @@ impl Pattern {
             corrections_x: Vec::with_capacity(capacity * passes),
             corrections_y: Vec::with_capacity(capacity * passes),
             correction_gains: Vec::with_capacity(passes),
+            ready: 0,
             connection: None,
         }
     }
@@ -244,7 +250,17 @@ pub struct Generator {
     hands: Option<[usize; 2]>,
     /// Starts of the correction passes of a regeneration.
     corrections: Vec<crate::filter::CorrectionStart>,
+    /// The streamed regeneration under way ([`Generator::regenerate_start`]).
+    streaming: Option<Streaming>,
     capacity: usize,
+}
+
+/// A streamed regeneration under way: where its pattern joins the old one, and the old
+/// pattern's length (to recognise it).
+#[derive(Debug, Clone, Copy)]
+struct Streaming {
+    connection: ConnectionPoint,
+    old_len: usize,
 }
 
 fn sole_reference(p: &Vec3, v: &Vec3, a: &Vec3) -> BodyReference {
@@ -358,6 +374,7 @@ impl Generator {
             out: FilterOutput::new(capacity, config.filter.max_passes),
             hands,
             corrections: Vec::with_capacity(config.filter.max_passes),
+            streaming: None,
             capacity,
             robot,
         })
@@ -447,6 +464,30 @@ impl Generator {
         pattern: &mut Pattern,
         prefix: Option<(&Pattern, usize)>,
     ) -> Result<(), Error> {
+        self.streaming = None;
+        let k0 = self.prepare_pattern(plan, pattern, prefix)?;
+        let input = filter_input(plan, &self.soles);
+        let mut record = Recorder::new(pattern, k0, self.hands, self.whole_body.reduced_model());
+        self.filter.run_into(
+            self.robot.model(),
+            &self.whole_body,
+            &mut self.wd,
+            &input,
+            start,
+            &mut self.out,
+            |k, wd| record.record(k, wd),
+        )?;
+        self.finish_pattern(plan, pattern, prefix)
+    }
+
+    /// Sizes `pattern` for `plan` (after `k0` samples of `old` with a prefix), copies the
+    /// prefix's states, sets the sole references, and returns `k0`.
+    fn prepare_pattern(
+        &mut self,
+        plan: &Stage1Plan,
+        pattern: &mut Pattern,
+        prefix: Option<(&Pattern, usize)>,
+    ) -> Result<usize, Error> {
         let n = plan.len();
         let k0 = prefix.map_or(0, |(_, k0)| k0);
         let total = k0 + n;
@@ -475,6 +516,7 @@ impl Generator {
         pattern.dt = self.config.dt;
         pattern.nq = nq;
         pattern.nv = nv;
+        pattern.ready = 0;
         pattern.q.resize(total * nq, 0.0);
         pattern.v.resize(total * nv, 0.0);
         pattern.a.resize(total * nv, 0.0);
@@ -489,64 +531,22 @@ impl Generator {
             pattern.left_hand[..k0].copy_from_slice(&old.left_hand[..k0]);
             pattern.right_hand[..k0].copy_from_slice(&old.right_hand[..k0]);
         }
-        let input = FilterInput {
-            t0: plan.t.first().copied().unwrap_or(0.0),
-            zmp_reference: &plan.zmp_ref,
-            com: &plan.com,
-            com_velocity: &plan.com_vel,
-            com_acceleration: &plan.com_acc,
-            left_sole: &self.soles[0][..n],
-            right_sole: &self.soles[1][..n],
-        };
+        Ok(k0)
+    }
+
+    /// Fills the rest of `pattern` from the filter's output once every sample is final.
+    fn finish_pattern(
+        &mut self,
+        plan: &Stage1Plan,
+        pattern: &mut Pattern,
+        prefix: Option<(&Pattern, usize)>,
+    ) -> Result<(), Error> {
+        let n = plan.len();
+        let k0 = prefix.map_or(0, |(_, k0)| k0);
         let hands = self.hands;
-        let reduced = self.whole_body.reduced_model();
-        let (q_out, v_out, a_out) = (&mut pattern.q, &mut pattern.v, &mut pattern.a);
-        let (com_out, lh, rh) = (
-            &mut pattern.com,
-            &mut pattern.left_hand,
-            &mut pattern.right_hand,
-        );
-        self.filter.run_into(
-            model,
-            &self.whole_body,
-            &mut self.wd,
-            &input,
-            start,
-            &mut self.out,
-            |k, wd| {
-                let k = k0 + k;
-                q_out[k * nq..(k + 1) * nq].copy_from_slice(wd.q());
-                v_out[k * nv..(k + 1) * nv].copy_from_slice(wd.v());
-                a_out[k * nv..(k + 1) * nv].copy_from_slice(wd.a());
-                let data = wd.data();
-                com_out[k] = data.com().position;
-                if let Some([l, r]) = hands {
-                    lh[k] = frame_position(reduced, data.world_from_bodies(), l);
-                    rh[k] = frame_position(reduced, data.world_from_bodies(), r);
-                }
-            },
-        )?;
         let out = &self.out;
         let old = prefix.map(|(old, _)| old);
-        // The first `k0` entries of an `old` array (none without a prefix).
-        fn head<'a, T>(
-            old: Option<&'a Pattern>,
-            k0: usize,
-            f: impl Fn(&'a Pattern) -> &'a [T],
-        ) -> &'a [T] {
-            old.map_or(&[], |o| &f(o)[..k0])
-        }
-        pattern.t.clear();
-        pattern.t.extend_from_slice(head(old, k0, |o| &o.t));
-        pattern.t.extend_from_slice(&plan.t);
-        if prefix.is_none() {
-            pattern.stage1.clone_from(plan);
-        }
-        pattern.zmp_reference.clear();
-        pattern
-            .zmp_reference
-            .extend_from_slice(head(old, k0, |o| &o.zmp_reference));
-        pattern.zmp_reference.extend_from_slice(&plan.zmp_ref);
+        fill_plan_arrays(plan, pattern, prefix);
         pattern.zmp_multibody.clear();
         pattern
             .zmp_multibody
@@ -586,16 +586,6 @@ impl Generator {
                 .waist_acceleration
                 .push(Vec3::new(cx[2], cy[2], 0.0));
         }
-        pattern.left_foot.clear();
-        pattern
-            .left_foot
-            .extend_from_slice(head(old, k0, |o| &o.left_foot));
-        pattern.left_foot.extend_from_slice(&plan.left_foot);
-        pattern.right_foot.clear();
-        pattern
-            .right_foot
-            .extend_from_slice(head(old, k0, |o| &o.right_foot));
-        pattern.right_foot.extend_from_slice(&plan.right_foot);
         if hands.is_none() {
             pattern.left_hand.copy_from_slice(&pattern.waist);
             pattern.right_hand.copy_from_slice(&pattern.waist);
@@ -637,6 +627,7 @@ impl Generator {
             .correction_gains
             .extend_from_slice(&out.correction_gains);
         pattern.connection = None;
+        pattern.ready = pattern.len();
         if self.config.strict && !out.converged {
             let last = out.passes.last().copied().unwrap_or_default();
             return Err(FilterError::NotConverged {
@@ -647,6 +638,103 @@ impl Generator {
             .into());
         }
         Ok(())
+    }
+}
+
+/// The first `k0` entries of an `old` array (none without a prefix).
+fn head<'a, T>(old: Option<&'a Pattern>, k0: usize, f: impl Fn(&'a Pattern) -> &'a [T]) -> &'a [T] {
+    old.map_or(&[], |o| &f(o)[..k0])
+}
+
+/// The arrays of `pattern` that come from the plan alone (after `old`'s first `k0` samples
+/// with a prefix): times, the stage-1 plan without a prefix, the ZMP reference, the feet.
+fn fill_plan_arrays(plan: &Stage1Plan, pattern: &mut Pattern, prefix: Option<(&Pattern, usize)>) {
+    let k0 = prefix.map_or(0, |(_, k0)| k0);
+    let old = prefix.map(|(old, _)| old);
+    pattern.t.clear();
+    pattern.t.extend_from_slice(head(old, k0, |o| &o.t));
+    pattern.t.extend_from_slice(&plan.t);
+    if prefix.is_none() {
+        pattern.stage1.clone_from(plan);
+    }
+    pattern.zmp_reference.clear();
+    pattern
+        .zmp_reference
+        .extend_from_slice(head(old, k0, |o| &o.zmp_reference));
+    pattern.zmp_reference.extend_from_slice(&plan.zmp_ref);
+    pattern.left_foot.clear();
+    pattern
+        .left_foot
+        .extend_from_slice(head(old, k0, |o| &o.left_foot));
+    pattern.left_foot.extend_from_slice(&plan.left_foot);
+    pattern.right_foot.clear();
+    pattern
+        .right_foot
+        .extend_from_slice(head(old, k0, |o| &o.right_foot));
+    pattern.right_foot.extend_from_slice(&plan.right_foot);
+}
+
+/// The filter's input for `plan` with the sole references `soles`.
+fn filter_input<'a>(plan: &'a Stage1Plan, soles: &'a [Vec<BodyReference>; 2]) -> FilterInput<'a> {
+    let n = plan.len();
+    FilterInput {
+        t0: plan.t.first().copied().unwrap_or(0.0),
+        zmp_reference: &plan.zmp_ref,
+        com: &plan.com,
+        com_velocity: &plan.com_vel,
+        com_acceleration: &plan.com_acc,
+        left_sole: &soles[0][..n],
+        right_sole: &soles[1][..n],
+    }
+}
+
+/// Writes a sample's whole-body state into a pattern (`q`, `v`, `a`, CoM, hands), at sample
+/// `k0 + k` for the filter's sample `k`.
+struct Recorder<'a> {
+    q: &'a mut [f64],
+    v: &'a mut [f64],
+    a: &'a mut [f64],
+    com: &'a mut [Vec3],
+    left_hand: &'a mut [Vec3],
+    right_hand: &'a mut [Vec3],
+    k0: usize,
+    hands: Option<[usize; 2]>,
+    reduced: &'a crate::multibody::Model,
+}
+
+impl<'a> Recorder<'a> {
+    fn new(
+        pattern: &'a mut Pattern,
+        k0: usize,
+        hands: Option<[usize; 2]>,
+        reduced: &'a crate::multibody::Model,
+    ) -> Self {
+        Recorder {
+            q: &mut pattern.q,
+            v: &mut pattern.v,
+            a: &mut pattern.a,
+            com: &mut pattern.com,
+            left_hand: &mut pattern.left_hand,
+            right_hand: &mut pattern.right_hand,
+            k0,
+            hands,
+            reduced,
+        }
+    }
+
+    fn record(&mut self, k: usize, wd: &crate::multibody::WholeBodyData) {
+        let k = self.k0 + k;
+        let (q, v, a) = (wd.q(), wd.v(), wd.a());
+        let (nq, nv) = (q.len(), v.len());
+        self.q[k * nq..(k + 1) * nq].copy_from_slice(q);
+        self.v[k * nv..(k + 1) * nv].copy_from_slice(v);
+        self.a[k * nv..(k + 1) * nv].copy_from_slice(a);
+        let data = wd.data();
+        self.com[k] = data.com().position;
+        if let Some([l, r]) = self.hands {
+            self.left_hand[k] = frame_position(self.reduced, data.world_from_bodies(), l);
+            self.right_hand[k] = frame_position(self.reduced, data.world_from_bodies(), r);
+        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! [`Generator::regenerate_into`]: a new pattern joined to an old one at a connection (paper
 //! section 5; the semantics are in [`crate::regen`]).
 
-use super::{Generator, Pattern};
+use super::{fill_plan_arrays, filter_input, Generator, Pattern, Recorder, Streaming};
 use crate::filter::{CorrectionStart, FilterStart};
 use crate::regen::{Connection, ConnectionPoint, RegenError};
 use crate::stage1::{Phase, PivotSegment, Side, Stage1State, WalkCommand};
@@ -155,6 +155,111 @@ impl Generator {
         new_command: &WalkCommand,
         pattern: &mut Pattern,
     ) -> Result<(), Error> {
+        self.regenerate_with(old, at, new_command, pattern, false)
+    }
+
+    /// Starts a streamed regeneration of `old` from `at` into `pattern`, and returns once
+    /// samples `..until` of `pattern` are final ([`Pattern::ready`], at least the
+    /// connection sample); [`Generator::regenerate_until`] makes the rest final, as a
+    /// controller needs them. The filter passes run as a wavefront
+    /// ([`crate::filter::DynamicsFilter::stream_start`]): with two passes the first samples
+    /// after the join are final after about `2 N + W` samples of pass 1 (`N` the preview
+    /// window, `W` the join fix's), so the call returns well before a whole regeneration
+    /// would, and each later sample costs one evaluation per pass. The finished pattern is
+    /// [`Generator::regenerate_into`]'s to round-off, with the passes the old pattern had
+    /// (no more are added if the tolerance is missed). Until it is finished, only the
+    /// arrays [`Pattern::ready`] names are whole; any other call on this generator that
+    /// generates abandons it. Allocation-free as [`Generator::regenerate_into`].
+    ///
+    /// # Errors
+    /// Those of [`Generator::regenerate_into`], and [`crate::filter::FilterError::Parameter`] for a
+    /// configuration a streamed run does not support (no filter pass, the infinite-horizon
+    /// preview sum, a thinned pass 1 as the last pass).
+    pub fn regenerate_start(
+        &mut self,
+        old: &Pattern,
+        at: Connection,
+        new_command: &WalkCommand,
+        pattern: &mut Pattern,
+        until: usize,
+    ) -> Result<usize, Error> {
+        self.regenerate_with(old, at, new_command, pattern, true)?;
+        self.regenerate_until(old, pattern, until)
+    }
+
+    /// Continues the streamed regeneration of `old` into `pattern` until samples `..until`
+    /// are final (all of them, and the pattern complete, once `until >= pattern.len()`);
+    /// returns [`Pattern::ready`]. `old` and `pattern` must be those given to
+    /// [`Generator::regenerate_start`].
+    ///
+    /// # Errors
+    /// [`RegenError::Incompatible`] when no streamed regeneration is under way or `old` or
+    /// `pattern` are not its own; a sample's failure ([`crate::filter::FilterError::AtSample`]), which ends
+    /// it; with [`super::GeneratorConfig::strict`], [`crate::filter::FilterError::NotConverged`] at the end.
+    pub fn regenerate_until(
+        &mut self,
+        old: &Pattern,
+        pattern: &mut Pattern,
+        until: usize,
+    ) -> Result<usize, Error> {
+        let Some(run) = self.streaming else {
+            return Err(RegenError::Incompatible {
+                what: "no streamed regeneration under way (Generator::regenerate_start)",
+            }
+            .into());
+        };
+        let k0 = run.connection.sample;
+        let n = self.plan.len();
+        if old.len() != run.old_len
+            || pattern.len() != k0 + n
+            || pattern.connection.map(|c| c.sample) != Some(k0)
+        {
+            return Err(RegenError::Incompatible {
+                what: "the old pattern or the new one is not the streamed regeneration's",
+            }
+            .into());
+        }
+        let input = filter_input(&self.plan, &self.soles);
+        let mut record = Recorder::new(pattern, k0, self.hands, self.whole_body.reduced_model());
+        let advanced = self.filter.stream_advance(
+            self.robot.model(),
+            &self.whole_body,
+            &mut self.wd,
+            &input,
+            &mut self.out,
+            until.saturating_sub(k0).max(1),
+            |k, wd| record.record(k, wd),
+        );
+        let done = match advanced {
+            Ok(done) => done,
+            Err(e) => {
+                self.streaming = None;
+                return Err(e.into());
+            }
+        };
+        pattern.ready = k0 + done;
+        if done < n {
+            return Ok(pattern.ready);
+        }
+        self.streaming = None;
+        let plan = std::mem::take(&mut self.plan);
+        let finished = self.finish_pattern(&plan, pattern, Some((old, k0)));
+        self.plan = plan;
+        pattern.connection = Some(run.connection);
+        finished.map(|_| pattern.ready)
+    }
+
+    /// [`Generator::regenerate_into`], or with `streamed` the start of
+    /// [`Generator::regenerate_start`] (nothing filtered yet).
+    fn regenerate_with(
+        &mut self,
+        old: &Pattern,
+        at: Connection,
+        new_command: &WalkCommand,
+        pattern: &mut Pattern,
+        streamed: bool,
+    ) -> Result<(), Error> {
+        self.streaming = None;
         let cp = self.connection_point(old, at)?;
         let steps = cp.step + new_command.steps.len();
         if new_command.steps.len() > self.config.max_steps || steps > self.config.max_steps {
@@ -221,7 +326,11 @@ impl Generator {
                     from_rest: false,
                     corrections: &corrections,
                 };
-                let filtered = self.filter_plan(&plan, start, pattern, Some((old, k)));
+                let filtered = if streamed {
+                    self.stream_plan(&plan, start, pattern, old, cp)
+                } else {
+                    self.filter_plan(&plan, start, pattern, Some((old, k)))
+                };
                 pattern
                     .stage1
                     .join_from(&old.stage1, &plan, k, cp.support_footstep, cp.step);
@@ -231,5 +340,27 @@ impl Generator {
         self.plan = plan;
         self.corrections = corrections;
         result
+    }
+
+    /// Prepares `pattern` for a streamed run of `plan` joined to `old` at `cp` and starts it.
+    fn stream_plan(
+        &mut self,
+        plan: &crate::stage1::Stage1Plan,
+        start: FilterStart<'_>,
+        pattern: &mut Pattern,
+        old: &Pattern,
+        cp: ConnectionPoint,
+    ) -> Result<(), Error> {
+        let prefix = Some((old, cp.sample));
+        self.prepare_pattern(plan, pattern, prefix)?;
+        fill_plan_arrays(plan, pattern, prefix);
+        pattern.ready = cp.sample;
+        let input = filter_input(plan, &self.soles);
+        self.filter.stream_start(&input, start, &mut self.out)?;
+        self.streaming = Some(Streaming {
+            connection: cp,
+            old_len: old.len(),
+        });
+        Ok(())
     }
 }

@@ -1,0 +1,413 @@
+//! A continued run (a regeneration) streamed: the passes run as a wavefront, so the first
+//! samples of the final pass are final long before the last.
+//!
+//! Pass `p >= 2` at sample `k` needs pass `p - 1`'s multibody ZMP up to `k + N` (its preview
+//! window of `N` samples) and, for the join fix, its servo up to the fix's window `W`; pass 1
+//! is causal. So [`DynamicsFilter::stream_advance`] works out, from the final pass down, how
+//! far each pass must be, and advances them in order, pass 1 first. Each pass runs the same
+//! per-sample steps as [`DynamicsFilter::run_into`] (`pass1_step`, `correction_step`); the
+//! correction servo sums its preview window per sample (Kajita's window, as
+//! [`PreviewSum::Windowed`]) instead of by the backward recursion over the whole pass, which
+//! is equal to round-off. A streamed run runs the passes it continues and no more: the old
+//! pattern's number of passes (at most `max_passes`), where [`DynamicsFilter::run_into`]
+//! would add passes while the tolerance is missed.
+
+use super::{
+    CartState, DynamicsFilter, ErrorAccumulator, FilterError, FilterInput, FilterOutput, Pass1,
+    PassStats, PreviewState, PreviewSum,
+};
+use crate::multibody::{Model, WholeBody, WholeBodyData};
+use crate::preview::{preview_feedforward_into, preview_window};
+use nalgebra::Vector3;
+
+/// A correction pass's servo between samples.
+#[derive(Debug, Clone, Copy)]
+struct Servo {
+    /// Controller states (cart-table correction and error integral).
+    x: PreviewState,
+    y: PreviewState,
+    /// The response gains the targets are divided by.
+    gain: [f64; 2],
+    /// Targets computed (samples `..targets`).
+    targets: usize,
+    /// Samples of the pass final (evaluated).
+    done: usize,
+    /// Error integrals recorded with the pass's states.
+    sums: [f64; 2],
+    acc: ErrorAccumulator,
+}
+
+/// The state of a streamed run, its buffers sized at construction.
+#[derive(Debug, Clone)]
+pub(super) struct Stream {
+    pub(super) active: bool,
+    /// Samples of the run.
+    n: usize,
+    /// The final pass.
+    passes: usize,
+    /// Samples after the join at which a thinned pass 1 is evaluated at every sample.
+    dense: usize,
+    /// The join fix's window (0: no fix).
+    fix: usize,
+    /// Pass 0's error, if it is evaluated.
+    pass0: Option<ErrorAccumulator>,
+    pass1: Option<Pass1>,
+    /// Passes `2..=passes`.
+    servos: Vec<Servo>,
+    /// Targets of the correction passes, `[(p - 2) * capacity + k]`.
+    targets_x: Vec<f64>,
+    targets_y: Vec<f64>,
+    /// A correction pass's first `fix + 1` samples, fixed before they are evaluated.
+    fixed_x: Vec<CartState>,
+    fixed_y: Vec<CartState>,
+    capacity: usize,
+}
+
+impl Stream {
+    pub(super) fn new(capacity: usize, max_passes: usize, fix_max: usize) -> Self {
+        let corrections = max_passes.saturating_sub(1);
+        Stream {
+            active: false,
+            n: 0,
+            passes: 0,
+            dense: 0,
+            fix: 0,
+            pass0: None,
+            pass1: None,
+            servos: Vec::with_capacity(corrections),
+            targets_x: vec![0.0; capacity * corrections],
+            targets_y: vec![0.0; capacity * corrections],
+            fixed_x: vec![CartState::default(); fix_max + 1],
+            fixed_y: vec![CartState::default(); fix_max + 1],
+            capacity,
+        }
+    }
+}
+
+fn refused(name: &'static str, value: f64, expected: &'static str) -> FilterError {
+    FilterError::Parameter {
+        name,
+        value,
+        expected,
+    }
+}
+
+impl DynamicsFilter {
+    /// Starts a streamed run over `input` from a continued `start` (a regeneration: not from
+    /// rest, every correction pass continued), for [`DynamicsFilter::stream_advance`] to
+    /// advance. Nothing is evaluated yet. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`FilterError::Size`] as [`DynamicsFilter::run_into`]; [`FilterError::Parameter`] for a
+    /// start from rest, no filter pass (`max_passes == 0`), the infinite-horizon preview sum,
+    /// or a thinned pass 1 that would be the last pass.
+    pub fn stream_start(
+        &mut self,
+        input: &FilterInput<'_>,
+        start: super::FilterStart<'_>,
+        out: &mut FilterOutput,
+    ) -> Result<(), FilterError> {
+        self.stream.active = false;
+        let n = self.check_input(input, out)?;
+        if start.from_rest {
+            return Err(refused(
+                "FilterStart::from_rest",
+                1.0,
+                "a continued start (a regeneration) for a streamed run",
+            ));
+        }
+        if self.config.max_passes == 0 {
+            return Err(refused(
+                "max_passes",
+                0.0,
+                "at least 1 for a streamed run (no filter to stream)",
+            ));
+        }
+        if self.config.preview_sum == PreviewSum::Recursive {
+            return Err(refused(
+                "preview_sum",
+                f64::NAN,
+                "Windowed or WindowedRecursive for a streamed run (it sums Kajita's window)",
+            ));
+        }
+        let passes = (start.corrections.len() + 1).min(self.config.max_passes);
+        if passes == 1 && self.pass1_stride > 1 {
+            return Err(refused(
+                "pass1_spacing",
+                self.config.pass1_spacing,
+                "0 when the streamed run's last pass is pass 1 (the old pattern had one pass)",
+            ));
+        }
+        out.len = n;
+        out.passes.clear();
+        out.correction_gains.clear();
+        out.converged = false;
+        let sc = &mut self.scratch;
+        for (k, r) in input.zmp_reference.iter().enumerate() {
+            sc.reference_x[k] = r[0];
+            sc.reference_y[k] = r[1];
+        }
+        let sum = self.config.preview_sum;
+        preview_feedforward_into(
+            &self.gains,
+            &sc.reference_x[..n],
+            sum,
+            &mut sc.feedforward_x[..n],
+        )?;
+        preview_feedforward_into(
+            &self.gains,
+            &sc.reference_y[..n],
+            sum,
+            &mut sc.feedforward_y[..n],
+        )?;
+        let dense = self.dense_after_join(&start, n);
+        let st = &mut self.stream;
+        st.servos.clear();
+        for c in &start.corrections[..passes - 1] {
+            st.servos.push(Servo {
+                x: c.x,
+                y: c.y,
+                gain: c.gain,
+                targets: 0,
+                done: 0,
+                sums: [c.x.error_sum, c.y.error_sum],
+                acc: ErrorAccumulator::default(),
+            });
+            out.correction_gains.push(c.gain);
+        }
+        let window = self.join_fix[0].jerks.len();
+        st.fix = if self.config.join_fix && n > window {
+            window
+        } else {
+            0
+        };
+        st.pass0 = if self.config.evaluate_unfiltered {
+            Some(ErrorAccumulator::default())
+        } else {
+            out.zmp_passes[..n].fill([f64::NAN; 2]);
+            None
+        };
+        st.pass1 = Some(Pass1::new(&start));
+        st.n = n;
+        st.passes = passes;
+        st.dense = dense;
+        st.active = true;
+        Ok(())
+    }
+
+    /// Advances the streamed run until samples `..goal` of its final pass are final (all of
+    /// them at the end), calling `on_state(k, wd)` once per final sample, in order, with its
+    /// whole-body state. Returns the samples final. When that is all of them, `out` is
+    /// complete (statistics, gains, `converged`) and the run has ended. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`FilterError::Parameter`] without a run in progress (none started, or it ended, or
+    /// an error ended it), [`FilterError::Size`] if `input` is not the run's, and a sample's
+    /// failure ([`FilterError::AtSample`]), which ends the run.
+    #[allow(clippy::too_many_arguments)]
+    pub fn stream_advance(
+        &mut self,
+        model: &Model,
+        whole_body: &WholeBody,
+        wd: &mut WholeBodyData,
+        input: &FilterInput<'_>,
+        out: &mut FilterOutput,
+        goal: usize,
+        mut on_state: impl FnMut(usize, &WholeBodyData),
+    ) -> Result<usize, FilterError> {
+        if !self.stream.active {
+            return Err(refused(
+                "streamed run",
+                f64::NAN,
+                "one in progress (DynamicsFilter::stream_start)",
+            ));
+        }
+        let result = self.advance(model, whole_body, wd, input, out, goal, &mut on_state);
+        if !matches!(result, Ok(done) if done < self.stream.n) {
+            self.stream.active = false;
+        }
+        result
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn advance(
+        &mut self,
+        model: &Model,
+        whole_body: &WholeBody,
+        wd: &mut WholeBodyData,
+        input: &FilterInput<'_>,
+        out: &mut FilterOutput,
+        goal: usize,
+        on_state: &mut impl FnMut(usize, &WholeBodyData),
+    ) -> Result<usize, FilterError> {
+        let (n, passes, fix) = (self.stream.n, self.stream.passes, self.stream.fix);
+        super::SizeError::check("streamed run's samples", n, input.zmp_reference.len())?;
+        super::SizeError::check("streamed run's samples", n, out.len)?;
+        // How far each pass must be: pass p up to k needs its servo up to max(k - 1, fix),
+        // whose preview windows reach N samples further into pass p - 1.
+        let horizon = self.gains.n_preview();
+        let mut need = [0usize; 52];
+        need[passes] = goal.min(n);
+        for p in (2..=passes).rev() {
+            need[p - 1] = match need[p] {
+                0 => 0,
+                k => ((k - 1).max(fix) + horizon + 1).min(n),
+            };
+        }
+        let mut none = |_: usize, _: &WholeBodyData| {};
+        // Pass 1 (and pass 0 beside it).
+        let Some(mut p1) = self.stream.pass1 else {
+            return Err(refused("streamed run", f64::NAN, "one in progress"));
+        };
+        if p1.k == 0 {
+            wd.reset_seeds(whole_body);
+        }
+        let dense = self.stream.dense;
+        while p1.done < need[1] {
+            let k = p1.k;
+            if let Some(mut acc) = self.stream.pass0 {
+                let (c, v, a) = (
+                    input.com[k],
+                    input.com_velocity[k],
+                    input.com_acceleration[k],
+                );
+                let (cx, cy) = (Vector3::new(c.x, v.x, a.x), Vector3::new(c.y, v.y, a.y));
+                let z = self.zmp_at(model, whole_body, wd, input, &cx, &cy, 0, k)?;
+                out.zmp_passes[k] = z;
+                let r = input.zmp_reference[k];
+                acc.add(z[0] - r[0], z[1] - r[1]);
+                self.stream.pass0 = Some(acc);
+            }
+            let step = if passes == 1 {
+                self.pass1_step(model, whole_body, wd, input, out, &mut p1, dense, on_state)
+            } else {
+                self.pass1_step(model, whole_body, wd, input, out, &mut p1, dense, &mut none)
+            };
+            self.stream.pass1 = Some(p1);
+            step?;
+        }
+        // The correction passes, each as far as the next needs.
+        for (p, &need_p) in need.iter().enumerate().take(passes + 1).skip(2) {
+            let mut s = self.stream.servos[p - 2];
+            while s.done < need_p {
+                let k = s.done;
+                if k == 0 && fix > 0 {
+                    for j in 0..=fix {
+                        let c = self.servo_step(out, p, &mut s, j);
+                        (self.stream.fixed_x[j], self.stream.fixed_y[j]) = (c[0], c[1]);
+                    }
+                    let base = (p - 2) * self.stream.capacity;
+                    let st = &mut self.stream;
+                    self.join_fix[0].apply(
+                        &st.targets_x[base..base + fix + 1],
+                        &mut st.fixed_x[..fix + 1],
+                    );
+                    self.join_fix[1].apply(
+                        &st.targets_y[base..base + fix + 1],
+                        &mut st.fixed_y[..fix + 1],
+                    );
+                }
+                let c = if fix > 0 && k <= fix {
+                    [self.stream.fixed_x[k], self.stream.fixed_y[k]]
+                } else {
+                    self.servo_step(out, p, &mut s, k)
+                };
+                let (sums, acc) = (&mut s.sums, &mut s.acc);
+                let step = if p == passes {
+                    self.correction_step(
+                        model,
+                        whole_body,
+                        wd,
+                        input,
+                        out,
+                        (p, k),
+                        c,
+                        (sums, acc),
+                        on_state,
+                    )
+                } else {
+                    self.correction_step(
+                        model,
+                        whole_body,
+                        wd,
+                        input,
+                        out,
+                        (p, k),
+                        c,
+                        (sums, acc),
+                        &mut none,
+                    )
+                };
+                step?;
+                s.done += 1;
+                self.stream.servos[p - 2] = s;
+            }
+        }
+        let done = match passes {
+            1 => p1.done,
+            p => self.stream.servos[p - 2].done,
+        };
+        if done == n {
+            self.finish_stream(out, &p1);
+        }
+        Ok(done)
+    }
+
+    /// The servo of correction pass `p` at sample `k` (its targets extended as its preview
+    /// window needs; pass `p - 1` is final that far).
+    fn servo_step(
+        &mut self,
+        out: &FilterOutput,
+        p: usize,
+        s: &mut Servo,
+        k: usize,
+    ) -> [CartState; 2] {
+        let st = &mut self.stream;
+        let n = st.n;
+        let horizon = self.gains.n_preview();
+        let base = (p - 2) * st.capacity;
+        let prev = (p - 1) * out.capacity;
+        let end = (k + horizon).min(n - 1);
+        while s.targets <= end {
+            let j = s.targets;
+            let (r, z) = (self.scratch.reference_x[j], out.zmp_passes[prev + j]);
+            let r_y = self.scratch.reference_y[j];
+            st.targets_x[base + j] = (r - z[0]) / s.gain[0];
+            st.targets_y[base + j] = (r_y - z[1]) / s.gain[1];
+            s.targets += 1;
+        }
+        let step =
+            |targets: &[f64], gains: &crate::preview::PreviewGains, state: &mut PreviewState| {
+                let t = &targets[base..base + n];
+                let window = &preview_window(t, k)[..(horizon).min(n - 1 - k).max(1)];
+                let preview = gains.windowed_sum(window, t[n - 1]);
+                let e = gains.model().zmp(&state.x) - t[k];
+                state.step_feedforward(gains, preview, e)
+            };
+        let [gx, gy] = &self.correction_gains;
+        [
+            step(&st.targets_x, gx, &mut s.x),
+            step(&st.targets_y, gy, &mut s.y),
+        ]
+    }
+
+    /// The streamed run's statistics into `out`.
+    fn finish_stream(&mut self, out: &mut FilterOutput, p1: &Pass1) {
+        let st = &mut self.stream;
+        let n = st.n;
+        out.passes.push(match st.pass0 {
+            Some(acc) => acc.stats(n),
+            None => PassStats {
+                max_error: f64::NAN,
+                rms_error: f64::NAN,
+            },
+        });
+        out.passes.push(p1.acc.stats(p1.evaluated));
+        for s in &st.servos {
+            out.passes.push(s.acc.stats(n));
+        }
+        let last = out.passes.last().map_or(f64::NAN, |p| p.max_error);
+        out.converged = last <= self.config.tolerance;
+        st.active = false;
+    }
+}

@@ -1,0 +1,159 @@
+//! The streamed regeneration (`Generator::regenerate_start` / `regenerate_until`) against the
+//! whole one (`regenerate_into`) on the paper's scenarios: the same pattern, sample by sample
+//! as it becomes final and whole at the end, and its refusals.
+//!
+//! The two differ only in how the correction passes sum their preview window (per sample,
+//! against the backward recursion over the pass), which is equal to round-off; the
+//! tolerances below (1e-9 rad, 1e-9 m) leave six orders of magnitude for that round-off to
+//! grow through the passes and stay far below anything physical.
+
+mod regen_support;
+
+use gait_core::generator::{Generator, GeneratorConfig, Pattern};
+use gait_core::regen::{Connection, RegenError};
+use gait_core::stage1::WalkCommand;
+use gait_core::Error;
+use regen_support::*;
+
+/// The real-time setting: two passes, no pass 0, pass 1 evaluated every 30 ms.
+fn real_time() -> GeneratorConfig {
+    let mut config = GeneratorConfig::default();
+    config.filter.max_passes = 2;
+    config.filter.evaluate_unfiltered = false;
+    config.filter.pass1_spacing = 0.03;
+    config
+}
+
+/// The scenario's base pattern, its connection and the regeneration's command.
+fn scenario_parts(g: &mut Generator, name: &str) -> (Pattern, Connection, WalkCommand) {
+    let sc = scenario(name);
+    let old = g.generate(&sc.base_command().expect("command")).expect("base");
+    let r = &sc.regenerate[0];
+    let cp = g.connection_point(&old, r.connection).expect("connection");
+    let command = r.walk.command(cp.swing, &r.label).expect("command");
+    (old, r.connection, command)
+}
+
+fn worst(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+}
+
+fn worst2(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x[0] - y[0]).abs()).max((x[1] - y[1]).abs()))
+}
+
+/// Streams `name` in chunks of `chunk` samples after a first call for `first`, checking at
+/// every call that the samples declared final are the whole regeneration's, then the whole
+/// pattern. Returns the samples final after the first call.
+fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usize) -> usize {
+    let mut g = generator(config);
+    let (old, at, command) = scenario_parts(&mut g, name);
+    let whole = g.regenerate(&old, at, &command).expect("whole regeneration");
+    let k0 = whole.connection.expect("regenerated").sample;
+    let (nq, n) = (whole.nq, whole.len());
+    let mut streamed = g.new_pattern();
+    let mut ready = g
+        .regenerate_start(&old, at, &command, &mut streamed, k0 + first)
+        .expect("streamed start");
+    let after_first = ready;
+    assert!(ready >= k0 + first && ready == streamed.ready, "{ready} < {k0} + {first}");
+    assert_eq!(streamed.len(), n);
+    assert_eq!(streamed.t, whole.t);
+    assert_eq!(streamed.zmp_reference, whole.zmp_reference);
+    assert_eq!(streamed.connection, whole.connection);
+    loop {
+        let dq = worst(&streamed.q[..ready * nq], &whole.q[..ready * nq]);
+        assert!(dq < 1e-9, "{name}: q of the final samples ..{ready} differ by {dq}");
+        if ready == n {
+            break;
+        }
+        let next = g
+            .regenerate_until(&old, &mut streamed, ready + chunk)
+            .expect("streamed continuation");
+        assert!(next >= (ready + chunk).min(n), "{next} after {ready} + {chunk}");
+        ready = next;
+    }
+    let (dv, da) = (worst(&streamed.v, &whole.v), worst(&streamed.a, &whole.a));
+    let dz = worst2(&streamed.zmp_multibody, &whole.zmp_multibody);
+    let dp = worst2(&streamed.zmp_passes, &whole.zmp_passes);
+    println!(
+        "{name}: first {} samples final after the first call, then in chunks of {chunk}; \
+         |dv| {dv:e}, |da| {da:e}, |dzmp| {dz:e}, passes {}",
+        after_first - k0,
+        streamed.passes.len() - 1
+    );
+    assert!(dv < 1e-9 && da < 1e-8 && dz < 1e-9 && dp < 1e-9);
+    assert_eq!(streamed.passes.len(), whole.passes.len());
+    for (s, w) in streamed.passes.iter().zip(&whole.passes) {
+        let same = |a: f64, b: f64| (a.is_nan() && b.is_nan()) || (a - b).abs() < 1e-9;
+        assert!(same(s.max_error, w.max_error) && same(s.rms_error, w.rms_error));
+    }
+    assert_eq!(streamed.converged, whole.converged);
+    assert_eq!(streamed.correction_gains, whole.correction_gains);
+    for (s, w) in [
+        (&streamed.waist, &whole.waist),
+        (&streamed.com, &whole.com),
+        (&streamed.left_hand, &whole.left_hand),
+    ] {
+        let d = s.iter().zip(w).fold(0.0f64, |m, (a, b)| m.max((a - b).norm()));
+        assert!(d < 1e-9, "{name}: {d}");
+    }
+    let dc = streamed
+        .corrections_x
+        .iter()
+        .zip(&whole.corrections_x)
+        .fold(0.0f64, |m, (a, b)| m.max((a.x - b.x).norm()));
+    assert!(dc < 1e-9 && streamed.corrections_x.len() == whole.corrections_x.len());
+    assert_eq!(streamed.ready, n);
+    after_first
+}
+
+#[test]
+fn a_streamed_sudden_stop_is_the_whole_regeneration_in_the_real_time_setting() {
+    let first = check_streamed(real_time(), "sudden_stop", 10, 7);
+    // Two passes: the first samples are final long before the last (855 regenerated).
+    let mut g = generator(real_time());
+    let (old, at, command) = scenario_parts(&mut g, "sudden_stop");
+    let k0 = g.connection_point(&old, at).expect("connection").sample;
+    assert!(first - k0 < 100, "{} samples final after the first call", first - k0);
+    let mut p = g.new_pattern();
+    g.regenerate_start(&old, at, &command, &mut p, 0).expect("start");
+    assert!(p.ready > k0 && p.ready < p.len());
+}
+
+#[test]
+fn a_streamed_step_change_is_the_whole_regeneration_with_every_pass() {
+    // The default: pass 0 evaluated, five passes (the wavefront reaches far ahead).
+    check_streamed(GeneratorConfig::default(), "step_change", 1, 50);
+    check_streamed(real_time(), "step_change", 30, 200);
+}
+
+#[test]
+fn a_streamed_regeneration_refuses_what_is_not_its_own() {
+    let mut g = generator(real_time());
+    let (old, at, command) = scenario_parts(&mut g, "sudden_stop");
+    let mut p = g.new_pattern();
+    let incompatible = |r: Result<usize, Error>| {
+        matches!(r, Err(Error::Regen(RegenError::Incompatible { .. })))
+    };
+    // None under way.
+    assert!(incompatible(g.regenerate_until(&old, &mut p, 10)));
+    g.regenerate_start(&old, at, &command, &mut p, 0).expect("start");
+    // Another old pattern, another new one.
+    let other = g.generate(&WalkCommand::uniform(4, 0.15, 0.19, 0.082)).expect("walk");
+    let mut q = g.new_pattern();
+    assert!(incompatible(g.regenerate_until(&other, &mut p, 10)));
+    assert!(incompatible(g.regenerate_until(&old, &mut q, 10)));
+    // Generating abandons it (the generator's buffers are reused).
+    g.generate(&WalkCommand::uniform(4, 0.15, 0.19, 0.082)).expect("walk");
+    assert!(incompatible(g.regenerate_until(&old, &mut p, 10)));
+    // A refused connection starts nothing.
+    assert!(g
+        .regenerate_start(&old, Connection::At(-1.0), &command, &mut p, 0)
+        .is_err());
+    assert!(incompatible(g.regenerate_until(&old, &mut p, 10)));
+}
