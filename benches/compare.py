@@ -12,8 +12,9 @@ What runs:
   the multibody model every 30 ms; the ratios are to this row), without pass 0 but with
   pass 1 at every sample, and with pass 0 (the default, which also reports the unfiltered
   error).
-- gait's regeneration in the real-time setting: `benches/examples/bench_regenerate.rs` (no
-  peer regenerates).
+- gait's regeneration in the real-time setting, whole and streamed (until the first 10
+  samples after the join are final): `benches/examples/bench_regenerate.rs` (no peer
+  regenerates).
 - gait through Python: `gait.Generator`, if the installed `gait` package has it.
 - a numpy/scipy preview controller (Kajita 2003: gains from scipy's solve_discrete_are, then
   the loop) on our stage-1 ZMP reference.
@@ -350,18 +351,22 @@ def main():
             notes.append(f"Pinocchio on {name}: skipped ({type(e).__name__}: {e})")
     print()
     try:
-        cmd = [str(REGEN_BIN), "--points", "1000", "--pass1-spacing", str(REAL_TIME_SPACING)]
-        if core is not None and shutil.which("taskset"):
-            cmd = ["taskset", "-c", str(core)] + cmd
-        regen = json.loads(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
-        st, rnd = regen["sudden_stop"], regen["random"]
-        print(f"regeneration (gaitbot, real time: {regen['max_passes']} passes, no pass 0, pass 1 "
-              f"every {1e3 * REAL_TIME_SPACING:.0f} ms; no peer regenerates)")
-        print(f"  sudden_stop point: {st['samples']} regenerated samples, {st['median_ms']:.3f} ms median, "
-              f"max ZMP error {st['max_error_mm']:.2f} mm")
-        print(f"  {rnd['points']} random points: median {rnd['median_ms']:.3f} ms, p99 {rnd['p99_ms']:.3f} ms, "
-              f"worst {rnd['worst_ms']:.3f} ms ({rnd['worst_over_median']:.2f} x median), "
-              f"{rnd['samples_min']} to {rnd['samples_max']} samples")
+        for passes, stream in [(2, 0), (2, 10), (3, 10)]:
+            cmd = [str(REGEN_BIN), "--points", "1000", "--passes", str(passes),
+                   "--pass1-spacing", str(REAL_TIME_SPACING), "--stream", str(stream)]
+            if core is not None and shutil.which("taskset"):
+                cmd = ["taskset", "-c", str(core)] + cmd
+            regen = json.loads(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
+            st, rnd = regen["sudden_stop"], regen["random"]
+            what = "whole" if stream == 0 else f"streamed, until its first {stream} samples are final"
+            print(f"regeneration, {what} (gaitbot, real time: {passes} passes, no pass 0, pass 1 "
+                  f"every {1e3 * REAL_TIME_SPACING:.0f} ms; no peer regenerates)")
+            print(f"  sudden_stop point: {st['samples']} regenerated samples, {st['median_ms']:.3f} ms median, "
+                  f"max ZMP error {st['max_error_mm']:.2f} mm"
+                  + (f", then {st['rest_us_per_sample']:.2f} us per further sample" if stream else ""))
+            print(f"  {rnd['points']} random points: median {rnd['median_ms']:.3f} ms, p99 {rnd['p99_ms']:.3f} ms, "
+                  f"worst {rnd['worst_ms']:.3f} ms ({rnd['worst_over_median']:.2f} x median), "
+                  f"{rnd['samples_min']} to {rnd['samples_max']} samples")
     except Exception as e:  # noqa: BLE001
         notes.append(f"regeneration: skipped ({type(e).__name__}: {e})")
     print()

@@ -1,7 +1,9 @@
 //! Regeneration from the sudden-stop connection point (paper 6.2): 140 ms before the right
 //! foot lands at step 6 of the regular walk, stop and back out. Measures
 //! `Generator::regenerate_into` (stage 1 from the state, stage 2 over the regenerated samples
-//! with the default five filter passes), with `generate_into` of the whole walk for scale.
+//! with the default five filter passes, and in the real-time settings), with `generate_into`
+//! of the whole walk for scale, and the streamed regeneration (`Generator::regenerate_start`)
+//! until its first 10 samples are final.
 //!
 //! `cargo bench -p gait-benches --bench regenerate`
 //!
@@ -42,11 +44,13 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("regenerate");
     group.sample_size(20);
     // The default (five passes, pass 0 evaluated), two passes without pass 0, and the
-    // real-time setting (the same with pass 1 evaluated every 30 ms).
+    // real-time setting (the same with pass 1 evaluated every 30 ms), with three passes too;
+    // whole, and streamed until the first 10 samples (100 ms) after the join are final.
     for (passes, pass0, spacing, label) in [
         (5, true, 0.0, ""),
         (2, false, 0.0, "_no_pass0"),
         (2, false, 0.03, "_real_time"),
+        (3, false, 0.03, "_real_time"),
     ] {
         let config = GeneratorConfig {
             filter: FilterConfig {
@@ -70,6 +74,25 @@ fn bench(c: &mut Criterion) {
                     .expect("stop")
             })
         });
+        if spacing > 0.0 {
+            let k_c = g.connection_point(&old, at).expect("connection").sample;
+            group.throughput(Throughput::Elements(10));
+            group.bench_function(
+                format!("sudden_stop_{passes}_passes{label}_streamed_first_10"),
+                |b| {
+                    b.iter(|| {
+                        g.regenerate_start(
+                            black_box(&old),
+                            at,
+                            black_box(&stop),
+                            &mut new,
+                            k_c + 10,
+                        )
+                        .expect("stop")
+                    })
+                },
+            );
+        }
         if passes == 5 {
             group.throughput(Throughput::Elements(old.len() as u64));
             group.bench_function("generate_regular", |b| {

@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! cargo run --release -p gait-benches --example bench_regenerate -- \
-//!     [--passes 2] [--pass0 0] [--pass1-spacing 0] [--points 1000] [--reps 20] [--seed 1]
+//!     [--passes 2] [--pass0 0] [--pass1-spacing 0] [--stream 0] [--points 1000] [--reps 20] [--seed 1]
 //! ```
 //!
 //! The random points: connection times uniform over the regular walk, each with the sudden
@@ -22,7 +22,7 @@ use std::time::Instant;
 
 use gait_benches::multibody::{gaitbot_toml, Rng};
 use gait_benches::sudden_stop_command;
-use gait_core::generator::{Generator, GeneratorConfig};
+use gait_core::generator::{Generator, GeneratorConfig, Pattern};
 use gait_core::regen::Connection;
 use gait_core::robot::Robot;
 use gait_core::stage1::{Side, WalkCommand};
@@ -31,6 +31,7 @@ struct Options {
     passes: usize,
     pass0: bool,
     pass1_spacing: f64,
+    stream: usize,
     points: usize,
     reps: usize,
     seed: u64,
@@ -41,6 +42,7 @@ fn options() -> Result<Options, String> {
         passes: 2,
         pass0: false,
         pass1_spacing: 0.0,
+        stream: 0,
         points: 1000,
         reps: 20,
         seed: 1,
@@ -53,6 +55,7 @@ fn options() -> Result<Options, String> {
             "--passes" => o.passes = num(&value)? as usize,
             "--pass0" => o.pass0 = num(&value)? != 0.0,
             "--pass1-spacing" => o.pass1_spacing = num(&value)?,
+            "--stream" => o.stream = num(&value)? as usize,
             "--points" => o.points = num(&value)? as usize,
             "--reps" => o.reps = (num(&value)? as usize).max(1),
             "--seed" => o.seed = num(&value)? as u64,
@@ -104,19 +107,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         seconds: 0.14,
     };
     let stop = sudden_stop_command(Side::Right);
+    // What is timed: the whole regeneration, or with `--stream N` a streamed one until its
+    // first N samples are final.
+    let stream = o.stream;
+    let regenerate = |g: &mut Generator, at, command: &WalkCommand, new: &mut Pattern| {
+        if stream == 0 {
+            g.regenerate_into(&old, at, command, new)
+        } else {
+            let k_c = g.connection_point(&old, at)?.sample;
+            g.regenerate_start(&old, at, command, new, k_c + stream)
+                .map(|_| ())
+        }
+    };
     g.regenerate_into(&old, at, &stop, &mut new)?;
     let k_c = new.connection.map_or(0, |c| c.sample);
     let scenario_samples = new.len() - k_c;
     let mut times: Vec<f64> = (0..o.reps)
         .map(|_| {
-            seconds_ms(|| {
-                g.regenerate_into(black_box(&old), at, black_box(&stop), &mut new)
-                    .expect("sudden stop")
-            })
+            seconds_ms(|| regenerate(&mut g, at, black_box(&stop), &mut new).expect("sudden stop"))
         })
         .collect();
     times.sort_by(f64::total_cmp);
     let scenario_median = quantile(&times, 0.5);
+    // Streamed: the rest of the sudden stop after its first samples, per sample.
+    let rest_us_per_sample = if stream == 0 {
+        f64::NAN
+    } else {
+        let ready = new.ready;
+        let t = seconds_ms(|| {
+            g.regenerate_until(&old, &mut new, usize::MAX)
+                .expect("the rest");
+        });
+        t * 1e3 / (new.len() - ready) as f64
+    };
+    g.regenerate_into(&old, at, &stop, &mut new)?;
     let scenario_passes = new.passes.len() - 1;
     let scenario_error = new.passes.last().map_or(f64::NAN, |p| p.max_error);
 
@@ -139,14 +163,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         };
         let command = sudden_stop_command(side);
         let first = Instant::now();
-        match g.regenerate_into(&old, at, &command, &mut new) {
+        match regenerate(&mut g, at, &command, &mut new) {
             Ok(()) => {
                 let mut best = first.elapsed().as_secs_f64() * 1e3;
                 slowest_call = slowest_call.max(best);
                 for _ in 0..4 {
                     let t = seconds_ms(|| {
-                        g.regenerate_into(&old, at, &command, &mut new)
-                            .expect("accepted once")
+                        regenerate(&mut g, at, &command, &mut new).expect("accepted once")
                     });
                     slowest_call = slowest_call.max(t);
                     best = best.min(t);
@@ -173,8 +196,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     println!(
         "{{\"robot\": \"{}\", \"max_passes\": {}, \"evaluate_unfiltered\": {}, \"pass1_spacing\": {}, \
-         \"sudden_stop\": {{\"samples\": {}, \"passes\": {}, \"median_ms\": {:.4}, \
-         \"min_ms\": {:.4}, \"max_error_mm\": {:.3}}}, \
+         \"stream\": {stream}, \"sudden_stop\": {{\"samples\": {}, \"passes\": {}, \
+         \"median_ms\": {:.4}, \"min_ms\": {:.4}, \"max_error_mm\": {:.3}, \
+         \"rest_us_per_sample\": {rest_us_per_sample:.3}}}, \
          \"random\": {{\"points\": {}, \"attempts\": {}, \"median_ms\": {:.4}, \"p99_ms\": {:.4}, \
          \"worst_ms\": {:.4}, \"worst_over_median\": {:.3}, \"slowest_single_call_ms\": {:.4}, \
          \"samples_min\": {smin}, \"samples_max\": {smax}, \"us_per_sample_median\": {:.3}, \

@@ -1,6 +1,6 @@
 //! After construction, generating and regenerating allocate nothing: counts allocation
 //! *calls* with a global allocator (this binary holds only this test), on the first and on
-//! repeated calls of `generate_into` and `regenerate_into`.
+//! repeated calls of `generate_into`, `regenerate_into` and the streamed regeneration.
 
 mod counting_alloc;
 mod regen_support;
@@ -75,6 +75,15 @@ fn check(config: GeneratorConfig, label: &str) {
         assert!(g
             .regenerate_into(&old, Connection::At(-1.0), &stop, &mut again)
             .is_err());
+        // Streamed: the first samples, then the rest in chunks.
+        let mut ready = g
+            .regenerate_start(&old, at, &stop, &mut new, 0)
+            .expect("streamed sudden stop");
+        while ready < new.len() {
+            ready = g
+                .regenerate_until(&old, &mut new, ready + 25)
+                .expect("streamed continuation");
+        }
     }
     assert_eq!(calls() - before, 0, "{label}: repeated calls");
 }

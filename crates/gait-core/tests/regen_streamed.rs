@@ -27,7 +27,9 @@ fn real_time() -> GeneratorConfig {
 /// The scenario's base pattern, its connection and the regeneration's command.
 fn scenario_parts(g: &mut Generator, name: &str) -> (Pattern, Connection, WalkCommand) {
     let sc = scenario(name);
-    let old = g.generate(&sc.base_command().expect("command")).expect("base");
+    let old = g
+        .generate(&sc.base_command().expect("command"))
+        .expect("base");
     let r = &sc.regenerate[0];
     let cp = g.connection_point(&old, r.connection).expect("connection");
     let command = r.walk.command(cp.swing, &r.label).expect("command");
@@ -36,14 +38,16 @@ fn scenario_parts(g: &mut Generator, name: &str) -> (Pattern, Connection, WalkCo
 
 fn worst(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
 }
 
 fn worst2(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
     assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x[0] - y[0]).abs()).max((x[1] - y[1]).abs()))
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| {
+        m.max((x[0] - y[0]).abs()).max((x[1] - y[1]).abs())
+    })
 }
 
 /// Streams `name` in chunks of `chunk` samples after a first call for `first`, checking at
@@ -52,7 +56,9 @@ fn worst2(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
 fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usize) -> usize {
     let mut g = generator(config);
     let (old, at, command) = scenario_parts(&mut g, name);
-    let whole = g.regenerate(&old, at, &command).expect("whole regeneration");
+    let whole = g
+        .regenerate(&old, at, &command)
+        .expect("whole regeneration");
     let k0 = whole.connection.expect("regenerated").sample;
     let (nq, n) = (whole.nq, whole.len());
     let mut streamed = g.new_pattern();
@@ -60,21 +66,30 @@ fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usiz
         .regenerate_start(&old, at, &command, &mut streamed, k0 + first)
         .expect("streamed start");
     let after_first = ready;
-    assert!(ready >= k0 + first && ready == streamed.ready, "{ready} < {k0} + {first}");
+    assert!(
+        ready >= k0 + first && ready == streamed.ready,
+        "{ready} < {k0} + {first}"
+    );
     assert_eq!(streamed.len(), n);
     assert_eq!(streamed.t, whole.t);
     assert_eq!(streamed.zmp_reference, whole.zmp_reference);
     assert_eq!(streamed.connection, whole.connection);
     loop {
         let dq = worst(&streamed.q[..ready * nq], &whole.q[..ready * nq]);
-        assert!(dq < 1e-9, "{name}: q of the final samples ..{ready} differ by {dq}");
+        assert!(
+            dq < 1e-9,
+            "{name}: q of the final samples ..{ready} differ by {dq}"
+        );
         if ready == n {
             break;
         }
         let next = g
             .regenerate_until(&old, &mut streamed, ready + chunk)
             .expect("streamed continuation");
-        assert!(next >= (ready + chunk).min(n), "{next} after {ready} + {chunk}");
+        assert!(
+            next >= (ready + chunk).min(n),
+            "{next} after {ready} + {chunk}"
+        );
         ready = next;
     }
     let (dv, da) = (worst(&streamed.v, &whole.v), worst(&streamed.a, &whole.a));
@@ -99,7 +114,10 @@ fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usiz
         (&streamed.com, &whole.com),
         (&streamed.left_hand, &whole.left_hand),
     ] {
-        let d = s.iter().zip(w).fold(0.0f64, |m, (a, b)| m.max((a - b).norm()));
+        let d = s
+            .iter()
+            .zip(w)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).norm()));
         assert!(d < 1e-9, "{name}: {d}");
     }
     let dc = streamed
@@ -119,9 +137,14 @@ fn a_streamed_sudden_stop_is_the_whole_regeneration_in_the_real_time_setting() {
     let mut g = generator(real_time());
     let (old, at, command) = scenario_parts(&mut g, "sudden_stop");
     let k0 = g.connection_point(&old, at).expect("connection").sample;
-    assert!(first - k0 < 100, "{} samples final after the first call", first - k0);
+    assert!(
+        first - k0 < 100,
+        "{} samples final after the first call",
+        first - k0
+    );
     let mut p = g.new_pattern();
-    g.regenerate_start(&old, at, &command, &mut p, 0).expect("start");
+    g.regenerate_start(&old, at, &command, &mut p, 0)
+        .expect("start");
     assert!(p.ready > k0 && p.ready < p.len());
 }
 
@@ -137,19 +160,22 @@ fn a_streamed_regeneration_refuses_what_is_not_its_own() {
     let mut g = generator(real_time());
     let (old, at, command) = scenario_parts(&mut g, "sudden_stop");
     let mut p = g.new_pattern();
-    let incompatible = |r: Result<usize, Error>| {
-        matches!(r, Err(Error::Regen(RegenError::Incompatible { .. })))
-    };
+    let incompatible =
+        |r: Result<usize, Error>| matches!(r, Err(Error::Regen(RegenError::Incompatible { .. })));
     // None under way.
     assert!(incompatible(g.regenerate_until(&old, &mut p, 10)));
-    g.regenerate_start(&old, at, &command, &mut p, 0).expect("start");
+    g.regenerate_start(&old, at, &command, &mut p, 0)
+        .expect("start");
     // Another old pattern, another new one.
-    let other = g.generate(&WalkCommand::uniform(4, 0.15, 0.19, 0.082)).expect("walk");
+    let other = g
+        .generate(&WalkCommand::uniform(4, 0.15, 0.19, 0.082))
+        .expect("walk");
     let mut q = g.new_pattern();
     assert!(incompatible(g.regenerate_until(&other, &mut p, 10)));
     assert!(incompatible(g.regenerate_until(&old, &mut q, 10)));
     // Generating abandons it (the generator's buffers are reused).
-    g.generate(&WalkCommand::uniform(4, 0.15, 0.19, 0.082)).expect("walk");
+    g.generate(&WalkCommand::uniform(4, 0.15, 0.19, 0.082))
+        .expect("walk");
     assert!(incompatible(g.regenerate_until(&old, &mut p, 10)));
     // A refused connection starts nothing.
     assert!(g
