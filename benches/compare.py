@@ -8,7 +8,7 @@ What runs:
 - gait through Rust: `benches/examples/bench_generate.rs` (release build), which times the
   whole generator (stage 1 + 2 filter passes with the multibody ZMP in the loop) and its
   parts, and exports the stage-1 ZMP reference, the footsteps and the final (q, v, a); in
-  the real-time setting (`--pass0 0 --pass1-spacing 0.03`: pass 0 not evaluated, pass 1 on
+  the real-time setting (`--pass0 0 --intermediate-spacing 0.03`: pass 0 not evaluated, pass 1 on
   the multibody model every 30 ms; the ratios are to this row), without pass 0 but with
   pass 1 at every sample, and with pass 0 (the default, which also reports the unfiltered
   error).
@@ -67,7 +67,7 @@ REAL_TIME_SPACING = 0.03  # s between pass 1's multibody evaluations in the real
 def run_ours(robot: str, reps: int, core: int | None, export: Path, pass0: bool,
              spacing: float = 0.0) -> dict | None:
     cmd = [str(BIN), "--robot", robot, "--reps", str(reps), "--export", str(export)]
-    cmd += ["--pass0", "1" if pass0 else "0", "--pass1-spacing", str(spacing)]
+    cmd += ["--pass0", "1" if pass0 else "0", "--intermediate-spacing", str(spacing)]
     if core is not None and shutil.which("taskset"):
         cmd = ["taskset", "-c", str(core)] + cmd
     out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
@@ -193,7 +193,7 @@ def python_gait(reps):
         raise RuntimeError("the installed gait package has no Generator (py branch not merged)")
     robot = gait.Robot.load(str(ROOT / "models" / "gaitbot.toml"))
     gen = gait.Generator(robot, max_passes=2, evaluate_unfiltered=False,
-                         pass1_spacing=REAL_TIME_SPACING)
+                         intermediate_spacing=REAL_TIME_SPACING)
     command = gait.WalkCommand.uniform(steps=14, step_length=0.15, step_width=0.19, apex_velocity=0.082)
     return median_time(lambda: gen.generate(command), reps)
 
@@ -353,7 +353,7 @@ def main():
     try:
         for passes, stream in [(2, 0), (2, 10), (3, 10)]:
             cmd = [str(REGEN_BIN), "--points", "1000", "--passes", str(passes),
-                   "--pass1-spacing", str(REAL_TIME_SPACING), "--stream", str(stream)]
+                   "--intermediate-spacing", str(REAL_TIME_SPACING), "--stream", str(stream)]
             if core is not None and shutil.which("taskset"):
                 cmd = ["taskset", "-c", str(core)] + cmd
             regen = json.loads(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)

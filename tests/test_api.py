@@ -210,13 +210,13 @@ def test_thinned_pass_1_keeps_the_two_pass_result(robot) -> None:
     # error is exact, and stays within the paper's 3 mm after two passes (Rust measures the
     # change: 0.07 mm on the regular walk). A spacing out of range, or one that would thin
     # the last pass, is a ParameterError naming the parameter.
-    fast = gait.Generator(robot, max_passes=2, evaluate_unfiltered=False, pass1_spacing=0.03)
-    assert fast.config["pass1_spacing"] == 0.03
+    fast = gait.Generator(robot, max_passes=2, evaluate_unfiltered=False, intermediate_spacing=0.03)
+    assert fast.config["intermediate_spacing"] == 0.03
     p = fast.generate(gait.WalkCommand.uniform(**SHORT))
     assert len(p.passes) == 3 and p.passes[-1].max_error < 3e-3
     assert np.isfinite(p.q).all() and np.isfinite(p.zmp_passes[1]).all()
-    for bad in [dict(pass1_spacing=-0.01), dict(pass1_spacing=0.5), dict(pass1_spacing=0.03, max_passes=1)]:
-        with pytest.raises(gait.ParameterError, match="pass1_spacing"):
+    for bad in [dict(intermediate_spacing=-0.01), dict(intermediate_spacing=0.5), dict(intermediate_spacing=0.03, max_passes=1)]:
+        with pytest.raises(gait.ParameterError, match="intermediate_spacing"):
             gait.Generator(robot, **bad)
 
 

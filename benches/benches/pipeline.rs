@@ -58,7 +58,7 @@ fn generate(c: &mut Criterion) {
     for (name, robot) in robots() {
         // With pass 0 (the default, its error reported), without (two whole-body evaluations
         // per sample instead of three), and the real-time setting: without pass 0 and with
-        // pass 1 evaluated every 30 ms (`pass1_spacing`).
+        // pass 1 evaluated every 30 ms (`intermediate_spacing`).
         for dt in [0.01, 0.001] {
             for (pass0, spacing, label) in [
                 (true, 0.0, ""),
@@ -67,7 +67,7 @@ fn generate(c: &mut Criterion) {
             ] {
                 let mut cfg = config(dt, 1.6);
                 cfg.filter.evaluate_unfiltered = pass0;
-                cfg.filter.pass1_spacing = spacing;
+                cfg.filter.intermediate_spacing = spacing;
                 let Ok(mut generator) = Generator::new(&robot, cfg) else {
                     continue;
                 };

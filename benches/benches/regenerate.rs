@@ -56,7 +56,7 @@ fn bench(c: &mut Criterion) {
             filter: FilterConfig {
                 max_passes: passes,
                 evaluate_unfiltered: pass0,
-                pass1_spacing: spacing,
+                intermediate_spacing: spacing,
                 ..FilterConfig::default()
             },
             ..GeneratorConfig::default()

@@ -5,7 +5,7 @@
 //! ```text
 //! cargo run --release -p gait-benches --example bench_generate -- \
 //!     [--robot gaitbot|talos] [--dt 0.01] [--passes 2] [--steps 14] [--horizon 1.6] \
-//!     [--reps 30] [--pass0 1] [--pass1-spacing 0] [--export DIR]
+//!     [--reps 30] [--pass0 1] [--intermediate-spacing 0] [--export DIR]
 //! ```
 //!
 //! Times are wall-clock per call of `Generator::generate_into` (stage 1 + stage 2), after one
@@ -31,7 +31,7 @@ struct Options {
     horizon: f64,
     reps: usize,
     pass0: bool,
-    pass1_spacing: f64,
+    intermediate_spacing: f64,
     export: Option<std::path::PathBuf>,
 }
 
@@ -44,7 +44,7 @@ fn options() -> Result<Options, String> {
         horizon: 1.6,
         reps: 30,
         pass0: true,
-        pass1_spacing: 0.0,
+        intermediate_spacing: 0.0,
         export: None,
     };
     let mut args = std::env::args().skip(1);
@@ -60,7 +60,7 @@ fn options() -> Result<Options, String> {
             "--reps" => o.reps = (num(&value)? as usize).max(1),
             "--export" => o.export = Some(value.into()),
             "--pass0" => o.pass0 = num(&value)? != 0.0,
-            "--pass1-spacing" => o.pass1_spacing = num(&value)?,
+            "--intermediate-spacing" => o.intermediate_spacing = num(&value)?,
             _ => return Err(format!("unknown option {flag}")),
         }
     }
@@ -68,13 +68,17 @@ fn options() -> Result<Options, String> {
 }
 
 /// Whole-body evaluations of one generation: every sample of every pass run, pass 0 only if
-/// evaluated, pass 1 at every `stride`-th sample and the last.
+/// evaluated; with a spacing of `stride` samples every pass but the last at every
+/// `stride`-th sample and the last.
 fn evaluations(pattern: &Pattern, pass0: bool, stride: f64) -> usize {
     let n = pattern.len();
     let stride = ((stride + 1e-9).floor() as usize).max(1);
-    let pass1 = n.div_ceil(stride) + usize::from(!(n - 1).is_multiple_of(stride));
-    let later = pattern.passes.len().saturating_sub(2) * n;
-    usize::from(pass0) * n + usize::from(pattern.passes.len() > 1) * pass1 + later
+    let thinned = n.div_ceil(stride) + usize::from(!(n - 1).is_multiple_of(stride));
+    let run = pattern.passes.len().saturating_sub(1);
+    match stride {
+        1 => (usize::from(pass0) + run) * n,
+        _ => usize::from(pass0) * n + run.saturating_sub(1) * thinned + n,
+    }
 }
 
 fn median(mut xs: Vec<f64>) -> f64 {
@@ -165,7 +169,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     config.filter.max_passes = o.passes;
     config.filter.horizon = o.horizon;
     config.filter.evaluate_unfiltered = o.pass0;
-    config.filter.pass1_spacing = o.pass1_spacing;
+    config.filter.intermediate_spacing = o.intermediate_spacing;
     // A pass starts at rest a horizon ahead of the walk; room for long walks.
     config.rest_time = config.rest_time.max(o.horizon);
     config.max_duration = config.max_duration.max(1.5 * o.steps as f64 + 10.0);
@@ -261,7 +265,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         preview_gains_ms,
         zmp_full_ms * 1e3 / n as f64,
         zmp_reduced_ms * 1e3 / n as f64,
-        evaluations(&pattern, o.pass0, o.pass1_spacing / o.dt),
+        evaluations(&pattern, o.pass0, o.intermediate_spacing / o.dt),
         passes.join(", ")
     );
     if let Some(dir) = &o.export {

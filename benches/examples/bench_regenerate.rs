@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! cargo run --release -p gait-benches --example bench_regenerate -- \
-//!     [--passes 2] [--pass0 0] [--pass1-spacing 0] [--stream 0] [--points 1000] [--reps 20] [--seed 1]
+//!     [--passes 2] [--pass0 0] [--intermediate-spacing 0] [--stream 0] [--points 1000] [--reps 20] [--seed 1]
 //! ```
 //!
 //! The random points: connection times uniform over the regular walk, each with the sudden
@@ -30,7 +30,7 @@ use gait_core::stage1::{Side, WalkCommand};
 struct Options {
     passes: usize,
     pass0: bool,
-    pass1_spacing: f64,
+    intermediate_spacing: f64,
     stream: usize,
     points: usize,
     reps: usize,
@@ -41,7 +41,7 @@ fn options() -> Result<Options, String> {
     let mut o = Options {
         passes: 2,
         pass0: false,
-        pass1_spacing: 0.0,
+        intermediate_spacing: 0.0,
         stream: 0,
         points: 1000,
         reps: 20,
@@ -54,7 +54,7 @@ fn options() -> Result<Options, String> {
         match flag.as_str() {
             "--passes" => o.passes = num(&value)? as usize,
             "--pass0" => o.pass0 = num(&value)? != 0.0,
-            "--pass1-spacing" => o.pass1_spacing = num(&value)?,
+            "--intermediate-spacing" => o.intermediate_spacing = num(&value)?,
             "--stream" => o.stream = num(&value)? as usize,
             "--points" => o.points = num(&value)? as usize,
             "--reps" => o.reps = (num(&value)? as usize).max(1),
@@ -95,7 +95,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut config = GeneratorConfig::default();
     config.filter.max_passes = o.passes;
     config.filter.evaluate_unfiltered = o.pass0;
-    config.filter.pass1_spacing = o.pass1_spacing;
+    config.filter.intermediate_spacing = o.intermediate_spacing;
     let mut g = Generator::new(&robot, config)?;
     let regular = WalkCommand::uniform(14, 0.15, 0.19, 0.082);
     let old = g.generate(&regular)?;
@@ -195,7 +195,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|(k, v)| format!("\"{k}\": {v}"))
         .collect();
     println!(
-        "{{\"robot\": \"{}\", \"max_passes\": {}, \"evaluate_unfiltered\": {}, \"pass1_spacing\": {}, \
+        "{{\"robot\": \"{}\", \"max_passes\": {}, \"evaluate_unfiltered\": {}, \"intermediate_spacing\": {}, \
          \"stream\": {stream}, \"sudden_stop\": {{\"samples\": {}, \"passes\": {}, \
          \"median_ms\": {:.4}, \"min_ms\": {:.4}, \"max_error_mm\": {:.3}, \
          \"rest_us_per_sample\": {rest_us_per_sample:.3}}}, \
@@ -206,7 +206,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         robot.description().name,
         o.passes,
         o.pass0,
-        o.pass1_spacing,
+        o.intermediate_spacing,
         scenario_samples,
         scenario_passes,
         scenario_median,

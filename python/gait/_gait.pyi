@@ -267,7 +267,7 @@ class Generator:
         strict: bool = False,
         join_fix: bool = True,
         evaluate_unfiltered: bool = True,
-        pass1_spacing: float = 0.0,
+        intermediate_spacing: float = 0.0,
     ) -> "Generator":
         """Times in seconds, lengths in metres. ``qe``, ``qx``, ``r``: preview-control
         weights (Kajita 2003); ``tolerance``: largest multibody ZMP error (m) at which the
@@ -279,11 +279,12 @@ class Generator:
         the join (off, regenerating with the old command reproduces the old pattern);
         ``evaluate_unfiltered``: evaluate pass 0 (the unfiltered pattern) on the multibody
         model; off saves a third of the time with two passes, and pass 0's statistics and
-        ZMP are then NaN (not computed); ``pass1_spacing``: evaluate pass 1 on the
-        multibody model only every ``pass1_spacing`` seconds (0: every sample; at most
-        0.1 s; needs ``max_passes >= 2``), the multibody ZMP in between from the response
-        model plus the last evaluated discrepancy, interpolated for pass 2; 0.03 s at 10 ms
-        sampling saves a third of pass 1's time and moves the two-pass error by 0.07 mm.
+        ZMP are then NaN (not computed); ``intermediate_spacing``: evaluate every pass but
+        the last on the multibody model only every ``intermediate_spacing`` seconds (0:
+        every sample; at most 0.1 s; needs ``max_passes >= 2``, and the filter then always
+        runs ``max_passes``), the multibody ZMP in between from the response model plus the
+        last evaluated discrepancy, interpolated for the next pass; 0.03 s at 10 ms
+        sampling saves two thirds of pass 1's time and moves the two-pass error by 0.07 mm.
 
         Raises ParameterError for an invalid value.
         """

@@ -74,21 +74,23 @@ pub struct FilterConfig {
     /// pass-0 ZMP are then NaN (not computed) and pass 2 divides by the calibrated gain of
     /// [`DynamicsFilter::calibrate`] instead of the measured one.
     pub evaluate_unfiltered: bool,
-    /// Spacing (s) of pass 1's multibody evaluations. Default 0: every sample, as the paper.
-    /// A spacing of `m` samples (`floor(pass1_spacing / dt)`, at least 1) evaluates pass 1 on
-    /// the multibody model at every `m`-th sample and the last (and at every sample over the
-    /// first 0.4 s after a regeneration's join). In between, its multibody ZMP is taken as the
-    /// [`ResponseModel`]'s ZMP of the waist plus the discrepancy at the last evaluation (for
-    /// the error integral of eq. 13), and the discrepancy is interpolated (cubic Hermite) for
-    /// the ZMP that pass 2 corrects. Holding the error itself instead puts a ripple of period
-    /// `m` into pass 1's waist (the integral gain acts at once on the jerk). Measured on the
-    /// regular walk, two passes without pass 0: 30 ms moves the final error 2.64 -> 2.70 mm
-    /// (gaitbot), 1.87 -> 1.90 mm (TALOS), 40 ms to 2.83 mm; at 1 ms sampling 10 ms / 30 ms
-    /// move it by 0.006 / 0.15 mm; and pass 1 costs a third (30 ms at 10 ms sampling). Only a
-    /// pass that is not the last is thinned: pass 1 then never ends the passes
-    /// (`max_passes >= 2` is required), and its statistics are over its evaluated samples.
-    /// At most 0.1 s.
-    pub pass1_spacing: f64,
+    /// Spacing (s) of the multibody evaluations of every pass but the last
+    /// (`max_passes`). Default 0: every sample, as the paper. A spacing of `m` samples
+    /// (`floor(intermediate_spacing / dt)`, at least 1) evaluates those passes on the
+    /// multibody model at every `m`-th sample and the last (and at every sample over the
+    /// first 0.4 s after a regeneration's join). In between, a pass's multibody ZMP is taken
+    /// as the [`ResponseModel`]'s ZMP of its waist plus the discrepancy at its last
+    /// evaluation (for pass 1's error integral, eq. 13), and the discrepancy is interpolated
+    /// (cubic Hermite) for the ZMP that the next pass corrects. Holding pass 1's error itself
+    /// instead puts a ripple of period `m` into its waist (the integral gain acts at once on
+    /// the jerk). Measured on the regular walk, two passes without pass 0: 30 ms moves the
+    /// final error 2.64 -> 2.70 mm (gaitbot), 1.87 -> 1.90 mm (TALOS), 40 ms to 2.83 mm; at
+    /// 1 ms sampling 10 ms / 30 ms move it by 0.006 / 0.15 mm; and pass 1 costs a third
+    /// (30 ms at 10 ms sampling). The last pass is evaluated at every sample, so the error
+    /// reported for the pattern is exact; the thinned passes' statistics are over their
+    /// evaluated samples and none of them ends the passes early: with a spacing the filter
+    /// always runs `max_passes` (which must be at least 2). At most 0.1 s.
+    pub intermediate_spacing: f64,
 }
 
 impl Default for FilterConfig {
@@ -103,7 +105,7 @@ impl Default for FilterConfig {
             preview_sum: PreviewSum::WindowedRecursive,
             join_fix: true,
             evaluate_unfiltered: true,
-            pass1_spacing: 0.0,
+            intermediate_spacing: 0.0,
         }
     }
 }
@@ -357,7 +359,7 @@ fn join_window(gains: &PreviewGains) -> usize {
     gains.n_preview().clamp(1, JOIN_WINDOW_MAX)
 }
 
-/// Time (s) after a join over which a thinned pass 1 ([`FilterConfig::pass1_spacing`]) is
+/// Time (s) after a join over which a thinned pass ([`FilterConfig::intermediate_spacing`]) is
 /// still evaluated at every sample: the new swing's disturbance right after the join is
 /// faster than the spacing resolves. On sudden_stop (two passes, 30 ms spacing) the error
 /// after the join is 15.8 mm thinned from the join on, 12.57 mm with 0.4 s at every sample
@@ -464,8 +466,9 @@ pub struct DynamicsFilter {
     /// Waist position minus CoM position in the nominal posture (world axes), and the nominal
     /// waist height in `z`.
     waist_offset: Vec3,
-    /// Samples between pass 1's multibody evaluations ([`FilterConfig::pass1_spacing`]).
-    pass1_stride: usize,
+    /// Samples between the thinned passes' multibody evaluations
+    /// ([`FilterConfig::intermediate_spacing`]).
+    stride: usize,
     /// A streamed run ([`DynamicsFilter::stream_start`]).
     stream: stream::Stream,
     scratch: Scratch,
@@ -511,23 +514,25 @@ impl DynamicsFilter {
                 expected: "between 0 (stage 1 only) and 50",
             });
         }
-        if !(config.pass1_spacing.is_finite() && (0.0..=0.1).contains(&config.pass1_spacing)) {
+        if !(config.intermediate_spacing.is_finite()
+            && (0.0..=0.1).contains(&config.intermediate_spacing))
+        {
             return Err(FilterError::Parameter {
-                name: "pass1_spacing",
-                value: config.pass1_spacing,
+                name: "intermediate_spacing",
+                value: config.intermediate_spacing,
                 expected: "between 0 (every sample) and 0.1 s",
             });
         }
         // Samples between pass 1's evaluations (dt is checked by the preview gains below).
-        let pass1_stride = if dt > 0.0 {
-            ((config.pass1_spacing / dt + 1e-9).floor() as usize).max(1)
+        let stride = if dt > 0.0 {
+            ((config.intermediate_spacing / dt + 1e-9).floor() as usize).max(1)
         } else {
             1
         };
-        if pass1_stride > 1 && config.max_passes < 2 {
+        if stride > 1 && config.max_passes < 2 {
             return Err(FilterError::Parameter {
-                name: "pass1_spacing",
-                value: config.pass1_spacing,
+                name: "intermediate_spacing",
+                value: config.intermediate_spacing,
                 expected: "0 when max_passes < 2: only a pass that is not the last is thinned",
             });
         }
@@ -576,7 +581,7 @@ impl DynamicsFilter {
             ],
             correction_gains,
             waist_offset,
-            pass1_stride,
+            stride,
             stream: stream::Stream::new(capacity, config.max_passes, JOIN_WINDOW_MAX),
             scratch,
             capacity,
@@ -773,6 +778,10 @@ impl DynamicsFilter {
         }
         wd.reset_seeds(whole_body);
         let dense = self.dense_after_join(&start, n);
+        // With a spacing, every pass but the last is thinned and none ends the passes early.
+        let stride = self.stride;
+        let max_passes = self.config.max_passes;
+        let thinned = move |pass: usize| stride > 1 && pass < max_passes;
         let mut p1 = Pass1::new(&start);
         for _ in 0..n {
             self.pass1_step(
@@ -782,12 +791,11 @@ impl DynamicsFilter {
                 input,
                 out,
                 &mut p1,
-                dense,
+                (stride > 1, dense),
                 &mut on_state,
             )?;
         }
-        let stride = self.pass1_stride;
-        out.passes.push(p1.acc.stats(p1.evaluated));
+        out.passes.push(p1.ev.stats());
         if out.passes[1].max_error <= self.config.tolerance && min_passes <= 1 && stride == 1 {
             out.converged = true;
             return Ok(());
@@ -856,7 +864,7 @@ impl DynamicsFilter {
             }
             wd.reset_seeds(whole_body);
             let mut sums = [init_x.error_sum, init_y.error_sum];
-            let mut acc = ErrorAccumulator::default();
+            let mut ev = Evaluations::default();
             for k in 0..n {
                 let c = [self.scratch.correction_x[k], self.scratch.correction_y[k]];
                 self.correction_step(
@@ -867,13 +875,14 @@ impl DynamicsFilter {
                     out,
                     (pass, k),
                     c,
-                    (&mut sums, &mut acc),
+                    (&mut sums, &mut ev),
+                    (thinned(pass), dense),
                     &mut on_state,
                 )?;
             }
-            let stats = acc.stats(n);
+            let stats = ev.stats();
             out.passes.push(stats);
-            if stats.max_error <= self.config.tolerance && pass >= min_passes {
+            if stats.max_error <= self.config.tolerance && pass >= min_passes && !thinned(pass) {
                 out.converged = true;
                 return Ok(());
             }
@@ -881,7 +890,7 @@ impl DynamicsFilter {
         Ok(())
     }
 
-    /// Samples after the start of a run joined to an old pattern over which a thinned pass 1
+    /// Samples after the start of a run joined to an old pattern over which a thinned pass
     /// is still evaluated at every sample ([`JOIN_DENSE`]); 0 from rest.
     fn dense_after_join(&self, start: &FilterStart<'_>, n: usize) -> usize {
         if start.from_rest {
@@ -920,11 +929,8 @@ impl DynamicsFilter {
     }
 
     /// Pass 1 (eq. 13) at its next sample `p1.k`: records the controller state and waist,
-    /// evaluates the multibody ZMP at the samples [`FilterConfig::pass1_spacing`] selects
-    /// (calling `on_state` there) and steps the servo. Between evaluations the multibody ZMP
-    /// is the response model's ZMP of the waist plus the discrepancy at the last evaluation;
-    /// the discrepancy is interpolated into `out.zmp_passes` as evaluations arrive
-    /// ([`GapFill`]), so samples `..p1.done` are final.
+    /// takes the multibody ZMP ([`DynamicsFilter::pass_zmp`]; thinned when `thin`) and steps
+    /// the servo with its error.
     #[allow(clippy::too_many_arguments)]
     fn pass1_step(
         &mut self,
@@ -934,49 +940,28 @@ impl DynamicsFilter {
         input: &FilterInput<'_>,
         out: &mut FilterOutput,
         p1: &mut Pass1,
-        dense: usize,
+        (thin, dense): (bool, usize),
         on_state: &mut impl FnMut(usize, &WholeBodyData),
     ) -> Result<(), FilterError> {
-        let (k, n, stride) = (p1.k, out.len, self.pass1_stride);
-        let (response, g) = (self.response, self.gains.config().gravity);
-        let base = out.capacity;
+        let k = p1.k;
         out.start_x[k] = p1.x;
         out.start_y[k] = p1.y;
         out.cart_x[k] = p1.x.x;
         out.cart_y[k] = p1.y.x;
-        let modelled = [response.zmp(0, &p1.x.x, g), response.zmp(1, &p1.y.x, g)];
-        self.scratch.dzmp_cart_x[k] += modelled[0];
-        self.scratch.dzmp_cart_y[k] += modelled[1];
-        let p = if k < dense || (k - dense) % stride == 0 || k + 1 == n {
-            let p = self.zmp_at(model, whole_body, wd, input, &p1.x.x, &p1.y.x, 1, k)?;
-            p1.evaluated += 1;
-            let r = input.zmp_reference[k];
-            p1.acc.add(p[0] - r[0], p[1] - r[1]);
-            on_state(k, wd);
-            p1.held = [p[0] - modelled[0], p[1] - modelled[1]];
-            out.zmp_passes[base + k] = p;
-            if stride == 1 {
-                p1.done = k + 1;
-            } else {
-                let (zmp, cart_x, cart_y) = (&mut out.zmp_passes, &out.cart_x, &out.cart_y);
-                let mut fill = |j: usize, d: [f64; 2]| {
-                    zmp[base + j] = [
-                        d[0] + response.zmp(0, &cart_x[j], g),
-                        d[1] + response.zmp(1, &cart_y[j], g),
-                    ];
-                };
-                if let Some(done) = p1.gap.push(k, p1.held, &mut fill) {
-                    p1.done = done;
-                }
-                if k + 1 == n {
-                    p1.gap.finish(&mut fill);
-                    p1.done = n;
-                }
-            }
-            p
-        } else {
-            [modelled[0] + p1.held[0], modelled[1] + p1.held[1]]
-        };
+        let g = self.gains.config().gravity;
+        self.scratch.dzmp_cart_x[k] += self.response.zmp(0, &p1.x.x, g);
+        self.scratch.dzmp_cart_y[k] += self.response.zmp(1, &p1.y.x, g);
+        let p = self.pass_zmp(
+            model,
+            whole_body,
+            wd,
+            input,
+            out,
+            (1, k),
+            (thin, dense),
+            &mut p1.ev,
+            on_state,
+        )?;
         let r = input.zmp_reference[k];
         p1.x.step_feedforward(&self.gains, self.scratch.feedforward_x[k], p[0] - r[0]);
         p1.y.step_feedforward(&self.gains, self.scratch.feedforward_y[k], p[1] - r[1]);
@@ -986,7 +971,7 @@ impl DynamicsFilter {
 
     /// Correction pass `pass >= 2` (eq. 14) at sample `k`: adds the cart-table correction `c`
     /// (x, y) to the waist, records the pass's controller state (error integrals in `sums`)
-    /// and evaluates the multibody ZMP into `acc`, calling `on_state`.
+    /// and takes the multibody ZMP ([`DynamicsFilter::pass_zmp`]; thinned when `thin`).
     #[allow(clippy::too_many_arguments)]
     fn correction_step(
         &mut self,
@@ -997,7 +982,8 @@ impl DynamicsFilter {
         out: &mut FilterOutput,
         (pass, k): (usize, usize),
         c: [CartState; 2],
-        (sums, acc): (&mut [f64; 2], &mut ErrorAccumulator),
+        (sums, ev): (&mut [f64; 2], &mut Evaluations),
+        (thin, dense): (bool, usize),
         on_state: &mut impl FnMut(usize, &WholeBodyData),
     ) -> Result<(), FilterError> {
         let base = (pass - 2) * out.capacity;
@@ -1009,13 +995,74 @@ impl DynamicsFilter {
         out.corrections_y[base + k] = PreviewState::new(c[1].x, sums[1]);
         sums[0] += c[0].error;
         sums[1] += c[1].error;
-        let (cx, cy) = (out.cart_x[k], out.cart_y[k]);
-        let p = self.zmp_at(model, whole_body, wd, input, &cx, &cy, pass, k)?;
-        out.zmp_passes[pass * out.capacity + k] = p;
-        let r = input.zmp_reference[k];
-        acc.add(p[0] - r[0], p[1] - r[1]);
-        on_state(k, wd);
+        self.pass_zmp(
+            model,
+            whole_body,
+            wd,
+            input,
+            out,
+            (pass, k),
+            (thin, dense),
+            ev,
+            on_state,
+        )?;
         Ok(())
+    }
+
+    /// The multibody ZMP of sample `k` of pass `pass`, its waist in `out.cart_*[k]`. Not
+    /// thinned, it is evaluated (and `on_state` called). Thinned
+    /// ([`FilterConfig::intermediate_spacing`]), it is evaluated only at every stride-th
+    /// sample after the first `dense` and at the last; in between it is the response model's
+    /// ZMP of the waist plus the discrepancy at the last evaluation, and the discrepancy is
+    /// interpolated into `out.zmp_passes` as evaluations arrive ([`GapFill`]). Samples
+    /// `..ev.done` of the output are final. Returns the ZMP the pass takes at `k`.
+    #[allow(clippy::too_many_arguments)]
+    fn pass_zmp(
+        &self,
+        model: &Model,
+        whole_body: &WholeBody,
+        wd: &mut WholeBodyData,
+        input: &FilterInput<'_>,
+        out: &mut FilterOutput,
+        (pass, k): (usize, usize),
+        (thin, dense): (bool, usize),
+        ev: &mut Evaluations,
+        on_state: &mut impl FnMut(usize, &WholeBodyData),
+    ) -> Result<[f64; 2], FilterError> {
+        let (n, stride) = (out.len, self.stride);
+        let (response, g) = (self.response, self.gains.config().gravity);
+        let base = pass * out.capacity;
+        let (cx, cy) = (out.cart_x[k], out.cart_y[k]);
+        let modelled = [response.zmp(0, &cx, g), response.zmp(1, &cy, g)];
+        if thin && !(k < dense || (k - dense) % stride == 0 || k + 1 == n) {
+            return Ok([modelled[0] + ev.held[0], modelled[1] + ev.held[1]]);
+        }
+        let p = self.zmp_at(model, whole_body, wd, input, &cx, &cy, pass, k)?;
+        ev.evaluated += 1;
+        let r = input.zmp_reference[k];
+        ev.acc.add(p[0] - r[0], p[1] - r[1]);
+        on_state(k, wd);
+        ev.held = [p[0] - modelled[0], p[1] - modelled[1]];
+        out.zmp_passes[base + k] = p;
+        if !thin {
+            ev.done = k + 1;
+            return Ok(p);
+        }
+        let (zmp, cart_x, cart_y) = (&mut out.zmp_passes, &out.cart_x, &out.cart_y);
+        let mut fill = |j: usize, d: [f64; 2]| {
+            zmp[base + j] = [
+                d[0] + response.zmp(0, &cart_x[j], g),
+                d[1] + response.zmp(1, &cart_y[j], g),
+            ];
+        };
+        if let Some(done) = ev.gap.push(k, ev.held, &mut fill) {
+            ev.done = done;
+        }
+        if k + 1 == n {
+            ev.gap.finish(&mut fill);
+            ev.done = n;
+        }
+        Ok(p)
     }
 
     /// The multibody ZMP of sample `k` with the waist cart states `cx`, `cy`.
@@ -1181,6 +1228,26 @@ fn hermite(
     }
 }
 
+/// A pass's multibody evaluations, thinned or not ([`DynamicsFilter::pass_zmp`]).
+#[derive(Debug, Clone, Copy, Default)]
+struct Evaluations {
+    /// Multibody minus response-model ZMP at the last evaluation.
+    held: [f64; 2],
+    gap: GapFill,
+    acc: ErrorAccumulator,
+    /// Samples evaluated on the multibody model.
+    evaluated: usize,
+    /// Samples whose multibody ZMP is final in the output.
+    done: usize,
+}
+
+impl Evaluations {
+    /// The pass's statistics, over its evaluated samples.
+    fn stats(&self) -> PassStats {
+        self.acc.stats(self.evaluated)
+    }
+}
+
 /// Pass 1's state between samples ([`DynamicsFilter::pass1_step`]).
 #[derive(Debug, Clone, Copy)]
 struct Pass1 {
@@ -1188,16 +1255,9 @@ struct Pass1 {
     x: PreviewState,
     /// Same, y axis.
     y: PreviewState,
-    /// Multibody minus response-model ZMP at the last evaluation.
-    held: [f64; 2],
-    gap: GapFill,
-    acc: ErrorAccumulator,
-    /// Samples evaluated on the multibody model.
-    evaluated: usize,
+    ev: Evaluations,
     /// The next sample.
     k: usize,
-    /// Samples whose multibody ZMP is final in the output.
-    done: usize,
 }
 
 impl Pass1 {
@@ -1205,12 +1265,8 @@ impl Pass1 {
         Pass1 {
             x: start.x,
             y: start.y,
-            held: [0.0; 2],
-            gap: GapFill::default(),
-            acc: ErrorAccumulator::default(),
-            evaluated: 0,
+            ev: Evaluations::default(),
             k: 0,
-            done: 0,
         }
     }
 }

@@ -18,7 +18,7 @@ fn generate_and_regenerate_allocate_nothing_after_construction() {
     let mut real_time = GeneratorConfig::default();
     real_time.filter.max_passes = 2;
     real_time.filter.evaluate_unfiltered = false;
-    real_time.filter.pass1_spacing = 0.03;
+    real_time.filter.intermediate_spacing = 0.03;
     check(real_time, "real time");
 }
 

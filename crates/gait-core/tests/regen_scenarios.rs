@@ -210,7 +210,7 @@ fn regen_sudden_stop_in_the_real_time_setting_matches_every_sample_pass_1() {
         let mut config = GeneratorConfig::default();
         config.filter.max_passes = 2;
         config.filter.evaluate_unfiltered = false;
-        config.filter.pass1_spacing = spacing;
+        config.filter.intermediate_spacing = spacing;
         let mut g = generator(config);
         let mut out = scenario("sudden_stop").run(&mut g).expect("scenario runs");
         out.pop().expect("regenerated").1

@@ -20,7 +20,7 @@ fn real_time() -> GeneratorConfig {
     let mut config = GeneratorConfig::default();
     config.filter.max_passes = 2;
     config.filter.evaluate_unfiltered = false;
-    config.filter.pass1_spacing = 0.03;
+    config.filter.intermediate_spacing = 0.03;
     config
 }
 
@@ -146,6 +146,14 @@ fn a_streamed_sudden_stop_is_the_whole_regeneration_in_the_real_time_setting() {
     g.regenerate_start(&old, at, &command, &mut p, 0)
         .expect("start");
     assert!(p.ready > k0 && p.ready < p.len());
+}
+
+/// Three passes with the spacing: passes 1 and 2 thinned, the wavefront two passes deep.
+#[test]
+fn a_streamed_sudden_stop_is_the_whole_regeneration_with_two_thinned_passes() {
+    let mut config = real_time();
+    config.filter.max_passes = 3;
+    check_streamed(config, "sudden_stop", 10, 13);
 }
 
 #[test]

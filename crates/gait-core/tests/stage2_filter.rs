@@ -186,7 +186,7 @@ fn skipping_pass_0_keeps_pass_1_and_the_two_pass_result() {
     assert_eq!(without.zmp_multibody, without.zmp_of_pass(2));
 }
 
-/// Pass 1 evaluated every 30 ms (`pass1_spacing`, three samples at 10 ms), in the real-time
+/// Pass 1 evaluated every 30 ms (`intermediate_spacing`, three samples at 10 ms), in the real-time
 /// setting: between evaluations the multibody ZMP is the response model's plus the held
 /// discrepancy, and pass 2 corrects the interpolated one. The final pass is still evaluated
 /// at every sample, so its reported error is exact; it may grow by what the interpolation
@@ -199,7 +199,7 @@ fn a_thinned_pass_1_moves_the_final_error_by_less_than_0_15_mm() {
         let mut config = GeneratorConfig::default();
         config.filter.max_passes = 2;
         config.filter.evaluate_unfiltered = false;
-        config.filter.pass1_spacing = spacing;
+        config.filter.intermediate_spacing = spacing;
         let mut generator = Generator::new(&robot, config).expect("generator");
         generator.generate(&regular()).expect("regular walk")
     };
@@ -238,10 +238,10 @@ fn a_bad_pass_1_spacing_is_refused() {
     for (spacing, passes) in [(-0.01, 2), (f64::NAN, 2), (0.2, 2), (0.03, 1)] {
         let mut config = GeneratorConfig::default();
         config.filter.max_passes = passes;
-        config.filter.pass1_spacing = spacing;
+        config.filter.intermediate_spacing = spacing;
         match Generator::new(&robot, config) {
             Err(Error::Filter(FilterError::Parameter { name, expected, .. })) => {
-                assert_eq!(name, "pass1_spacing");
+                assert_eq!(name, "intermediate_spacing");
                 eprintln!("{spacing} s, {passes} passes: {expected}");
             }
             other => panic!("{spacing} s with {passes} passes: {other:?}"),
@@ -250,7 +250,7 @@ fn a_bad_pass_1_spacing_is_refused() {
     // Below one sample it thins nothing, with any number of passes.
     let mut config = GeneratorConfig::default();
     config.filter.max_passes = 1;
-    config.filter.pass1_spacing = 0.005;
+    config.filter.intermediate_spacing = 0.005;
     assert!(Generator::new(&robot, config).is_ok());
 }
 

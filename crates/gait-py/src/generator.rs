@@ -108,12 +108,12 @@ impl Generator {
         zmp_filter_window = None, rest_time = None, preview_horizon = None, qe = None,
         qx = None, r = None, tolerance = None, max_passes = None, max_duration = None,
         max_steps = None, strict = None, join_fix = None, evaluate_unfiltered = None,
-        pass1_spacing = None,
+        intermediate_spacing = None,
     ),
     text_signature = "(robot, *, dt=0.01, swing_height=0.05, double_support=0.1, \
         zmp_filter_window=0.1, rest_time=1.6, preview_horizon=1.6, qe=1.0, qx=0.0, r=1e-06, \
         tolerance=0.001, max_passes=5, max_duration=40.0, max_steps=64, strict=False, join_fix=True, \
-        evaluate_unfiltered=True, pass1_spacing=0.0)")]
+        evaluate_unfiltered=True, intermediate_spacing=0.0)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -134,7 +134,7 @@ impl Generator {
         strict: Option<&Bound<'_, PyAny>>,
         join_fix: Option<&Bound<'_, PyAny>>,
         evaluate_unfiltered: Option<&Bound<'_, PyAny>>,
-        pass1_spacing: Option<&Bound<'_, PyAny>>,
+        intermediate_spacing: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         const C: &str = "Generator";
         let robot = robot.cast::<Robot>().map_err(|_| {
@@ -172,7 +172,13 @@ impl Generator {
                     evaluate_unfiltered,
                     f.evaluate_unfiltered,
                 )?,
-                pass1_spacing: real_or(C, "pass1_spacing", pass1_spacing, "s", f.pass1_spacing)?,
+                intermediate_spacing: real_or(
+                    C,
+                    "intermediate_spacing",
+                    intermediate_spacing,
+                    "s",
+                    f.intermediate_spacing,
+                )?,
             },
             max_duration: real_or(C, "max_duration", max_duration, "s", d.max_duration)?,
             max_steps: count_or(C, "max_steps", max_steps, d.max_steps)?,
@@ -310,7 +316,7 @@ impl Generator {
         d.set_item("strict", c.strict)?;
         d.set_item("join_fix", c.filter.join_fix)?;
         d.set_item("evaluate_unfiltered", c.filter.evaluate_unfiltered)?;
-        d.set_item("pass1_spacing", c.filter.pass1_spacing)?;
+        d.set_item("intermediate_spacing", c.filter.intermediate_spacing)?;
         Ok(d)
     }
 

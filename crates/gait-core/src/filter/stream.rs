@@ -13,8 +13,8 @@
 //! would add passes while the tolerance is missed.
 
 use super::{
-    CartState, DynamicsFilter, ErrorAccumulator, FilterError, FilterInput, FilterOutput, Pass1,
-    PassStats, PreviewState, PreviewSum,
+    CartState, DynamicsFilter, ErrorAccumulator, Evaluations, FilterError, FilterInput,
+    FilterOutput, Pass1, PassStats, PreviewState, PreviewSum,
 };
 use crate::multibody::{Model, WholeBody, WholeBodyData};
 use crate::preview::{preview_feedforward_into, preview_window};
@@ -30,11 +30,12 @@ struct Servo {
     gain: [f64; 2],
     /// Targets computed (samples `..targets`).
     targets: usize,
-    /// Samples of the pass final (evaluated).
-    done: usize,
+    /// The next sample.
+    next: usize,
     /// Error integrals recorded with the pass's states.
     sums: [f64; 2],
-    acc: ErrorAccumulator,
+    /// Its multibody evaluations (`ev.done`: samples final).
+    ev: Evaluations,
 }
 
 /// The state of a streamed run, its buffers sized at construction.
@@ -131,10 +132,10 @@ impl DynamicsFilter {
             ));
         }
         let passes = (start.corrections.len() + 1).min(self.config.max_passes);
-        if passes == 1 && self.pass1_stride > 1 {
+        if passes == 1 && self.stride > 1 {
             return Err(refused(
-                "pass1_spacing",
-                self.config.pass1_spacing,
+                "intermediate_spacing",
+                self.config.intermediate_spacing,
                 "0 when the streamed run's last pass is pass 1 (the old pattern had one pass)",
             ));
         }
@@ -169,9 +170,9 @@ impl DynamicsFilter {
                 y: c.y,
                 gain: c.gain,
                 targets: 0,
-                done: 0,
+                next: 0,
                 sums: [c.x.error_sum, c.y.error_sum],
-                acc: ErrorAccumulator::default(),
+                ev: Evaluations::default(),
             });
             out.correction_gains.push(c.gain);
         }
@@ -243,15 +244,23 @@ impl DynamicsFilter {
         let (n, passes, fix) = (self.stream.n, self.stream.passes, self.stream.fix);
         super::SizeError::check("streamed run's samples", n, input.zmp_reference.len())?;
         super::SizeError::check("streamed run's samples", n, out.len)?;
-        // How far each pass must be: pass p up to k needs its servo up to max(k - 1, fix),
-        // whose preview windows reach N samples further into pass p - 1.
+        // How far each pass must be final: pass p final up to k needs its servo up to
+        // max(k - 1, fix) (a thinned pass p up to two strides further, to its next two
+        // evaluations), whose preview windows reach N samples further into pass p - 1.
         let horizon = self.gains.n_preview();
+        let lag = |p: usize| {
+            if self.stride > 1 && p < passes {
+                2 * self.stride
+            } else {
+                0
+            }
+        };
         let mut need = [0usize; 52];
         need[passes] = goal.min(n);
         for p in (2..=passes).rev() {
             need[p - 1] = match need[p] {
                 0 => 0,
-                k => ((k - 1).max(fix) + horizon + 1).min(n),
+                k => ((k - 1 + lag(p)).max(fix) + horizon + 1).min(n),
             };
         }
         let mut none = |_: usize, _: &WholeBodyData| {};
@@ -263,7 +272,11 @@ impl DynamicsFilter {
             wd.reset_seeds(whole_body);
         }
         let dense = self.stream.dense;
-        while p1.done < need[1] {
+        // Every pass but the final one is thinned with a spacing.
+        let stride = self.stride;
+        let thin = move |p: usize| stride > 1 && p < passes;
+        let thin1 = (thin(1), dense);
+        while p1.ev.done < need[1] {
             let k = p1.k;
             if let Some(mut acc) = self.stream.pass0 {
                 let (c, v, a) = (
@@ -279,9 +292,9 @@ impl DynamicsFilter {
                 self.stream.pass0 = Some(acc);
             }
             let step = if passes == 1 {
-                self.pass1_step(model, whole_body, wd, input, out, &mut p1, dense, on_state)
+                self.pass1_step(model, whole_body, wd, input, out, &mut p1, thin1, on_state)
             } else {
-                self.pass1_step(model, whole_body, wd, input, out, &mut p1, dense, &mut none)
+                self.pass1_step(model, whole_body, wd, input, out, &mut p1, thin1, &mut none)
             };
             self.stream.pass1 = Some(p1);
             step?;
@@ -289,8 +302,8 @@ impl DynamicsFilter {
         // The correction passes, each as far as the next needs.
         for (p, &need_p) in need.iter().enumerate().take(passes + 1).skip(2) {
             let mut s = self.stream.servos[p - 2];
-            while s.done < need_p {
-                let k = s.done;
+            while s.ev.done < need_p {
+                let k = s.next;
                 if k == 0 && fix > 0 {
                     for j in 0..=fix {
                         let c = self.servo_step(out, p, &mut s, j);
@@ -312,7 +325,7 @@ impl DynamicsFilter {
                 } else {
                     self.servo_step(out, p, &mut s, k)
                 };
-                let (sums, acc) = (&mut s.sums, &mut s.acc);
+                let (sums, ev) = (&mut s.sums, &mut s.ev);
                 let step = if p == passes {
                     self.correction_step(
                         model,
@@ -322,7 +335,8 @@ impl DynamicsFilter {
                         out,
                         (p, k),
                         c,
-                        (sums, acc),
+                        (sums, ev),
+                        (false, dense),
                         on_state,
                     )
                 } else {
@@ -334,18 +348,19 @@ impl DynamicsFilter {
                         out,
                         (p, k),
                         c,
-                        (sums, acc),
+                        (sums, ev),
+                        (thin(p), dense),
                         &mut none,
                     )
                 };
                 step?;
-                s.done += 1;
+                s.next += 1;
                 self.stream.servos[p - 2] = s;
             }
         }
         let done = match passes {
-            1 => p1.done,
-            p => self.stream.servos[p - 2].done,
+            1 => p1.ev.done,
+            p => self.stream.servos[p - 2].ev.done,
         };
         if done == n {
             self.finish_stream(out, &p1);
@@ -402,9 +417,9 @@ impl DynamicsFilter {
                 rms_error: f64::NAN,
             },
         });
-        out.passes.push(p1.acc.stats(p1.evaluated));
+        out.passes.push(p1.ev.stats());
         for s in &st.servos {
-            out.passes.push(s.acc.stats(n));
+            out.passes.push(s.ev.stats());
         }
         let last = out.passes.last().map_or(f64::NAN, |p| p.max_error);
         out.converged = last <= self.config.tolerance;
