@@ -73,21 +73,49 @@ pub fn filter_half_width(window: f64, dt: f64) -> usize {
 
 /// Filters `raw` into `out` (same length) with the zero-phase triangular kernel of half-width
 /// `h`, weights `(h + 1 - |j|) / (h + 1)^2`; the ends are padded with the first and last values.
+///
+/// `O(1)` per sample whatever `h`: the kernel is two cascaded boxes of `h + 1` samples, so
+/// with the box sums `S(m) = sum_{a=0}^{h} raw[m + a]` (indices clamped to the ends) the
+/// output is `T(i) / (h + 1)^2` with `T(i) = sum_{c=0}^{h} S(i - c)`, and both sums slide:
+/// `S(m + 1) = S(m) - raw[m] + raw[m + h + 1]`, `T(i) = T(i - 1) + S(i) - S(i - h - 1)`. The
+/// direct sum costs `2h + 1` products per sample (101 at 1 ms sampling); the sliding sums
+/// equal it to round-off (a test checks 1e-12 m).
 pub fn filter_zmp(raw: &[[f64; 2]], h: usize, out: &mut [[f64; 2]]) {
-    let n = raw.len();
+    let n = raw.len().min(out.len());
     if n == 0 {
         return;
     }
+    let at = |m: isize| raw[m.clamp(0, n as isize - 1) as usize];
+    let h = h as isize;
+    // The box sum S(m), and S(m + 1) from it.
+    let box_sum = |m: isize| {
+        (0..=h).fold([0.0; 2], |s, a| {
+            let r = at(m + a);
+            [s[0] + r[0], s[1] + r[1]]
+        })
+    };
+    let slide = |s: [f64; 2], m: isize| {
+        let (leaving, entering) = (at(m), at(m + h + 1));
+        [
+            s[0] - leaving[0] + entering[0],
+            s[1] - leaving[1] + entering[1],
+        ]
+    };
+    // T(0) = S(-h) + ... + S(0).
+    let mut lag = box_sum(-h);
+    let mut lead = lag;
+    let mut total = lag;
+    for m in -h..0 {
+        lead = slide(lead, m);
+        total = [total[0] + lead[0], total[1] + lead[1]];
+    }
     let norm = ((h + 1) * (h + 1)) as f64;
-    for (i, o) in out.iter_mut().enumerate().take(n) {
-        let mut acc = [0.0; 2];
-        for j in 0..=2 * h {
-            let w = (h + 1 - j.abs_diff(h)) as f64;
-            let idx = (i + j).saturating_sub(h).min(n - 1);
-            acc[0] += w * raw[idx][0];
-            acc[1] += w * raw[idx][1];
-        }
-        *o = [acc[0] / norm, acc[1] / norm];
+    out[0] = [total[0] / norm, total[1] / norm];
+    for i in 1..n as isize {
+        lead = slide(lead, i - 1);
+        total = [total[0] + lead[0] - lag[0], total[1] + lead[1] - lag[1]];
+        lag = slide(lag, i - h - 1);
+        out[i as usize] = [total[0] / norm, total[1] / norm];
     }
 }
 
@@ -100,6 +128,47 @@ mod tests {
         assert_eq!(quintic(0.0), (0.0, 0.0, 0.0));
         let (p, dp, ddp) = quintic(1.0);
         assert!((p - 1.0).abs() < 1e-15 && dp.abs() < 1e-12 && ddp.abs() < 1e-12);
+    }
+
+    /// The sliding sums against the direct sum of the kernel's weights, on a walk-like raw
+    /// reference (steps and ramps) of 3 m, for the half-widths of 10 ms and 1 ms sampling and
+    /// the short cases: 1e-12 m is a thousand times the round-off of sums of ~100 terms.
+    #[test]
+    fn sliding_sums_equal_the_direct_kernel() {
+        for (n, h) in [
+            (1, 0),
+            (1, 3),
+            (2, 5),
+            (7, 3),
+            (300, 5),
+            (3000, 50),
+            (40, 50),
+        ] {
+            let raw: Vec<[f64; 2]> = (0..n)
+                .map(|k| {
+                    let t = k as f64 / n as f64;
+                    [
+                        3.0 * t + 0.1 * ((k / 37) % 2) as f64,
+                        0.095 * if (k / 53) % 2 == 0 { 1.0 } else { -1.0 },
+                    ]
+                })
+                .collect();
+            let mut out = vec![[0.0; 2]; n];
+            filter_zmp(&raw, h, &mut out);
+            let norm = ((h + 1) * (h + 1)) as f64;
+            for (i, o) in out.iter().enumerate() {
+                let mut direct = [0.0; 2];
+                for j in 0..=2 * h {
+                    let w = (h + 1 - j.abs_diff(h)) as f64 / norm;
+                    let r = raw[(i + j).saturating_sub(h).min(n - 1)];
+                    direct = [direct[0] + w * r[0], direct[1] + w * r[1]];
+                }
+                assert!(
+                    (o[0] - direct[0]).abs() < 1e-12 && (o[1] - direct[1]).abs() < 1e-12,
+                    "n {n}, h {h}, sample {i}: {o:?} vs {direct:?}"
+                );
+            }
+        }
     }
 
     #[test]
