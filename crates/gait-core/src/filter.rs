@@ -418,7 +418,7 @@ impl JoinFix {
         let lambda = 1e-9;
         let normal = h.transpose() * &h + nalgebra::DMatrix::<f64>::identity(w, w) * lambda;
         let solve = match normal.clone().cholesky() {
-            Some(c) => c.inverse() * h.transpose(),
+            Some(c) => c.solve(&h.transpose()),
             None => nalgebra::DMatrix::zeros(w, w + 3),
         };
         JoinFix {
@@ -565,20 +565,14 @@ impl DynamicsFilter {
             correction_x: vec![CartState::default(); capacity],
             correction_y: vec![CartState::default(); capacity],
         };
+        // Both axes share the point-mass model until calibrated: one fix, cloned.
+        let fix = JoinFix::new(gains.model(), join_window(&gains));
+        let join_fix = [fix.clone(), fix];
         Ok(DynamicsFilter {
             config,
             gains,
             response: ResponseModel::point_mass(com_height),
-            join_fix: [
-                JoinFix::new(
-                    correction_gains[0].model(),
-                    join_window(&correction_gains[0]),
-                ),
-                JoinFix::new(
-                    correction_gains[1].model(),
-                    join_window(&correction_gains[1]),
-                ),
-            ],
+            join_fix,
             correction_gains,
             waist_offset,
             stride,
