@@ -747,23 +747,8 @@ impl DynamicsFilter {
         }
 
         // Pass 1 (eq. 13): the multibody ZMP error of the current sample in the integral.
+        self.pass1_feedforward(input, n)?;
         let sc = &mut self.scratch;
-        for (k, r) in input.zmp_reference.iter().enumerate() {
-            sc.reference_x[k] = r[0];
-            sc.reference_y[k] = r[1];
-        }
-        preview_feedforward_into(
-            &self.gains,
-            &sc.reference_x[..n],
-            sum,
-            &mut sc.feedforward_x[..n],
-        )?;
-        preview_feedforward_into(
-            &self.gains,
-            &sc.reference_y[..n],
-            sum,
-            &mut sc.feedforward_y[..n],
-        )?;
         let response = self.response;
         let g = self.gains.config().gravity;
         for k in 0..n {
@@ -880,6 +865,24 @@ impl DynamicsFilter {
                 out.converged = true;
                 return Ok(());
             }
+        }
+        Ok(())
+    }
+
+    /// Pass 1's preview feed-forward of the ZMP reference (eq. 13's preview term), both axes,
+    /// into the scratch buffers; the reference is kept there too.
+    fn pass1_feedforward(&mut self, input: &FilterInput<'_>, n: usize) -> Result<(), FilterError> {
+        let sc = &mut self.scratch;
+        for (k, r) in input.zmp_reference.iter().enumerate() {
+            sc.reference_x[k] = r[0];
+            sc.reference_y[k] = r[1];
+        }
+        let sum = self.config.preview_sum;
+        for (reference, feedforward) in [
+            (&sc.reference_x, &mut sc.feedforward_x),
+            (&sc.reference_y, &mut sc.feedforward_y),
+        ] {
+            preview_feedforward_into(&self.gains, &reference[..n], sum, &mut feedforward[..n])?;
         }
         Ok(())
     }

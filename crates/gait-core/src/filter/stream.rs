@@ -17,7 +17,7 @@ use super::{
     FilterOutput, Pass1, PassStats, PreviewState, PreviewSum,
 };
 use crate::multibody::{Model, WholeBody, WholeBodyData};
-use crate::preview::{preview_feedforward_into, preview_window};
+use crate::preview::preview_window;
 use nalgebra::Vector3;
 
 /// A correction pass's servo between samples.
@@ -143,24 +143,7 @@ impl DynamicsFilter {
         out.passes.clear();
         out.correction_gains.clear();
         out.converged = false;
-        let sc = &mut self.scratch;
-        for (k, r) in input.zmp_reference.iter().enumerate() {
-            sc.reference_x[k] = r[0];
-            sc.reference_y[k] = r[1];
-        }
-        let sum = self.config.preview_sum;
-        preview_feedforward_into(
-            &self.gains,
-            &sc.reference_x[..n],
-            sum,
-            &mut sc.feedforward_x[..n],
-        )?;
-        preview_feedforward_into(
-            &self.gains,
-            &sc.reference_y[..n],
-            sum,
-            &mut sc.feedforward_y[..n],
-        )?;
+        self.pass1_feedforward(input, n)?;
         let dense = self.dense_after_join(&start, n);
         let st = &mut self.stream;
         st.servos.clear();
@@ -263,7 +246,6 @@ impl DynamicsFilter {
                 k => ((k - 1 + lag(p)).max(fix) + horizon + 1).min(n),
             };
         }
-        let mut none = |_: usize, _: &WholeBodyData| {};
         // Pass 1 (and pass 0 beside it).
         let Some(mut p1) = self.stream.pass1 else {
             return Err(refused("streamed run", f64::NAN, "one in progress"));
@@ -291,11 +273,21 @@ impl DynamicsFilter {
                 acc.add(z[0] - r[0], z[1] - r[1]);
                 self.stream.pass0 = Some(acc);
             }
-            let step = if passes == 1 {
-                self.pass1_step(model, whole_body, wd, input, out, &mut p1, thin1, on_state)
-            } else {
-                self.pass1_step(model, whole_body, wd, input, out, &mut p1, thin1, &mut none)
+            let mut record = |k: usize, wd: &WholeBodyData| {
+                if passes == 1 {
+                    on_state(k, wd);
+                }
             };
+            let step = self.pass1_step(
+                model,
+                whole_body,
+                wd,
+                input,
+                out,
+                &mut p1,
+                thin1,
+                &mut record,
+            );
             self.stream.pass1 = Some(p1);
             step?;
         }
@@ -325,34 +317,24 @@ impl DynamicsFilter {
                 } else {
                     self.servo_step(out, p, &mut s, k)
                 };
-                let (sums, ev) = (&mut s.sums, &mut s.ev);
-                let step = if p == passes {
-                    self.correction_step(
-                        model,
-                        whole_body,
-                        wd,
-                        input,
-                        out,
-                        (p, k),
-                        c,
-                        (sums, ev),
-                        (false, dense),
-                        on_state,
-                    )
-                } else {
-                    self.correction_step(
-                        model,
-                        whole_body,
-                        wd,
-                        input,
-                        out,
-                        (p, k),
-                        c,
-                        (sums, ev),
-                        (thin(p), dense),
-                        &mut none,
-                    )
+                let last = p == passes;
+                let mut record = |k: usize, wd: &WholeBodyData| {
+                    if last {
+                        on_state(k, wd);
+                    }
                 };
+                let step = self.correction_step(
+                    model,
+                    whole_body,
+                    wd,
+                    input,
+                    out,
+                    (p, k),
+                    c,
+                    (&mut s.sums, &mut s.ev),
+                    (thin(p), dense),
+                    &mut record,
+                );
                 step?;
                 s.next += 1;
                 self.stream.servos[p - 2] = s;
