@@ -423,7 +423,7 @@ impl LegChain {
         Ok(chain)
     }
 
-    /// See [`LegChain::aligned`](field).
+    /// Whether the leg is axis-aligned (the `aligned` field).
     fn is_aligned(&self) -> bool {
         const TOL: f64 = 1e-12;
         let axes_ok = self.fast.iter().zip([2, 0, 1, 1, 1, 0]).all(|(f, want)| {
@@ -749,7 +749,7 @@ impl LegChain {
         ])
     }
 
-    /// The closed form of an axis-aligned leg ([`LegChain::aligned`](field)), by components
+    /// The closed form of an axis-aligned leg (the `aligned` field), by components
     /// instead of subproblems. With `u` the hip-to-ankle vector in the ankle roll
     /// body's frame, `R` that body's orientation, `d1`, `d2` the knee's and the ankle's offsets
     /// (in the sagittal plane) and `v(q3) = Ry(-q3) d1 + d2`: `Ry(q4) Rx(q5) u = v(q3)`, so the
