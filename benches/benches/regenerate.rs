@@ -15,9 +15,11 @@
 //! | 2026-12-13 | 2 cores shared with other builds (load 4) | 39.9 ms | 19.7 ms (with pass 0) | 103.5 ms |
 //! | 2026-12-13, round 2 | the same, load ~0.9 | 10.0 ms | 3.54 ms | 26.3 ms |
 //! | 2026-12-14, round 3 | the same, load ~1 | 10.7 ms | 3.59 ms | 27.0 ms |
+//! | 2026-12-14, round 3, IK by components | the same, load ~0.8 | 7.87 ms | 2.71 ms | 21.3 ms |
 //!
-//! Round 3, the real-time setting (intermediate passes every 30 ms): whole 2.53 ms (2 passes),
-//! 3.20 ms (3); streamed until the first 10 samples are final 0.508 ms (2), 1.18 ms (3).
+//! Round 3, the real-time setting (intermediate passes every 30 ms), with the IK by
+//! components: whole 2.09 ms (2 passes), 2.48 ms (3); streamed until the first 10 samples
+//! are final 0.433 ms (2), 0.780 ms (3).
 //!
 //! Stage 1 is a few microseconds of it; the cost is the whole-body state and multibody ZMP of
 //! every regenerated sample in every pass (about 2 us each in round 2: 855 samples x 2 to 6
