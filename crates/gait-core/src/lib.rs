@@ -35,6 +35,8 @@ pub mod robot;
 pub mod scenario;
 pub mod side;
 pub mod stage1;
+#[cfg(test)]
+mod test_support;
 
 pub use error::{Error, SizeError};
 pub use side::Side;

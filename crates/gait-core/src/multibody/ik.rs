@@ -1129,24 +1129,8 @@ impl LegChain {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::Robot;
 
-    fn gaitbot() -> Robot {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/gaitbot.toml");
-        Robot::load(path).expect("bundled model loads")
-    }
-
-    /// A seeded uniform generator (xorshift64*).
-    struct Rng(u64);
-    impl Rng {
-        fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
-            lo + (hi - lo) * (x as f64 / (1u64 << 53) as f64)
-        }
-    }
+    use crate::test_support::{gaitbot, Rng};
 
     /// The axis-aligned closed form gives the general closed form's solution on the bundled
     /// humanoid and on a variant with TALOS's knee offset (2 cm forward of the hip-ankle line)

@@ -177,24 +177,8 @@ mod tests {
         centroidal_momentum_rate, frame_placements, multibody_zmp, whole_body_state, BodyReference,
         WholeBody, WholeBodyData, WholeBodyReference,
     };
-    use crate::robot::Robot;
 
-    fn gaitbot() -> Robot {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/gaitbot.toml");
-        Robot::load(path).expect("bundled model loads")
-    }
-
-    /// A seeded uniform generator (xorshift64*).
-    struct Rng(u64);
-    impl Rng {
-        fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-            self.0 ^= self.0 >> 12;
-            self.0 ^= self.0 << 25;
-            self.0 ^= self.0 >> 27;
-            let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
-            lo + (hi - lo) * (x as f64 / (1u64 << 53) as f64)
-        }
-    }
+    use crate::test_support::{gaitbot, Rng};
 
     fn close(a: &Vec3, b: &Vec3, tol: f64, what: &str) {
         assert!((a - b).amax() <= tol, "{what}: {a:?} vs {b:?}");
