@@ -220,6 +220,15 @@ pub struct FilterStart<'a> {
     pub corrections: &'a [CorrectionStart],
 }
 
+/// What the per-sample steps of a run read besides the filter, and the whole-body scratch
+/// they evaluate with: the robot's model, its whole-body map, the data, the run's input.
+struct Run<'a, 'i> {
+    model: &'a Model,
+    whole_body: &'a WholeBody,
+    wd: &'a mut WholeBodyData,
+    input: &'a FilterInput<'i>,
+}
+
 /// The filter's output buffers, sized once for `capacity` samples.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FilterOutput {
@@ -710,6 +719,12 @@ impl DynamicsFilter {
     ) -> Result<(), FilterError> {
         self.stream.active = false;
         let n = self.check_input(input, out)?;
+        let run = &mut Run {
+            model,
+            whole_body,
+            wd,
+            input,
+        };
         out.len = n;
         out.passes.clear();
         out.correction_gains.clear();
@@ -729,7 +744,7 @@ impl DynamicsFilter {
             out.cart_y[k] = Vector3::new(c.y, v.y, a.y);
         }
         let stats = if self.config.evaluate_unfiltered || self.config.max_passes == 0 {
-            self.evaluate(model, whole_body, wd, input, out, 0, &mut on_state)?
+            self.evaluate(run, out, 0, &mut on_state)?
         } else {
             out.zmp_passes[..n].fill([f64::NAN; 2]);
             PassStats {
@@ -755,7 +770,7 @@ impl DynamicsFilter {
             sc.dzmp_cart_x[k] = -response.zmp(0, &out.cart_x[k], g);
             sc.dzmp_cart_y[k] = -response.zmp(1, &out.cart_y[k], g);
         }
-        wd.reset_seeds(whole_body);
+        run.wd.reset_seeds(whole_body);
         let dense = self.dense_after_join(&start, n);
         // With a spacing, every pass but the last is thinned and none ends the passes early.
         let stride = self.stride;
@@ -763,16 +778,7 @@ impl DynamicsFilter {
         let thinned = move |pass: usize| stride > 1 && pass < max_passes;
         let mut p1 = Pass1::new(&start);
         for _ in 0..n {
-            self.pass1_step(
-                model,
-                whole_body,
-                wd,
-                input,
-                out,
-                &mut p1,
-                (stride > 1, dense),
-                &mut on_state,
-            )?;
+            self.pass1_step(run, out, &mut p1, (stride > 1, dense), &mut on_state)?;
         }
         out.passes.push(p1.ev.stats());
         if out.passes[1].max_error <= self.config.tolerance && min_passes <= 1 && stride == 1 {
@@ -841,16 +847,13 @@ impl DynamicsFilter {
                 self.join_fix[0].apply(&sc.reference_x[..n], &mut sc.correction_x[..n]);
                 self.join_fix[1].apply(&sc.reference_y[..n], &mut sc.correction_y[..n]);
             }
-            wd.reset_seeds(whole_body);
+            run.wd.reset_seeds(whole_body);
             let mut sums = [init_x.error_sum, init_y.error_sum];
             let mut ev = Evaluations::default();
             for k in 0..n {
                 let c = [self.scratch.correction_x[k], self.scratch.correction_y[k]];
                 self.correction_step(
-                    model,
-                    whole_body,
-                    wd,
-                    input,
+                    run,
                     out,
                     (pass, k),
                     c,
@@ -928,13 +931,9 @@ impl DynamicsFilter {
     /// Pass 1 (eq. 13) at its next sample `p1.k`: records the controller state and waist,
     /// takes the multibody ZMP ([`DynamicsFilter::pass_zmp`]; thinned when `thin`) and steps
     /// the servo with its error.
-    #[allow(clippy::too_many_arguments)]
     fn pass1_step(
         &mut self,
-        model: &Model,
-        whole_body: &WholeBody,
-        wd: &mut WholeBodyData,
-        input: &FilterInput<'_>,
+        run: &mut Run<'_, '_>,
         out: &mut FilterOutput,
         p1: &mut Pass1,
         (thin, dense): (bool, usize),
@@ -948,18 +947,8 @@ impl DynamicsFilter {
         let g = self.gains.config().gravity;
         self.scratch.dzmp_cart_x[k] += self.response.zmp(0, &p1.x.x, g);
         self.scratch.dzmp_cart_y[k] += self.response.zmp(1, &p1.y.x, g);
-        let p = self.pass_zmp(
-            model,
-            whole_body,
-            wd,
-            input,
-            out,
-            (1, k),
-            (thin, dense),
-            &mut p1.ev,
-            on_state,
-        )?;
-        let r = input.zmp_reference[k];
+        let p = self.pass_zmp(run, out, (1, k), (thin, dense), &mut p1.ev, on_state)?;
+        let r = run.input.zmp_reference[k];
         p1.x.step_feedforward(&self.gains, self.scratch.feedforward_x[k], p[0] - r[0]);
         p1.y.step_feedforward(&self.gains, self.scratch.feedforward_y[k], p[1] - r[1]);
         p1.k += 1;
@@ -972,10 +961,7 @@ impl DynamicsFilter {
     #[allow(clippy::too_many_arguments)]
     fn correction_step(
         &mut self,
-        model: &Model,
-        whole_body: &WholeBody,
-        wd: &mut WholeBodyData,
-        input: &FilterInput<'_>,
+        run: &mut Run<'_, '_>,
         out: &mut FilterOutput,
         (pass, k): (usize, usize),
         c: [CartState; 2],
@@ -992,17 +978,7 @@ impl DynamicsFilter {
         out.corrections_y[base + k] = PreviewState::new(c[1].x, sums[1]);
         sums[0] += c[0].error;
         sums[1] += c[1].error;
-        self.pass_zmp(
-            model,
-            whole_body,
-            wd,
-            input,
-            out,
-            (pass, k),
-            (thin, dense),
-            ev,
-            on_state,
-        )?;
+        self.pass_zmp(run, out, (pass, k), (thin, dense), ev, on_state)?;
         Ok(())
     }
 
@@ -1013,13 +989,9 @@ impl DynamicsFilter {
     /// ZMP of the waist plus the discrepancy at the last evaluation, and the discrepancy is
     /// interpolated into `out.zmp_passes` as evaluations arrive ([`GapFill`]). Samples
     /// `..ev.done` of the output are final. Returns the ZMP the pass takes at `k`.
-    #[allow(clippy::too_many_arguments)]
     fn pass_zmp(
         &self,
-        model: &Model,
-        whole_body: &WholeBody,
-        wd: &mut WholeBodyData,
-        input: &FilterInput<'_>,
+        run: &mut Run<'_, '_>,
         out: &mut FilterOutput,
         (pass, k): (usize, usize),
         (thin, dense): (bool, usize),
@@ -1034,11 +1006,11 @@ impl DynamicsFilter {
         if thin && !(k < dense || (k - dense) % stride == 0 || k + 1 == n) {
             return Ok([modelled[0] + ev.held[0], modelled[1] + ev.held[1]]);
         }
-        let p = self.zmp_at(model, whole_body, wd, input, &cx, &cy, pass, k)?;
+        let p = self.zmp_at(run, &cx, &cy, pass, k)?;
         ev.evaluated += 1;
-        let r = input.zmp_reference[k];
+        let r = run.input.zmp_reference[k];
         ev.acc.add(p[0] - r[0], p[1] - r[1]);
-        on_state(k, wd);
+        on_state(k, run.wd);
         ev.held = [p[0] - modelled[0], p[1] - modelled[1]];
         out.zmp_passes[base + k] = p;
         if !thin {
@@ -1063,14 +1035,10 @@ impl DynamicsFilter {
     }
 
     /// The multibody ZMP of sample `k` with the waist cart states `cx`, `cy`.
-    #[allow(clippy::too_many_arguments)]
     #[inline]
     fn zmp_at(
         &self,
-        model: &Model,
-        whole_body: &WholeBody,
-        wd: &mut WholeBodyData,
-        input: &FilterInput<'_>,
+        run: &mut Run<'_, '_>,
         cx: &Vector3<f64>,
         cy: &Vector3<f64>,
         pass: usize,
@@ -1078,52 +1046,40 @@ impl DynamicsFilter {
     ) -> Result<[f64; 2], FilterError> {
         let refs = WholeBodyReference {
             waist: waist_reference(cx, cy, &self.waist_offset),
-            left_sole: input.left_sole[k],
-            right_sole: input.right_sole[k],
+            left_sole: run.input.left_sole[k],
+            right_sole: run.input.right_sole[k],
         };
-        let state = whole_body_state(model, whole_body, wd, &refs).map_err(|error| {
-            FilterError::AtSample {
-                pass,
-                sample: k,
-                time: input.t0 + k as f64 * self.gains.config().dt,
-                error,
-            }
-        })?;
+        let state =
+            whole_body_state(run.model, run.whole_body, run.wd, &refs).map_err(|error| {
+                FilterError::AtSample {
+                    pass,
+                    sample: k,
+                    time: run.input.t0 + k as f64 * self.gains.config().dt,
+                    error,
+                }
+            })?;
         Ok([state.zmp.point.x, state.zmp.point.y])
     }
 
     /// Evaluates the waist in `out.cart_*` over all samples as pass `pass`: records its
     /// multibody ZMP and returns its statistics.
-    #[allow(clippy::too_many_arguments)]
     fn evaluate(
         &self,
-        model: &Model,
-        whole_body: &WholeBody,
-        wd: &mut WholeBodyData,
-        input: &FilterInput<'_>,
+        run: &mut Run<'_, '_>,
         out: &mut FilterOutput,
         pass: usize,
         on_state: &mut impl FnMut(usize, &WholeBodyData),
     ) -> Result<PassStats, FilterError> {
         let n = out.len;
         let base = pass * out.capacity;
-        wd.reset_seeds(whole_body);
+        run.wd.reset_seeds(run.whole_body);
         let mut acc = ErrorAccumulator::default();
         for k in 0..n {
-            let p = self.zmp_at(
-                model,
-                whole_body,
-                wd,
-                input,
-                &out.cart_x[k],
-                &out.cart_y[k],
-                pass,
-                k,
-            )?;
+            let p = self.zmp_at(run, &out.cart_x[k], &out.cart_y[k], pass, k)?;
             out.zmp_passes[base + k] = p;
-            let r = input.zmp_reference[k];
+            let r = run.input.zmp_reference[k];
             acc.add(p[0] - r[0], p[1] - r[1]);
-            on_state(k, wd);
+            on_state(k, run.wd);
         }
         Ok(acc.stats(n))
     }

@@ -14,7 +14,7 @@
 
 use super::{
     CartState, DynamicsFilter, ErrorAccumulator, Evaluations, FilterError, FilterInput,
-    FilterOutput, Pass1, PassStats, PreviewState, PreviewSum,
+    FilterOutput, Pass1, PassStats, PreviewState, PreviewSum, Run,
 };
 use crate::multibody::{Model, WholeBody, WholeBodyData};
 use crate::preview::preview_window;
@@ -206,26 +206,28 @@ impl DynamicsFilter {
                 "one in progress (DynamicsFilter::stream_start)",
             ));
         }
-        let result = self.advance(model, whole_body, wd, input, out, goal, &mut on_state);
+        let run = &mut Run {
+            model,
+            whole_body,
+            wd,
+            input,
+        };
+        let result = self.advance(run, out, goal, &mut on_state);
         if !matches!(result, Ok(done) if done < self.stream.n) {
             self.stream.active = false;
         }
         result
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn advance(
         &mut self,
-        model: &Model,
-        whole_body: &WholeBody,
-        wd: &mut WholeBodyData,
-        input: &FilterInput<'_>,
+        run: &mut Run<'_, '_>,
         out: &mut FilterOutput,
         goal: usize,
         on_state: &mut impl FnMut(usize, &WholeBodyData),
     ) -> Result<usize, FilterError> {
         let (n, passes, fix) = (self.stream.n, self.stream.passes, self.stream.fix);
-        super::SizeError::check("streamed run's samples", n, input.zmp_reference.len())?;
+        super::SizeError::check("streamed run's samples", n, run.input.zmp_reference.len())?;
         super::SizeError::check("streamed run's samples", n, out.len)?;
         // How far each pass must be final: pass p final up to k needs its servo up to
         // max(k - 1, fix) (a thinned pass p up to two strides further, to its next two
@@ -251,7 +253,7 @@ impl DynamicsFilter {
             return Err(refused("streamed run", f64::NAN, "one in progress"));
         };
         if p1.k == 0 {
-            wd.reset_seeds(whole_body);
+            run.wd.reset_seeds(run.whole_body);
         }
         let dense = self.stream.dense;
         // Every pass but the final one is thinned with a spacing.
@@ -262,14 +264,14 @@ impl DynamicsFilter {
             let k = p1.k;
             if let Some(mut acc) = self.stream.pass0 {
                 let (c, v, a) = (
-                    input.com[k],
-                    input.com_velocity[k],
-                    input.com_acceleration[k],
+                    run.input.com[k],
+                    run.input.com_velocity[k],
+                    run.input.com_acceleration[k],
                 );
                 let (cx, cy) = (Vector3::new(c.x, v.x, a.x), Vector3::new(c.y, v.y, a.y));
-                let z = self.zmp_at(model, whole_body, wd, input, &cx, &cy, 0, k)?;
+                let z = self.zmp_at(run, &cx, &cy, 0, k)?;
                 out.zmp_passes[k] = z;
-                let r = input.zmp_reference[k];
+                let r = run.input.zmp_reference[k];
                 acc.add(z[0] - r[0], z[1] - r[1]);
                 self.stream.pass0 = Some(acc);
             }
@@ -278,16 +280,7 @@ impl DynamicsFilter {
                     on_state(k, wd);
                 }
             };
-            let step = self.pass1_step(
-                model,
-                whole_body,
-                wd,
-                input,
-                out,
-                &mut p1,
-                thin1,
-                &mut record,
-            );
+            let step = self.pass1_step(run, out, &mut p1, thin1, &mut record);
             self.stream.pass1 = Some(p1);
             step?;
         }
@@ -324,10 +317,7 @@ impl DynamicsFilter {
                     }
                 };
                 let step = self.correction_step(
-                    model,
-                    whole_body,
-                    wd,
-                    input,
+                    run,
                     out,
                     (p, k),
                     c,
