@@ -735,13 +735,7 @@ impl DynamicsFilter {
 
         // Pass 0: the waist on the LIPM CoM.
         for k in 0..n {
-            let (c, v, a) = (
-                input.com[k],
-                input.com_velocity[k],
-                input.com_acceleration[k],
-            );
-            out.cart_x[k] = Vector3::new(c.x, v.x, a.x);
-            out.cart_y[k] = Vector3::new(c.y, v.y, a.y);
+            [out.cart_x[k], out.cart_y[k]] = lipm_cart(input, k);
         }
         let stats = if self.config.evaluate_unfiltered || self.config.max_passes == 0 {
             self.evaluate(run, out, 0, &mut on_state)?
@@ -1070,19 +1064,23 @@ impl DynamicsFilter {
         pass: usize,
         on_state: &mut impl FnMut(usize, &WholeBodyData),
     ) -> Result<PassStats, FilterError> {
-        let n = out.len;
-        let base = pass * out.capacity;
         run.wd.reset_seeds(run.whole_body);
-        let mut acc = ErrorAccumulator::default();
-        for k in 0..n {
-            let p = self.zmp_at(run, &out.cart_x[k], &out.cart_y[k], pass, k)?;
-            out.zmp_passes[base + k] = p;
-            let r = run.input.zmp_reference[k];
-            acc.add(p[0] - r[0], p[1] - r[1]);
-            on_state(k, run.wd);
+        let mut ev = Evaluations::default();
+        for k in 0..out.len {
+            self.pass_zmp(run, out, (pass, k), (false, 0), &mut ev, on_state)?;
         }
-        Ok(acc.stats(n))
+        Ok(ev.stats())
     }
+}
+
+/// Pass 0's waist cart states `[x, y]` at sample `k`: the LIPM CoM of stage 1.
+fn lipm_cart(input: &FilterInput<'_>, k: usize) -> [Vector3<f64>; 2] {
+    let (c, v, a) = (
+        input.com[k],
+        input.com_velocity[k],
+        input.com_acceleration[k],
+    );
+    [Vector3::new(c.x, v.x, a.x), Vector3::new(c.y, v.y, a.y)]
 }
 
 /// The multibody ZMP's response to a waist update, relative to the cart-table model's, on one
@@ -1202,7 +1200,7 @@ impl Evaluations {
 }
 
 /// Pass 1's state between samples ([`DynamicsFilter::pass1_step`]).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 struct Pass1 {
     /// Controller state, x axis.
     x: PreviewState,

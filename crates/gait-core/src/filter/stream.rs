@@ -13,12 +13,11 @@
 //! would add passes while the tolerance is missed.
 
 use super::{
-    CartState, DynamicsFilter, ErrorAccumulator, Evaluations, FilterError, FilterInput,
-    FilterOutput, Pass1, PassStats, PreviewState, PreviewSum, Run,
+    lipm_cart, CartState, DynamicsFilter, Evaluations, FilterError, FilterInput, FilterOutput,
+    Pass1, PassStats, PreviewState, PreviewSum, Run,
 };
 use crate::multibody::{Model, WholeBody, WholeBodyData};
-use crate::preview::preview_window;
-use nalgebra::Vector3;
+use crate::preview::{windowed_preview, PreviewGains};
 
 /// A correction pass's servo between samples.
 #[derive(Debug, Clone, Copy)]
@@ -50,9 +49,9 @@ pub(super) struct Stream {
     dense: usize,
     /// The join fix's window (0: no fix).
     fix: usize,
-    /// Pass 0's error, if it is evaluated.
-    pass0: Option<ErrorAccumulator>,
-    pass1: Option<Pass1>,
+    /// Pass 0's evaluations, if it is evaluated.
+    pass0: Option<Evaluations>,
+    pass1: Pass1,
     /// Passes `2..=passes`.
     servos: Vec<Servo>,
     /// Targets of the correction passes, `[(p - 2) * capacity + k]`.
@@ -74,7 +73,7 @@ impl Stream {
             dense: 0,
             fix: 0,
             pass0: None,
-            pass1: None,
+            pass1: Pass1::default(),
             servos: Vec::with_capacity(corrections),
             targets_x: vec![0.0; capacity * corrections],
             targets_y: vec![0.0; capacity * corrections],
@@ -166,12 +165,12 @@ impl DynamicsFilter {
             0
         };
         st.pass0 = if self.config.evaluate_unfiltered {
-            Some(ErrorAccumulator::default())
+            Some(Evaluations::default())
         } else {
             out.zmp_passes[..n].fill([f64::NAN; 2]);
             None
         };
-        st.pass1 = Some(Pass1::new(&start));
+        st.pass1 = Pass1::new(&start);
         st.n = n;
         st.passes = passes;
         st.dense = dense;
@@ -233,13 +232,10 @@ impl DynamicsFilter {
         // max(k - 1, fix) (a thinned pass p up to two strides further, to its next two
         // evaluations), whose preview windows reach N samples further into pass p - 1.
         let horizon = self.gains.n_preview();
-        let lag = |p: usize| {
-            if self.stride > 1 && p < passes {
-                2 * self.stride
-            } else {
-                0
-            }
-        };
+        // Every pass but the final one is thinned with a spacing.
+        let stride = self.stride;
+        let thin = move |p: usize| stride > 1 && p < passes;
+        let lag = |p: usize| if thin(p) { 2 * stride } else { 0 };
         let mut need = [0usize; 52];
         need[passes] = goal.min(n);
         for p in (2..=passes).rev() {
@@ -249,31 +245,18 @@ impl DynamicsFilter {
             };
         }
         // Pass 1 (and pass 0 beside it).
-        let Some(mut p1) = self.stream.pass1 else {
-            return Err(refused("streamed run", f64::NAN, "one in progress"));
-        };
+        let mut p1 = self.stream.pass1;
         if p1.k == 0 {
             run.wd.reset_seeds(run.whole_body);
         }
         let dense = self.stream.dense;
-        // Every pass but the final one is thinned with a spacing.
-        let stride = self.stride;
-        let thin = move |p: usize| stride > 1 && p < passes;
         let thin1 = (thin(1), dense);
         while p1.ev.done < need[1] {
             let k = p1.k;
-            if let Some(mut acc) = self.stream.pass0 {
-                let (c, v, a) = (
-                    run.input.com[k],
-                    run.input.com_velocity[k],
-                    run.input.com_acceleration[k],
-                );
-                let (cx, cy) = (Vector3::new(c.x, v.x, a.x), Vector3::new(c.y, v.y, a.y));
-                let z = self.zmp_at(run, &cx, &cy, 0, k)?;
-                out.zmp_passes[k] = z;
-                let r = run.input.zmp_reference[k];
-                acc.add(z[0] - r[0], z[1] - r[1]);
-                self.stream.pass0 = Some(acc);
+            if let Some(mut ev) = self.stream.pass0 {
+                [out.cart_x[k], out.cart_y[k]] = lipm_cart(run.input, k);
+                self.pass_zmp(run, out, (0, k), (false, 0), &mut ev, &mut |_, _| {})?;
+                self.stream.pass0 = Some(ev);
             }
             let mut record = |k: usize, wd: &WholeBodyData| {
                 if passes == 1 {
@@ -281,7 +264,7 @@ impl DynamicsFilter {
                 }
             };
             let step = self.pass1_step(run, out, &mut p1, thin1, &mut record);
-            self.stream.pass1 = Some(p1);
+            self.stream.pass1 = p1;
             step?;
         }
         // The correction passes, each as far as the next needs.
@@ -335,7 +318,7 @@ impl DynamicsFilter {
             p => self.stream.servos[p - 2].ev.done,
         };
         if done == n {
-            self.finish_stream(out, &p1);
+            self.finish_stream(out);
         }
         Ok(done)
     }
@@ -363,14 +346,11 @@ impl DynamicsFilter {
             st.targets_y[base + j] = (r_y - z[1]) / s.gain[1];
             s.targets += 1;
         }
-        let step =
-            |targets: &[f64], gains: &crate::preview::PreviewGains, state: &mut PreviewState| {
-                let t = &targets[base..base + n];
-                let window = &preview_window(t, k)[..(horizon).min(n - 1 - k).max(1)];
-                let preview = gains.windowed_sum(window, t[n - 1]);
-                let e = gains.model().zmp(&state.x) - t[k];
-                state.step_feedforward(gains, preview, e)
-            };
+        // Targets beyond `end` are not read: the window reaches `k + N` only.
+        let step = |targets: &[f64], gains: &PreviewGains, state: &mut PreviewState| {
+            let t = &targets[base..base + n];
+            state.step_tracking(gains, windowed_preview(gains, t, k), t[k])
+        };
         let [gx, gy] = &self.correction_gains;
         [
             step(&st.targets_x, gx, &mut s.x),
@@ -379,17 +359,16 @@ impl DynamicsFilter {
     }
 
     /// The streamed run's statistics into `out`.
-    fn finish_stream(&mut self, out: &mut FilterOutput, p1: &Pass1) {
+    fn finish_stream(&mut self, out: &mut FilterOutput) {
         let st = &mut self.stream;
-        let n = st.n;
         out.passes.push(match st.pass0 {
-            Some(acc) => acc.stats(n),
+            Some(ev) => ev.stats(),
             None => PassStats {
                 max_error: f64::NAN,
                 rms_error: f64::NAN,
             },
         });
-        out.passes.push(p1.ev.stats());
+        out.passes.push(st.pass1.ev.stats());
         for s in &st.servos {
             out.passes.push(s.ev.stats());
         }

@@ -144,6 +144,14 @@ impl PreviewState {
         self.step(gains, preview_window, e)
     }
 
+    /// One step of the plain preview servo tracking `target` at this sample (Kajita 2003:
+    /// the error from the cart-table output) with the preview term `preview`.
+    #[inline]
+    pub fn step_tracking(&mut self, gains: &PreviewGains, preview: f64, target: f64) -> CartState {
+        let e = gains.model().zmp(&self.x) - target;
+        self.step_feedforward(gains, preview, e)
+    }
+
     /// [`Self::step`] with the preview term `sum_j G_p(j) p_ref(k+j)` already computed
     /// (by [`super::preview_feedforward_into`], windowed or recursive).
     #[inline]

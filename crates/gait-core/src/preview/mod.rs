@@ -78,6 +78,7 @@ pub use controller::{preview_window, CartState, PreviewState};
 pub use gains::PreviewGains;
 pub use model::CartTable;
 pub use riccati::{dare_residual, RICCATI_MAX_ITERATIONS, RICCATI_RESIDUAL_BOUND};
+pub(crate) use track::windowed_preview;
 pub use track::{preview_feedforward_into, preview_track_into, zmp_shift_target_into, PreviewSum};
 
 use crate::SizeError;

@@ -78,6 +78,15 @@ fn windowed_recursive_sum(
     }
 }
 
+/// The preview term of sample `k` over Kajita's window of `reference` (the
+/// [`PreviewSum::Windowed`] form, `O(N_L)`), the reference held at its last value beyond its
+/// end. Reads `reference` from `k + 1` to `k + N_L` only (and nothing for an empty one).
+#[inline]
+pub(crate) fn windowed_preview(gains: &PreviewGains, reference: &[f64], k: usize) -> f64 {
+    // The pad is the window's own last sample; `0` stands only for an empty reference.
+    gains.windowed_sum(preview_window(reference, k), 0.0)
+}
+
 fn check_len(name: &'static str, expected: usize, got: usize) -> Result<(), PreviewError> {
     Ok(SizeError::check(name, expected, got)?)
 }
@@ -95,18 +104,18 @@ pub fn preview_feedforward_into(
     out: &mut [f64],
 ) -> Result<(), PreviewError> {
     check_len("out", reference.len(), out.len())?;
-    let Some(&last) = reference.last() else {
+    if reference.is_empty() {
         return Err(SizeError {
             name: "reference",
             expected: 1,
             got: 0,
         }
         .into());
-    };
+    }
     match sum {
         PreviewSum::Windowed => {
             for (k, o) in out.iter_mut().enumerate() {
-                *o = gains.windowed_sum(preview_window(reference, k), last);
+                *o = windowed_preview(gains, reference, k);
             }
         }
         PreviewSum::Recursive => recursive_sum(gains, reference, |k, f| out[k] = f),
@@ -135,14 +144,14 @@ pub fn preview_track_into(
     out: &mut [CartState],
 ) -> Result<PreviewState, PreviewError> {
     check_len("out", reference.len(), out.len())?;
-    let Some(&last) = reference.last() else {
+    if reference.is_empty() {
         return Err(SizeError {
             name: "reference",
             expected: 1,
             got: 0,
         }
         .into());
-    };
+    }
     match sum {
         PreviewSum::Recursive => recursive_sum(gains, reference, |k, f| out[k].preview = f),
         PreviewSum::WindowedRecursive => {
@@ -151,14 +160,12 @@ pub fn preview_track_into(
         PreviewSum::Windowed => {}
     }
     let mut state = initial;
-    let model = gains.model();
     for (k, o) in out.iter_mut().enumerate() {
         let preview = match sum {
-            PreviewSum::Windowed => gains.windowed_sum(preview_window(reference, k), last),
+            PreviewSum::Windowed => windowed_preview(gains, reference, k),
             PreviewSum::Recursive | PreviewSum::WindowedRecursive => o.preview,
         };
-        let e = model.zmp(&state.x) - reference[k];
-        *o = state.step_feedforward(gains, preview, e);
+        *o = state.step_tracking(gains, preview, reference[k]);
     }
     Ok(state)
 }
