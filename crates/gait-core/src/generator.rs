@@ -481,7 +481,8 @@ impl Generator {
     }
 
     /// Sizes `pattern` for `plan` (after `k0` samples of `old` with a prefix), copies the
-    /// prefix's states, sets the sole references, and returns `k0`.
+    /// prefix's states, fills the arrays that come from the plan alone, sets the sole
+    /// references, and returns `k0`.
     fn prepare_pattern(
         &mut self,
         plan: &Stage1Plan,
@@ -531,6 +532,7 @@ impl Generator {
             pattern.left_hand[..k0].copy_from_slice(&old.left_hand[..k0]);
             pattern.right_hand[..k0].copy_from_slice(&old.right_hand[..k0]);
         }
+        fill_plan_arrays(plan, pattern, prefix);
         Ok(k0)
     }
 
@@ -546,7 +548,6 @@ impl Generator {
         let hands = self.hands;
         let out = &self.out;
         let old = prefix.map(|(old, _)| old);
-        fill_plan_arrays(plan, pattern, prefix);
         pattern.zmp_multibody.clear();
         pattern
             .zmp_multibody

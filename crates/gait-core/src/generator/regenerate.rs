@@ -1,7 +1,7 @@
 //! [`Generator::regenerate_into`]: a new pattern joined to an old one at a connection (paper
 //! section 5; the semantics are in [`crate::regen`]).
 
-use super::{fill_plan_arrays, filter_input, Generator, Pattern, Recorder, Streaming};
+use super::{filter_input, Generator, Pattern, Recorder, Streaming};
 use crate::filter::{CorrectionStart, FilterStart};
 use crate::regen::{Connection, ConnectionPoint, RegenError};
 use crate::stage1::{Phase, PivotSegment, Side, Stage1State, WalkCommand};
@@ -163,9 +163,10 @@ impl Generator {
     /// connection sample); [`Generator::regenerate_until`] makes the rest final, as a
     /// controller needs them. The filter passes run as a wavefront
     /// ([`crate::filter::DynamicsFilter::stream_start`]): with two passes the first samples
-    /// after the join are final after about `2 N + W` samples of pass 1 (`N` the preview
-    /// window, `W` the join fix's), so the call returns well before a whole regeneration
-    /// would, and each later sample costs one evaluation per pass. The finished pattern is
+    /// after the join are final once pass 1 has reached about `W + N` samples (`N` the
+    /// preview window, `W` the join fix's; `W + 2N` with three passes), so the call returns
+    /// well before a whole regeneration would, and each later sample costs one evaluation
+    /// per pass. The finished pattern is
     /// [`Generator::regenerate_into`]'s to round-off, with the passes the old pattern had
     /// (no more are added if the tolerance is missed). Until it is finished, only the
     /// arrays [`Pattern::ready`] names are whole; any other call on this generator that
@@ -353,7 +354,6 @@ impl Generator {
     ) -> Result<(), Error> {
         let prefix = Some((old, cp.sample));
         self.prepare_pattern(plan, pattern, prefix)?;
-        fill_plan_arrays(plan, pattern, prefix);
         pattern.ready = cp.sample;
         let input = filter_input(plan, &self.soles);
         self.filter.stream_start(&input, start, &mut self.out)?;
