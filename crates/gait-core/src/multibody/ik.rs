@@ -332,6 +332,10 @@ pub(crate) fn log3(r: &Mat3) -> Vec3 {
     axis * angle
 }
 
+/// Round-off the closed forms allow beyond a joint limit (the Newton polish and the final
+/// check settle it).
+const LIMIT_ROUND_OFF: f64 = 1e-12;
+
 /// `x` shifted by a multiple of 2 pi into `[lower, upper]` where possible.
 fn wrap_into(x: f64, lower: f64, upper: f64) -> f64 {
     use std::f64::consts::TAU;
@@ -421,6 +425,16 @@ impl LegChain {
         chain.spherical = chain.find_spherical();
         chain.aligned = chain.is_aligned();
         Ok(chain)
+    }
+
+    /// `value` shifted by a multiple of 2 pi into joint `k`'s limits where possible.
+    fn wrapped(&self, k: usize, value: f64) -> f64 {
+        wrap_into(value, self.lower[k], self.upper[k])
+    }
+
+    /// How far `value` lies beyond joint `k`'s limits (0 within them).
+    fn violation(&self, k: usize, value: f64) -> f64 {
+        (self.lower[k] - value).max(0.0) + (value - self.upper[k]).max(0.0)
     }
 
     /// Whether the leg is axis-aligned (the `aligned` field).
@@ -765,12 +779,10 @@ impl LegChain {
         sph: &Spherical,
         base_from_sole: &Pose3,
     ) -> Result<Option<[Angle; 6]>, IkError> {
-        const ROUND_OFF: f64 = 1e-12;
         let within = |k: usize, a: &mut Angle| {
-            let v = wrap_into(a.value, self.lower[k], self.upper[k]);
-            let ok = (self.lower[k] - v).max(0.0) + (v - self.upper[k]).max(0.0) <= ROUND_OFF;
+            let v = self.wrapped(k, a.value);
             a.value = v.clamp(self.lower[k], self.upper[k]);
-            ok
+            self.violation(k, v) <= LIMIT_ROUND_OFF
         };
         let base_from_b5 = base_from_sole * sph.pre.sole_from_last;
         let r = base_from_b5.rotation.matrix();
@@ -837,14 +849,13 @@ impl LegChain {
         seed: &[f64; 6],
         prune: bool,
     ) -> Result<Option<[Angle; 6]>, IkError> {
-        const ROUND_OFF: f64 = 1e-12;
         let side = self.side;
         let x = &self.placements;
         let s = &self.axes;
         let pre = &sph.pre;
-        let out_of_limits = |k: usize, value: f64| {
-            (self.lower[k] - value).max(0.0) + (value - self.upper[k]).max(0.0) > ROUND_OFF
-        };
+        // Beyond joint k's limits by more than round-off, whatever turn is added.
+        let out_of_limits =
+            |k: usize, value: f64| self.violation(k, self.wrapped(k, value)) > LIMIT_ROUND_OFF;
         let base_from_b5 = base_from_sole * pre.sole_from_last;
         let ankle_in_base = base_from_b5 * nalgebra::Point3::from(sph.ankle_in_b5);
         let dist = (ankle_in_base.coords - sph.hip_in_base).norm();
@@ -868,7 +879,7 @@ impl LegChain {
         let mut least_bad: Option<([f64; 6], f64)> = None;
         let mut unreachable = f64::INFINITY;
         for &a3 in &knees {
-            if prune && out_of_limits(3, wrap_into(a3.value, self.lower[3], self.upper[3])) {
+            if prune && out_of_limits(3, a3.value) {
                 continue;
             }
             let r3_rot = self.joint_rotation(3, &a3);
@@ -891,10 +902,7 @@ impl LegChain {
                     continue;
                 }
                 let (a4, a5) = (angle_of(xy4), angle_of(xy5));
-                if prune
-                    && (out_of_limits(4, wrap_into(a4.value, self.lower[4], self.upper[4]))
-                        || out_of_limits(5, wrap_into(a5.value, self.lower[5], self.upper[5])))
-                {
+                if prune && (out_of_limits(4, a4.value) || out_of_limits(5, a5.value)) {
                     continue;
                 }
                 // 3. Hip: base_R_b2 = base_R_b5 (X3.R R3 X4.R R4 X5.R R5)^T.
@@ -926,10 +934,7 @@ impl LegChain {
                         continue;
                     }
                     let (a0, a1) = (angle_of(xy0), angle_of(xy1));
-                    if prune
-                        && (out_of_limits(0, wrap_into(a0.value, self.lower[0], self.upper[0]))
-                            || out_of_limits(1, wrap_into(a1.value, self.lower[1], self.upper[1])))
-                    {
+                    if prune && (out_of_limits(0, a0.value) || out_of_limits(1, a1.value)) {
                         continue;
                     }
                     // With the second hip joint frame unrotated, `hip_w1` is its own axis.
@@ -951,13 +956,13 @@ impl LegChain {
                     let mut violation = 0.0;
                     let mut dist_seed = 0.0;
                     for k in 0..6 {
-                        let v = wrap_into(cand[k].value, self.lower[k], self.upper[k]);
+                        let v = self.wrapped(k, cand[k].value);
                         cand[k].value = v;
-                        violation += (self.lower[k] - v).max(0.0) + (v - self.upper[k]).max(0.0);
+                        violation += self.violation(k, v);
                         dist_seed += (v - seed[k]).powi(2);
                     }
                     // Allow round-off at a limit; the Newton polish and final check settle it.
-                    if violation <= ROUND_OFF {
+                    if violation <= LIMIT_ROUND_OFF {
                         for (k, c) in cand.iter_mut().enumerate() {
                             c.value = c.value.clamp(self.lower[k], self.upper[k]);
                         }
@@ -981,7 +986,7 @@ impl LegChain {
             let mut worst = 0;
             let mut worst_v = 0.0;
             for k in 0..6 {
-                let v = (self.lower[k] - q[k]).max(0.0) + (q[k] - self.upper[k]).max(0.0);
+                let v = self.violation(k, q[k]);
                 if v > worst_v {
                     worst_v = v;
                     worst = k;
@@ -1196,8 +1201,7 @@ mod tests {
                             let base_from_b5 = target * sph.pre.sole_from_last;
                             let dist = (base_from_b5.translation.vector - sph.hip_in_base).norm();
                             let both = chain.knees(sph, dist).expect("reachable").iter().all(|a| {
-                                let v = wrap_into(a.value, chain.lower[3], chain.upper[3]);
-                                v >= chain.lower[3] - 1e-12 && v <= chain.upper[3] + 1e-12
+                                chain.violation(3, chain.wrapped(3, a.value)) <= LIMIT_ROUND_OFF
                             });
                             assert!(both, "{side:?}: handed over with one knee angle in limits");
                             handed_over += 1;
