@@ -70,9 +70,8 @@ fn options() -> Result<Options, String> {
 /// Whole-body evaluations of one generation: every sample of every pass run, pass 0 only if
 /// evaluated; with a spacing of `stride` samples every pass but the last at every
 /// `stride`-th sample and the last.
-fn evaluations(pattern: &Pattern, pass0: bool, stride: f64) -> usize {
+fn evaluations(pattern: &Pattern, pass0: bool, stride: usize) -> usize {
     let n = pattern.len();
-    let stride = ((stride + 1e-9).floor() as usize).max(1);
     let thinned = n.div_ceil(stride) + usize::from(!(n - 1).is_multiple_of(stride));
     let run = pattern.passes.len().saturating_sub(1);
     match stride {
@@ -265,7 +264,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         preview_gains_ms,
         zmp_full_ms * 1e3 / n as f64,
         zmp_reduced_ms * 1e3 / n as f64,
-        evaluations(&pattern, o.pass0, o.intermediate_spacing / o.dt),
+        evaluations(&pattern, o.pass0, generator.filter().intermediate_stride()),
         passes.join(", ")
     );
     if let Some(dir) = &o.export {

@@ -691,6 +691,12 @@ impl DynamicsFilter {
         self.capacity
     }
 
+    /// Samples between the multibody evaluations of a thinned pass
+    /// ([`FilterConfig::intermediate_spacing`]); 1 without a spacing.
+    pub fn intermediate_stride(&self) -> usize {
+        self.stride
+    }
+
     /// The pass-1 start of a pattern that begins at rest with its CoM at `com` (m).
     pub fn start_at_rest(&self, com: &Vec3) -> FilterStart<'static> {
         FilterStart {
