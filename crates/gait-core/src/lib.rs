@@ -24,6 +24,7 @@
 //! ignored.
 #![deny(missing_docs)]
 
+pub mod command;
 pub mod error;
 pub mod filter;
 pub mod generator;

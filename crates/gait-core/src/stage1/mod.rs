@@ -43,7 +43,6 @@
 // The checks are written `!(x > limit)` on purpose: a NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-pub mod command;
 pub mod config;
 pub mod coronal;
 pub mod lipm;
@@ -53,7 +52,7 @@ pub mod restart;
 pub mod sagittal;
 pub mod start_stop;
 
-pub use command::{Side, StepCommand, WalkCommand};
+pub use crate::command::{Side, StepCommand, WalkCommand};
 pub use config::{Stage1Config, StepLimits};
 pub use lipm::Lipm;
 pub use plan::{

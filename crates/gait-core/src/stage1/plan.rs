@@ -1,6 +1,5 @@
 //! The planner and its output.
 
-use super::command::{Side, WalkCommand};
 use super::config::Stage1Config;
 use super::coronal::{self, LateralTarget};
 use super::lipm::Lipm;
@@ -9,6 +8,7 @@ use super::restart::{Stage1State, SwingPolynomial};
 use super::sagittal::{self, ApexSpec, Transition};
 use super::start_stop;
 use super::PlanError;
+use crate::command::{Side, WalkCommand};
 use crate::math::Vec3;
 use crate::regen::RegenError;
 

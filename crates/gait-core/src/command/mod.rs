@@ -1,4 +1,9 @@
-//! The walking command: what each step should do.
+//! Commands: what the robot is asked to do, before any planning.
+//!
+//! A [`Command`] is what the generator, the scenario loader and the bindings take. Today it
+//! has one kind, a [`WalkCommand`] (a list of per-step values); later kinds (a velocity, a goal
+//! pose) join the enum and are expanded into steps by [`Command::walk`], the one place that
+//! turns a command into the step list stage 1 plans.
 
 use serde::{Deserialize, Serialize};
 
@@ -52,5 +57,30 @@ impl WalkCommand {
             first_swing: Side::Right,
             steps: vec![StepCommand::new(step_length, step_width, apex_velocity); steps],
         }
+    }
+}
+
+/// Everything the generator can be asked to do.
+///
+/// Expanded into the step list that stage 1 plans by [`Command::walk`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum Command {
+    /// A walk given step by step.
+    Walk(WalkCommand),
+}
+
+impl Command {
+    /// The steps stage 1 plans for this command.
+    pub fn walk(&self) -> &WalkCommand {
+        match self {
+            Command::Walk(walk) => walk,
+        }
+    }
+}
+
+impl From<WalkCommand> for Command {
+    fn from(walk: WalkCommand) -> Self {
+        Command::Walk(walk)
     }
 }
