@@ -10,6 +10,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use gait_benches::multibody::{gaitbot_toml, stage1_config, talos_robot, Rng};
+use gait_core::command::Command;
 use gait_core::generator::{Generator, GeneratorConfig};
 use gait_core::preview::{
     preview_track_into, CartState, PreviewConfig, PreviewGains, PreviewState, PreviewSum,
@@ -20,8 +21,8 @@ use std::hint::black_box;
 use std::time::Duration;
 
 /// The regular command of the paper with `steps` steps.
-fn regular(steps: usize) -> WalkCommand {
-    WalkCommand::uniform(steps, 0.15, 0.19, 0.082)
+fn regular(steps: usize) -> Command {
+    WalkCommand::uniform(steps, 0.15, 0.19, 0.082).into()
 }
 
 /// The bench configuration: two filter passes (the paper's "two iterations").
@@ -68,19 +69,29 @@ fn generate(c: &mut Criterion) {
                 let mut cfg = config(dt, 1.6);
                 cfg.filter.evaluate_unfiltered = pass0;
                 cfg.filter.intermediate_spacing = spacing;
-                let Ok(mut generator) = Generator::new(&robot, cfg) else {
+                let Ok(generator) = Generator::new(&robot, cfg) else {
                     continue;
                 };
-                let mut pattern = generator.new_pattern();
+                let (mut workspace, mut pattern) =
+                    (generator.new_workspace(), generator.new_pattern());
                 let command = regular(14);
-                if generator.generate_into(&command, &mut pattern).is_err() {
+                if generator
+                    .generate_into(&mut workspace, &command, &mut pattern)
+                    .is_err()
+                {
                     eprintln!("{name}: the regular walk failed at dt = {dt}");
                     continue;
                 }
                 group.throughput(Throughput::Elements(pattern.len() as u64));
                 let id = BenchmarkId::new(name, format!("dt{}ms{label}", dt * 1e3));
                 group.bench_function(id, |b| {
-                    b.iter(|| black_box(generator.generate_into(&command, &mut pattern).is_ok()))
+                    b.iter(|| {
+                        black_box(
+                            generator
+                                .generate_into(&mut workspace, &command, &mut pattern)
+                                .is_ok(),
+                        )
+                    })
                 });
             }
         }
@@ -96,17 +107,26 @@ fn sweeps(c: &mut Criterion) {
     group.sample_size(10);
     group.measurement_time(Duration::from_secs(3));
     for steps in [4, 8, 16, 32] {
-        let Ok(mut generator) = Generator::new(&robot, config(0.01, 1.6)) else {
+        let Ok(generator) = Generator::new(&robot, config(0.01, 1.6)) else {
             return;
         };
-        let mut pattern = generator.new_pattern();
+        let (mut workspace, mut pattern) = (generator.new_workspace(), generator.new_pattern());
         let command = regular(steps);
-        if generator.generate_into(&command, &mut pattern).is_err() {
+        if generator
+            .generate_into(&mut workspace, &command, &mut pattern)
+            .is_err()
+        {
             continue;
         }
         group.throughput(Throughput::Elements(pattern.len() as u64));
         group.bench_function(BenchmarkId::from_parameter(steps), |b| {
-            b.iter(|| black_box(generator.generate_into(&command, &mut pattern).is_ok()))
+            b.iter(|| {
+                black_box(
+                    generator
+                        .generate_into(&mut workspace, &command, &mut pattern)
+                        .is_ok(),
+                )
+            })
         });
     }
     group.finish();
@@ -118,17 +138,26 @@ fn sweeps(c: &mut Criterion) {
         // The rest time follows the horizon (a pass must start at rest a horizon ahead).
         let mut cfg = config(0.01, horizon);
         cfg.rest_time = horizon.max(1.6);
-        let Ok(mut generator) = Generator::new(&robot, cfg) else {
+        let Ok(generator) = Generator::new(&robot, cfg) else {
             return;
         };
-        let mut pattern = generator.new_pattern();
+        let (mut workspace, mut pattern) = (generator.new_workspace(), generator.new_pattern());
         let command = regular(14);
-        if generator.generate_into(&command, &mut pattern).is_err() {
+        if generator
+            .generate_into(&mut workspace, &command, &mut pattern)
+            .is_err()
+        {
             continue;
         }
         group.throughput(Throughput::Elements(pattern.len() as u64));
         group.bench_function(BenchmarkId::from_parameter(horizon), |b| {
-            b.iter(|| black_box(generator.generate_into(&command, &mut pattern).is_ok()))
+            b.iter(|| {
+                black_box(
+                    generator
+                        .generate_into(&mut workspace, &command, &mut pattern)
+                        .is_ok(),
+                )
+            })
         });
     }
     group.finish();
@@ -142,7 +171,7 @@ fn parts(c: &mut Criterion) {
     // Stage 1 alone, 10 ms sampling.
     let gen_config = config(0.01, 1.6);
     if let Ok(planner) = Planner::new(stage1_config(&robot, &gen_config)) {
-        let command = regular(14);
+        let command = WalkCommand::uniform(14, 0.15, 0.19, 0.082);
         let mut plan = Stage1Plan::with_capacity(8000, 64);
         if planner.plan_into(&command, &mut plan).is_ok() {
             group.throughput(Throughput::Elements(plan.len() as u64));

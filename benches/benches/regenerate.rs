@@ -27,6 +27,7 @@
 //! The spread over random connection points: `examples/bench_regenerate.rs`.
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use gait_benches::sudden_stop_command;
+use gait_core::command::Command;
 use gait_core::filter::FilterConfig;
 use gait_core::generator::{Generator, GeneratorConfig};
 use gait_core::regen::Connection;
@@ -41,8 +42,8 @@ fn robot() -> Robot {
 
 fn bench(c: &mut Criterion) {
     let robot = robot();
-    let regular = WalkCommand::uniform(14, 0.15, 0.19, 0.082);
-    let stop = sudden_stop_command(Side::Right);
+    let regular: Command = WalkCommand::uniform(14, 0.15, 0.19, 0.082).into();
+    let stop: Command = sudden_stop_command(Side::Right).into();
     let at = Connection::BeforeTouchdown {
         step: 6,
         seconds: 0.14,
@@ -67,16 +68,18 @@ fn bench(c: &mut Criterion) {
             },
             ..GeneratorConfig::default()
         };
-        let mut g = Generator::new(&robot, config).expect("generator");
-        let mut old = g.new_pattern();
-        g.generate_into(&regular, &mut old).expect("regular walk");
+        let g = Generator::new(&robot, config).expect("generator");
+        let (mut ws, mut old) = (g.new_workspace(), g.new_pattern());
+        g.generate_into(&mut ws, &regular, &mut old)
+            .expect("regular walk");
         let mut new = g.new_pattern();
-        g.regenerate_into(&old, at, &stop, &mut new).expect("stop");
+        g.regenerate_into(&mut ws, &old, at, &stop, &mut new)
+            .expect("stop");
         let samples = new.len() - new.connection.map_or(0, |c| c.sample);
         group.throughput(Throughput::Elements(samples as u64));
         group.bench_function(format!("sudden_stop_{passes}_passes{label}"), |b| {
             b.iter(|| {
-                g.regenerate_into(black_box(&old), at, black_box(&stop), &mut new)
+                g.regenerate_into(&mut ws, black_box(&old), at, black_box(&stop), &mut new)
                     .expect("stop")
             })
         });
@@ -88,6 +91,7 @@ fn bench(c: &mut Criterion) {
                 |b| {
                     b.iter(|| {
                         g.regenerate_start(
+                            &mut ws,
                             black_box(&old),
                             at,
                             black_box(&stop),
@@ -103,7 +107,7 @@ fn bench(c: &mut Criterion) {
             group.throughput(Throughput::Elements(old.len() as u64));
             group.bench_function("generate_regular", |b| {
                 b.iter(|| {
-                    g.generate_into(black_box(&regular), &mut old)
+                    g.generate_into(&mut ws, black_box(&regular), &mut old)
                         .expect("walk")
                 })
             });

@@ -8,7 +8,7 @@
 //!     [--reps 30] [--pass0 1] [--intermediate-spacing 0] [--export DIR]
 //! ```
 //!
-//! Times are wall-clock per call of `Generator::generate_into` (stage 1 + stage 2), after one
+//! Times are wall-clock per call of `Generator::generate_into` (one workspace, one pattern) (stage 1 + stage 2), after one
 //! warm-up call; `median_ms` and `min_ms` over `reps` calls; `per_10s_ms` scales the median
 //! to 10 s of pattern.
 
@@ -109,14 +109,21 @@ fn export(dir: &std::path::Path, robot: &Robot, pattern: &Pattern) -> std::io::R
     writeln!(f, "t,zmp_x,zmp_y,com_x,com_y,com_z,mb_zmp_x,mb_zmp_y")?;
     for k in 0..pattern.len() {
         let (r, c, z) = (
-            pattern.zmp_reference[k],
+            pattern.zmp_reference()[k],
             pattern.stage1.com[k],
             pattern.zmp_multibody[k],
         );
         writeln!(
             f,
             "{},{},{},{},{},{},{},{}",
-            pattern.t[k], r[0], r[1], c.x, c.y, c.z, z[0], z[1]
+            pattern.t()[k],
+            r[0],
+            r[1],
+            c.x,
+            c.y,
+            c.z,
+            z[0],
+            z[1]
         )?;
     }
     let mut f = std::fs::File::create(dir.join("footsteps.csv"))?;
@@ -173,12 +180,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     config.rest_time = config.rest_time.max(o.horizon);
     config.max_duration = config.max_duration.max(1.5 * o.steps as f64 + 10.0);
     config.max_steps = config.max_steps.max(o.steps);
-    let mut generator = Generator::new(&robot, config)?;
+    let generator = Generator::new(&robot, config)?;
+    let mut workspace = generator.new_workspace();
     let mut pattern = generator.new_pattern();
-    let command = WalkCommand::uniform(o.steps, 0.15, 0.19, 0.082);
+    let walk = WalkCommand::uniform(o.steps, 0.15, 0.19, 0.082);
+    let command = walk.clone().into();
     let mut result = Ok(());
     let (median_ms, min_ms) = time_ms(o.reps, || {
-        if let Err(e) = generator.generate_into(&command, &mut pattern) {
+        if let Err(e) = generator.generate_into(&mut workspace, &command, &mut pattern) {
             result = Err(e);
         }
     });
@@ -187,7 +196,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut plan = Stage1Plan::with_capacity(generator.capacity(), o.steps + 8);
     let mut result = Ok(());
     let (stage1_ms, _) = time_ms(o.reps, || {
-        if let Err(e) = planner.plan_into(&command, &mut plan) {
+        if let Err(e) = planner.plan_into(&walk, &mut plan) {
             result = Err(e);
         }
     });
@@ -197,7 +206,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let gains = generator.filter().gains();
     let sum = config.filter.preview_sum;
     let n = pattern.len();
-    let (rx, ry): (Vec<f64>, Vec<f64>) = pattern.zmp_reference.iter().map(|r| (r[0], r[1])).unzip();
+    let (rx, ry): (Vec<f64>, Vec<f64>) =
+        pattern.zmp_reference().iter().map(|r| (r[0], r[1])).unzip();
     let mut out = vec![CartState::default(); n];
     let (preview_ms, _) = time_ms(o.reps, || {
         for r in [&rx, &ry] {

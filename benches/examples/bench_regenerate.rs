@@ -22,7 +22,8 @@ use std::time::Instant;
 
 use gait_benches::multibody::{gaitbot_toml, Rng};
 use gait_benches::sudden_stop_command;
-use gait_core::generator::{Generator, GeneratorConfig, Pattern};
+use gait_core::command::Command;
+use gait_core::generator::{Generator, GeneratorConfig, Pattern, Workspace};
 use gait_core::regen::Connection;
 use gait_core::robot::Robot;
 use gait_core::stage1::{Side, WalkCommand};
@@ -96,35 +97,35 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     config.filter.max_passes = o.passes;
     config.filter.evaluate_unfiltered = o.pass0;
     config.filter.intermediate_spacing = o.intermediate_spacing;
-    let mut g = Generator::new(&robot, config)?;
+    let g = Generator::new(&robot, config)?;
     let regular = WalkCommand::uniform(14, 0.15, 0.19, 0.082);
-    let old = g.generate(&regular)?;
-    let mut new = g.new_pattern();
+    let old = g.generate(&regular.into())?;
+    let (mut ws, mut new) = (g.new_workspace(), g.new_pattern());
 
     // The scenario's point: 140 ms before the right foot lands at step 6.
     let at = Connection::BeforeTouchdown {
         step: 6,
         seconds: 0.14,
     };
-    let stop = sudden_stop_command(Side::Right);
+    let stop: Command = sudden_stop_command(Side::Right).into();
     // What is timed: the whole regeneration, or with `--stream N` a streamed one until its
     // first N samples are final.
     let stream = o.stream;
-    let regenerate = |g: &mut Generator, at, command: &WalkCommand, new: &mut Pattern| {
+    let regenerate = |ws: &mut Workspace, at, command: &Command, new: &mut Pattern| {
         if stream == 0 {
-            g.regenerate_into(&old, at, command, new)
+            g.regenerate_into(ws, &old, at, command, new)
         } else {
             let k_c = g.connection_point(&old, at)?.sample;
-            g.regenerate_start(&old, at, command, new, k_c + stream)
+            g.regenerate_start(ws, &old, at, command, new, k_c + stream)
                 .map(|_| ())
         }
     };
-    g.regenerate_into(&old, at, &stop, &mut new)?;
+    g.regenerate_into(&mut ws, &old, at, &stop, &mut new)?;
     let k_c = new.connection.map_or(0, |c| c.sample);
     let scenario_samples = new.len() - k_c;
     let mut times: Vec<f64> = (0..o.reps)
         .map(|_| {
-            seconds_ms(|| regenerate(&mut g, at, black_box(&stop), &mut new).expect("sudden stop"))
+            seconds_ms(|| regenerate(&mut ws, at, black_box(&stop), &mut new).expect("sudden stop"))
         })
         .collect();
     times.sort_by(f64::total_cmp);
@@ -135,17 +136,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     } else {
         let ready = new.ready;
         let t = seconds_ms(|| {
-            g.regenerate_until(&old, &mut new, usize::MAX)
+            g.regenerate_until(&mut ws, &old, &mut new, usize::MAX)
                 .expect("the rest");
         });
         t * 1e3 / (new.len() - ready) as f64
     };
-    g.regenerate_into(&old, at, &stop, &mut new)?;
+    g.regenerate_into(&mut ws, &old, at, &stop, &mut new)?;
     let scenario_passes = new.passes.len() - 1;
     let scenario_error = new.passes.last().map_or(f64::NAN, |p| p.max_error);
 
     // Random points.
-    let duration = old.t[old.len() - 1];
+    let duration = old.t()[old.len() - 1];
     let mut rng = Rng::new(o.seed);
     let mut accepted: Vec<(f64, usize)> = Vec::with_capacity(o.points);
     let mut refused: BTreeMap<String, usize> = BTreeMap::new();
@@ -161,15 +162,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 continue;
             }
         };
-        let command = sudden_stop_command(side);
+        let command: Command = sudden_stop_command(side).into();
         let first = Instant::now();
-        match regenerate(&mut g, at, &command, &mut new) {
+        match regenerate(&mut ws, at, &command, &mut new) {
             Ok(()) => {
                 let mut best = first.elapsed().as_secs_f64() * 1e3;
                 slowest_call = slowest_call.max(best);
                 for _ in 0..4 {
                     let t = seconds_ms(|| {
-                        regenerate(&mut g, at, &command, &mut new).expect("accepted once")
+                        regenerate(&mut ws, at, &command, &mut new).expect("accepted once")
                     });
                     slowest_call = slowest_call.max(t);
                     best = best.min(t);

@@ -56,16 +56,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ("default", GeneratorConfig::default()),
             ("realtime", realtime),
         ] {
-            let mut g = Generator::new(robot, config)?;
-            let p = g.generate(&command)?;
+            let g = Generator::new(robot, config)?;
+            let p = g.generate(&command.clone().into())?;
             print(&format!("{name} {setting}"), &p);
         }
     }
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
     for scenario in ["sudden_stop", "step_change"] {
-        let mut g = Generator::new(&robots[0].1, GeneratorConfig::default())?;
+        let g = Generator::new(&robots[0].1, GeneratorConfig::default())?;
         let s = Scenario::load(dir.join(format!("{scenario}.toml")))?;
-        for (label, p) in s.run(&mut g)? {
+        for (label, p) in s.run(&g)? {
             print(&format!("gaitbot {scenario} {label}"), &p);
         }
     }

@@ -17,23 +17,23 @@ fn main() -> Result<(), gait_core::Error> {
         }
         None => Robot::load(&path)?,
     };
-    let mut generator = Generator::new(&robot, GeneratorConfig::default())?;
-    let mut pattern = generator.new_pattern();
-    let command = WalkCommand::uniform(14, 0.15, 0.19, 0.082);
+    let generator = Generator::new(&robot, GeneratorConfig::default())?;
+    let (mut workspace, mut pattern) = (generator.new_workspace(), generator.new_pattern());
+    let command = WalkCommand::uniform(14, 0.15, 0.19, 0.082).into();
     let t0 = Instant::now();
-    generator.generate_into(&command, &mut pattern)?;
+    generator.generate_into(&mut workspace, &command, &mut pattern)?;
     let first = t0.elapsed();
     let t0 = Instant::now();
     let reps = 5;
     for _ in 0..reps {
-        generator.generate_into(&command, &mut pattern)?;
+        generator.generate_into(&mut workspace, &command, &mut pattern)?;
     }
     let each = t0.elapsed() / reps;
     println!(
         "{}: {} samples ({:.2} s), {} footsteps, first call {:?}, then {:?} per pattern",
         robot.description().name,
         pattern.len(),
-        pattern.t.last().copied().unwrap_or(0.0) - pattern.t[0],
+        pattern.t().last().copied().unwrap_or(0.0) - pattern.t()[0],
         pattern.footsteps().len(),
         first,
         each
@@ -53,9 +53,9 @@ fn main() -> Result<(), gait_core::Error> {
             reason: e.to_string(),
         })?;
         for k in 0..pattern.len() {
-            let r = pattern.zmp_reference[k];
+            let r = pattern.zmp_reference()[k];
             let c = pattern.stage1.com[k];
-            let mut line = format!("{},{},{},{},{}", pattern.t[k], r[0], r[1], c.x, c.y);
+            let mut line = format!("{},{},{},{},{}", pattern.t()[k], r[0], r[1], c.x, c.y);
             for pass in 0..pattern.passes.len() {
                 let z = pattern.zmp_of_pass(pass)[k];
                 line += &format!(",{},{}", z[0], z[1]);
@@ -67,18 +67,18 @@ fn main() -> Result<(), gait_core::Error> {
         for pass in 0..pattern.passes.len() {
             let z = pattern.zmp_of_pass(pass);
             let (mut worst, mut at) = (0.0f64, 0);
-            for (k, (p, r)) in z.iter().zip(&pattern.zmp_reference).enumerate() {
+            for (k, (p, r)) in z.iter().zip(pattern.zmp_reference()).enumerate() {
                 let e = ((p[0] - r[0]).powi(2) + (p[1] - r[1]).powi(2)).sqrt();
                 if e > worst {
                     worst = e;
                     at = k;
                 }
             }
-            let r = pattern.zmp_reference[at];
+            let r = pattern.zmp_reference()[at];
             println!(
                 "pass {pass}: worst {:.2} mm at t = {:.2} s ({:?}), mb {:?} ref {:?}",
                 1e3 * worst,
-                pattern.t[at],
+                pattern.t()[at],
                 pattern.phase()[at],
                 z[at],
                 r

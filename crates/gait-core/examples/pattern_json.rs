@@ -29,21 +29,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let mut config = GeneratorConfig::default();
     config.filter.max_passes = args[6].parse()?;
-    let mut generator = Generator::new(&robot, config)?;
-    let p = generator.generate(&command)?;
+    let generator = Generator::new(&robot, config)?;
+    let p = generator.generate(&command.into())?;
     let v3 = |v: &[gait_core::math::Vec3]| -> Vec<[f64; 3]> {
         v.iter().map(|x| [x.x, x.y, x.z]).collect()
     };
     let out = json!({
-        "t": p.t,
+        "t": p.t(),
         "q": p.q,
         "v": p.v,
         "a": p.a,
         "com": v3(&p.com),
         "waist": v3(&p.waist),
-        "left_foot": v3(&p.left_foot),
+        "left_foot": v3(p.left_foot()),
         "right_hand": v3(&p.right_hand),
-        "zmp_reference": p.zmp_reference,
+        "zmp_reference": p.zmp_reference(),
         "zmp_multibody": p.zmp_multibody,
         "zmp_passes": p.zmp_passes,
         "passes": p.passes.iter().map(|s| [s.max_error, s.rms_error]).collect::<Vec<_>>(),

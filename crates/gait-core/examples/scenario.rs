@@ -38,14 +38,27 @@ fn write_csv(path: &Path, p: &Pattern) -> Result<(), Error> {
     for k in 0..p.len() {
         let (c, l, r, z) = (
             p.com[k],
-            p.left_foot[k],
-            p.right_foot[k],
-            p.zmp_reference[k],
+            p.left_foot()[k],
+            p.right_foot()[k],
+            p.zmp_reference()[k],
         );
         let s = p.stage1.com[k];
         let mut line = format!(
             "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            p.t[k], c.x, c.y, c.z, s.x, s.y, l.x, l.y, l.z, r.x, r.y, r.z, z[0], z[1]
+            p.t()[k],
+            c.x,
+            c.y,
+            c.z,
+            s.x,
+            s.y,
+            l.x,
+            l.y,
+            l.z,
+            r.x,
+            r.y,
+            r.z,
+            z[0],
+            z[1]
         );
         for pass in 0..p.passes.len() {
             let m = p.zmp_of_pass(pass)[k];
@@ -58,7 +71,7 @@ fn write_csv(path: &Path, p: &Pattern) -> Result<(), Error> {
 
 fn report(label: &str, p: &Pattern, elapsed: std::time::Duration) {
     let from = p.connection.map_or(0, |c| c.sample);
-    let duration = p.t.last().copied().unwrap_or(0.0);
+    let duration = p.t().last().copied().unwrap_or(0.0);
     let steps = p.stage1.steps.len();
     match p.connection {
         Some(c) => println!(
@@ -106,14 +119,19 @@ fn main() -> Result<(), Error> {
     };
     let scenario = Scenario::load(&path)?;
     let robot = Robot::load(&robot_path)?;
-    let mut generator = Generator::new(&robot, GeneratorConfig::default())?;
+    let generator = Generator::new(&robot, GeneratorConfig::default())?;
+    let mut workspace = generator.new_workspace();
     println!("scenario {}: {}", scenario.name, scenario.description);
 
     // The steps of Scenario::run, timed one by one.
     let mut patterns: Vec<(String, Pattern)> = Vec::new();
     let mut pattern = generator.new_pattern();
     let t0 = Instant::now();
-    generator.generate_into(&scenario.base_command()?, &mut pattern)?;
+    generator.generate_into(
+        &mut workspace,
+        &scenario.base_command()?.into(),
+        &mut pattern,
+    )?;
     report("base", &pattern, t0.elapsed());
     patterns.push(("base".into(), pattern));
     for r in &scenario.regenerate {
@@ -121,10 +139,16 @@ fn main() -> Result<(), Error> {
             break;
         };
         let cp = generator.connection_point(previous, r.connection)?;
-        let command = r.walk.command(cp.swing, &r.label)?;
+        let command = r.walk.command(cp.swing, &r.label)?.into();
         let mut pattern = generator.new_pattern();
         let t0 = Instant::now();
-        generator.regenerate_into(previous, r.connection, &command, &mut pattern)?;
+        generator.regenerate_into(
+            &mut workspace,
+            previous,
+            r.connection,
+            &command,
+            &mut pattern,
+        )?;
         report(&r.label, &pattern, t0.elapsed());
         patterns.push((r.label.clone(), pattern));
     }

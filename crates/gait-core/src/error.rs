@@ -64,6 +64,9 @@ pub enum Error {
     /// A vector of the wrong length.
     #[error(transparent)]
     Size(#[from] SizeError),
+    /// A generator parameter, a command or a walk beyond the generator's limits.
+    #[error(transparent)]
+    Limit(#[from] crate::generator::LimitError),
     /// The dynamics filter failed.
     #[error(transparent)]
     Filter(#[from] crate::filter::FilterError),

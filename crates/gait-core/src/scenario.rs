@@ -207,9 +207,9 @@ impl Scenario {
 
     /// Generates the base walk (label `"base"`) and every regeneration in order, each from the
     /// pattern before it. Returns the labelled patterns.
-    pub fn run(&self, generator: &mut Generator) -> Result<Vec<(String, Pattern)>, Error> {
+    pub fn run(&self, generator: &Generator) -> Result<Vec<(String, Pattern)>, Error> {
         let mut out = Vec::with_capacity(1 + self.regenerate.len());
-        let base = generator.generate(&self.base_command()?)?;
+        let base = generator.generate(&self.base_command()?.into())?;
         out.push(("base".to_string(), base));
         for r in &self.regenerate {
             let Some((_, previous)) = out.last() else {
@@ -217,7 +217,7 @@ impl Scenario {
             };
             let cp = generator.connection_point(previous, r.connection)?;
             let command = r.walk.command(cp.swing, &r.label)?;
-            let pattern = generator.regenerate(previous, r.connection, &command)?;
+            let pattern = generator.regenerate(previous, r.connection, &command.into())?;
             out.push((r.label.clone(), pattern));
         }
         Ok(out)

@@ -7,6 +7,7 @@ mod regen_support;
 
 use counting_alloc::calls;
 
+use gait_core::command::Command;
 use gait_core::generator::GeneratorConfig;
 use gait_core::regen::Connection;
 use gait_core::stage1::{Side, StepCommand, WalkCommand};
@@ -23,13 +24,15 @@ fn generate_and_regenerate_allocate_nothing_after_construction() {
 }
 
 fn check(config: GeneratorConfig, label: &str) {
-    // Everything that may allocate happens here: robot, generator, pattern buffers, commands.
-    let mut g = regen_support::generator(config);
+    // Everything that may allocate happens here: robot, generator, workspace, pattern
+    // buffers, commands.
+    let g = regen_support::generator(config);
+    let mut ws = g.new_workspace();
     let mut old = g.new_pattern();
     let mut new = g.new_pattern();
     let mut again = g.new_pattern();
-    let regular = WalkCommand::uniform(14, 0.15, 0.19, 0.082);
-    let shorter = WalkCommand::uniform(9, 0.12, 0.2, 0.1);
+    let regular = Command::from(WalkCommand::uniform(14, 0.15, 0.19, 0.082));
+    let shorter = Command::from(WalkCommand::uniform(9, 0.12, 0.2, 0.1));
     let mut stop = WalkCommand {
         first_swing: Side::Right,
         steps: vec![StepCommand::new(0.15, 0.19, -0.082); 4],
@@ -41,47 +44,58 @@ fn check(config: GeneratorConfig, label: &str) {
         width: 0.19,
         lateral_target: None,
     };
+    let stop = Command::from(stop);
     let mut change = WalkCommand::uniform(8, 0.15, 0.19, 0.082);
     change.steps[0].length = 0.22;
+    let change = Command::from(change);
     let at = Connection::BeforeTouchdown {
         step: 6,
         seconds: 0.14,
     };
     let late = Connection::At(14.0);
-    let mut tail = WalkCommand::uniform(2, 0.15, 0.19, -0.082);
+    let tail = |first_swing| {
+        Command::from(WalkCommand {
+            first_swing,
+            ..WalkCommand::uniform(2, 0.15, 0.19, -0.082)
+        })
+    };
+    let tails = [tail(Side::Left), tail(Side::Right)];
 
     let before = calls();
-    g.generate_into(&regular, &mut old).expect("regular walk");
+    g.generate_into(&mut ws, &regular, &mut old)
+        .expect("regular walk");
     assert_eq!(calls() - before, 0, "{label}: first generate_into");
 
     let before = calls();
-    g.regenerate_into(&old, at, &stop, &mut new)
+    g.regenerate_into(&mut ws, &old, at, &stop, &mut new)
         .expect("sudden stop");
     assert_eq!(calls() - before, 0, "{label}: first regenerate_into");
 
     let before = calls();
     for _ in 0..2 {
-        g.generate_into(&shorter, &mut again).expect("shorter walk");
-        g.generate_into(&regular, &mut old).expect("regular walk");
-        g.regenerate_into(&old, at, &change, &mut new)
+        g.generate_into(&mut ws, &shorter, &mut again)
+            .expect("shorter walk");
+        g.generate_into(&mut ws, &regular, &mut old)
+            .expect("regular walk");
+        g.regenerate_into(&mut ws, &old, at, &change, &mut new)
             .expect("step change");
-        g.regenerate_into(&old, at, &stop, &mut new)
+        g.regenerate_into(&mut ws, &old, at, &stop, &mut new)
             .expect("sudden stop");
         // A chained regeneration, and a refused one.
         let cp = g.connection_point(&new, late).expect("connection");
-        tail.first_swing = cp.swing;
-        g.regenerate_into(&new, late, &tail, &mut again)
+        let tail = &tails[usize::from(cp.swing == Side::Right)];
+        g.regenerate_into(&mut ws, &new, late, tail, &mut again)
             .expect("chained regeneration");
         assert!(g
-            .regenerate_into(&old, Connection::At(-1.0), &stop, &mut again)
+            .regenerate_into(&mut ws, &old, Connection::At(-1.0), &stop, &mut again)
             .is_err());
         // Streamed: the first samples, then the rest in chunks.
         let mut ready = g
-            .regenerate_start(&old, at, &stop, &mut new, 0)
+            .regenerate_start(&mut ws, &old, at, &stop, &mut new, 0)
             .expect("streamed sudden stop");
         while ready < new.len() {
             ready = g
-                .regenerate_until(&old, &mut new, ready + 25)
+                .regenerate_until(&mut ws, &old, &mut new, ready + 25)
                 .expect("streamed continuation");
         }
     }

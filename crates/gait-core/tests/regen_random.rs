@@ -14,11 +14,12 @@ use std::collections::BTreeMap;
 
 #[test]
 fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
-    let mut g = generator(GeneratorConfig::default());
+    let g = generator(GeneratorConfig::default());
+    let mut ws = g.new_workspace();
     let old = g
-        .generate(&WalkCommand::uniform(6, 0.15, 0.19, 0.082))
+        .generate(&WalkCommand::uniform(6, 0.15, 0.19, 0.082).into())
         .expect("base walk");
-    let duration = old.t[old.len() - 1];
+    let duration = old.t()[old.len() - 1];
     let mut rng = rand::rngs::StdRng::seed_from_u64(6);
     let mut pattern = g.new_pattern();
     let mut outcomes: BTreeMap<String, usize> = BTreeMap::new();
@@ -57,8 +58,8 @@ fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
             Ok(cp) => cp.swing.other(),
             Err(_) => gait_core::stage1::Side::Right,
         };
-        let command = WalkCommand { first_swing, steps };
-        match g.regenerate_into(&old, at, &command, &mut pattern) {
+        let command = WalkCommand { first_swing, steps }.into();
+        match g.regenerate_into(&mut ws, &old, at, &command, &mut pattern) {
             Ok(()) => {
                 let k = pattern.connection.expect("regenerated").sample;
                 assert_prefix_identical(&old, &pattern, k);

@@ -14,8 +14,8 @@ struct Run {
 }
 
 fn run(name: &str) -> Run {
-    let mut g = generator(GeneratorConfig::default());
-    let mut out = scenario(name).run(&mut g).expect("scenario runs");
+    let g = generator(GeneratorConfig::default());
+    let mut out = scenario(name).run(&g).expect("scenario runs");
     assert_eq!(out.len(), 2);
     let (_, regen) = out.pop().expect("regenerated");
     let (_, base) = out.pop().expect("base");
@@ -35,7 +35,7 @@ fn report(name: &str, p: &Pattern) {
 /// The walk ends standing: feet side by side, CoM at rest over their midpoint.
 fn assert_ends_standing(p: &Pattern) {
     let n = p.len() - 1;
-    let (l, r) = (p.left_foot[n], p.right_foot[n]);
+    let (l, r) = (p.left_foot()[n], p.right_foot()[n]);
     assert!((l.x - r.x).abs() < 1e-9, "feet side by side: {l:?} {r:?}");
     assert!(((l.y - r.y) - 0.19).abs() < 1e-9, "standing width");
     let c = &p.stage1;
@@ -116,9 +116,9 @@ fn regen_step_change_reaches_the_new_length_and_adapts_laterally() {
     // The new length is reached, where the foot lands.
     assert!((land.position.x - support.position.x - 0.22).abs() < 1e-12);
     let n_land = (land.touchdown / regen.dt).ceil() as usize;
-    assert!((regen.right_foot[n_land] - land.position).norm() < 1e-12);
+    assert!((regen.right_foot()[n_land] - land.position).norm() < 1e-12);
     // The swing travels about 8 cm in about 250 ms (paper: 0.11 m in 230 ms).
-    let travel = (land.position - regen.right_foot[k]).norm();
+    let travel = (land.position - regen.right_foot()[k]).norm();
     let remaining = land.touchdown - cp.time;
     println!("step_change: the foot travels {travel:.3} m in {remaining:.3} s");
     assert!(travel > 0.07 && remaining < 0.3);
@@ -140,8 +140,8 @@ fn regen_step_change_reaches_the_new_length_and_adapts_laterally() {
 
 #[test]
 fn regen_regular_walk_filter_below_3mm() {
-    let mut g = generator(GeneratorConfig::default());
-    let out = scenario("regular").run(&mut g).expect("runs");
+    let g = generator(GeneratorConfig::default());
+    let out = scenario("regular").run(&g).expect("runs");
     let p = &out[0].1;
     report("regular", p);
     assert!(
@@ -161,16 +161,18 @@ fn regen_with_the_same_command_reproduces_the_old_pattern() {
     // the first samples after the join on purpose, so it is off here.
     let mut config = GeneratorConfig::default();
     config.filter.join_fix = false;
-    let mut g = generator(config);
+    let g = generator(config);
     let sc = scenario("regular");
     let command = sc.base_command().expect("command");
-    let old = g.generate(&command).expect("base");
+    let old = g.generate(&command.clone().into()).expect("base");
     for (step, seconds) in [(6, 0.14), (6, 0.3), (3, 0.2)] {
         let at = Connection::BeforeTouchdown { step, seconds };
         let mut same = command.clone();
         same.steps.drain(..step);
         same.first_swing = g.connection_point(&old, at).expect("connection").swing;
-        let new = g.regenerate(&old, at, &same).expect("regenerates");
+        let new = g
+            .regenerate(&old, at, &same.clone().into())
+            .expect("regenerates");
         let k = new.connection.expect("regenerated").sample;
         assert_eq!(new.len(), old.len());
         assert_prefix_identical(&old, &new, k);
@@ -211,8 +213,8 @@ fn regen_sudden_stop_in_the_real_time_setting_matches_every_sample_pass_1() {
         config.filter.max_passes = 2;
         config.filter.evaluate_unfiltered = false;
         config.filter.intermediate_spacing = spacing;
-        let mut g = generator(config);
-        let mut out = scenario("sudden_stop").run(&mut g).expect("scenario runs");
+        let g = generator(config);
+        let mut out = scenario("sudden_stop").run(&g).expect("scenario runs");
         out.pop().expect("regenerated").1
     };
     let (every, thinned) = (run(0.0), run(0.03));

@@ -9,6 +9,7 @@
 
 mod regen_support;
 
+use gait_core::command::Command;
 use gait_core::generator::{Generator, GeneratorConfig, Pattern};
 use gait_core::regen::{Connection, RegenError};
 use gait_core::stage1::WalkCommand;
@@ -25,15 +26,15 @@ fn real_time() -> GeneratorConfig {
 }
 
 /// The scenario's base pattern, its connection and the regeneration's command.
-fn scenario_parts(g: &mut Generator, name: &str) -> (Pattern, Connection, WalkCommand) {
+fn scenario_parts(g: &Generator, name: &str) -> (Pattern, Connection, Command) {
     let sc = scenario(name);
     let old = g
-        .generate(&sc.base_command().expect("command"))
+        .generate(&sc.base_command().expect("command").into())
         .expect("base");
     let r = &sc.regenerate[0];
     let cp = g.connection_point(&old, r.connection).expect("connection");
     let command = r.walk.command(cp.swing, &r.label).expect("command");
-    (old, r.connection, command)
+    (old, r.connection, command.into())
 }
 
 fn worst(a: &[f64], b: &[f64]) -> f64 {
@@ -54,8 +55,9 @@ fn worst2(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
 /// every call that the samples declared final are the whole regeneration's, then the whole
 /// pattern. Returns the samples final after the first call.
 fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usize) -> usize {
-    let mut g = generator(config);
-    let (old, at, command) = scenario_parts(&mut g, name);
+    let g = generator(config);
+    let mut ws = g.new_workspace();
+    let (old, at, command) = scenario_parts(&g, name);
     let whole = g
         .regenerate(&old, at, &command)
         .expect("whole regeneration");
@@ -63,7 +65,7 @@ fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usiz
     let (nq, n) = (whole.nq, whole.len());
     let mut streamed = g.new_pattern();
     let mut ready = g
-        .regenerate_start(&old, at, &command, &mut streamed, k0 + first)
+        .regenerate_start(&mut ws, &old, at, &command, &mut streamed, k0 + first)
         .expect("streamed start");
     let after_first = ready;
     assert!(
@@ -71,8 +73,8 @@ fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usiz
         "{ready} < {k0} + {first}"
     );
     assert_eq!(streamed.len(), n);
-    assert_eq!(streamed.t, whole.t);
-    assert_eq!(streamed.zmp_reference, whole.zmp_reference);
+    assert_eq!(streamed.t(), whole.t());
+    assert_eq!(streamed.zmp_reference(), whole.zmp_reference());
     assert_eq!(streamed.connection, whole.connection);
     loop {
         let dq = worst(&streamed.q[..ready * nq], &whole.q[..ready * nq]);
@@ -84,7 +86,7 @@ fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usiz
             break;
         }
         let next = g
-            .regenerate_until(&old, &mut streamed, ready + chunk)
+            .regenerate_until(&mut ws, &old, &mut streamed, ready + chunk)
             .expect("streamed continuation");
         assert!(
             next >= (ready + chunk).min(n),
@@ -108,7 +110,10 @@ fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usiz
         assert!(same(s.max_error, w.max_error) && same(s.rms_error, w.rms_error));
     }
     assert_eq!(streamed.converged, whole.converged);
-    assert_eq!(streamed.correction_gains, whole.correction_gains);
+    assert_eq!(
+        streamed.filter_states.correction_gains,
+        whole.filter_states.correction_gains
+    );
     for (s, w) in [
         (&streamed.waist, &whole.waist),
         (&streamed.com, &whole.com),
@@ -120,12 +125,15 @@ fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usiz
             .fold(0.0f64, |m, (a, b)| m.max((a - b).norm()));
         assert!(d < 1e-9, "{name}: {d}");
     }
-    let dc = streamed
-        .corrections_x
+    let (sc, wc) = (
+        &streamed.filter_states.corrections_x,
+        &whole.filter_states.corrections_x,
+    );
+    let dc = sc
         .iter()
-        .zip(&whole.corrections_x)
+        .zip(wc)
         .fold(0.0f64, |m, (a, b)| m.max((a.x - b.x).norm()));
-    assert!(dc < 1e-9 && streamed.corrections_x.len() == whole.corrections_x.len());
+    assert!(dc < 1e-9 && sc.len() == wc.len());
     assert_eq!(streamed.ready, n);
     after_first
 }
@@ -134,8 +142,9 @@ fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usiz
 fn a_streamed_sudden_stop_is_the_whole_regeneration_in_the_real_time_setting() {
     let first = check_streamed(real_time(), "sudden_stop", 10, 7);
     // Two passes: the first samples are final long before the last (855 regenerated).
-    let mut g = generator(real_time());
-    let (old, at, command) = scenario_parts(&mut g, "sudden_stop");
+    let g = generator(real_time());
+    let mut ws = g.new_workspace();
+    let (old, at, command) = scenario_parts(&g, "sudden_stop");
     let k0 = g.connection_point(&old, at).expect("connection").sample;
     assert!(
         first - k0 < 100,
@@ -143,7 +152,7 @@ fn a_streamed_sudden_stop_is_the_whole_regeneration_in_the_real_time_setting() {
         first - k0
     );
     let mut p = g.new_pattern();
-    g.regenerate_start(&old, at, &command, &mut p, 0)
+    g.regenerate_start(&mut ws, &old, at, &command, &mut p, 0)
         .expect("start");
     assert!(p.ready > k0 && p.ready < p.len());
 }
@@ -165,29 +174,45 @@ fn a_streamed_step_change_is_the_whole_regeneration_with_every_pass() {
 
 #[test]
 fn a_streamed_regeneration_refuses_what_is_not_its_own() {
-    let mut g = generator(real_time());
-    let (old, at, command) = scenario_parts(&mut g, "sudden_stop");
+    let g = generator(real_time());
+    let mut ws = g.new_workspace();
+    let (old, at, command) = scenario_parts(&g, "sudden_stop");
     let mut p = g.new_pattern();
     let incompatible =
         |r: Result<usize, Error>| matches!(r, Err(Error::Regen(RegenError::Incompatible { .. })));
     // None under way.
-    assert!(incompatible(g.regenerate_until(&old, &mut p, 10)));
-    g.regenerate_start(&old, at, &command, &mut p, 0)
+    assert!(incompatible(g.regenerate_until(&mut ws, &old, &mut p, 10)));
+    g.regenerate_start(&mut ws, &old, at, &command, &mut p, 0)
         .expect("start");
     // Another old pattern, another new one.
     let other = g
-        .generate(&WalkCommand::uniform(4, 0.15, 0.19, 0.082))
+        .generate(&WalkCommand::uniform(4, 0.15, 0.19, 0.082).into())
         .expect("walk");
     let mut q = g.new_pattern();
-    assert!(incompatible(g.regenerate_until(&other, &mut p, 10)));
-    assert!(incompatible(g.regenerate_until(&old, &mut q, 10)));
-    // Generating abandons it (the generator's buffers are reused).
-    g.generate(&WalkCommand::uniform(4, 0.15, 0.19, 0.082))
-        .expect("walk");
-    assert!(incompatible(g.regenerate_until(&old, &mut p, 10)));
+    assert!(incompatible(
+        g.regenerate_until(&mut ws, &other, &mut p, 10)
+    ));
+    assert!(incompatible(g.regenerate_until(&mut ws, &old, &mut q, 10)));
+    // Generating with the workspace abandons it (its buffers are reused).
+    g.generate_into(
+        &mut ws,
+        &WalkCommand::uniform(4, 0.15, 0.19, 0.082).into(),
+        &mut q,
+    )
+    .expect("walk");
+    assert!(incompatible(g.regenerate_until(&mut ws, &old, &mut p, 10)));
     // A refused connection starts nothing.
     assert!(g
-        .regenerate_start(&old, Connection::At(-1.0), &command, &mut p, 0)
+        .regenerate_start(&mut ws, &old, Connection::At(-1.0), &command, &mut p, 0)
         .is_err());
-    assert!(incompatible(g.regenerate_until(&old, &mut p, 10)));
+    assert!(incompatible(g.regenerate_until(&mut ws, &old, &mut p, 10)));
+    // A workspace of another generator is refused.
+    let other_generator = generator(GeneratorConfig::default());
+    let mut other_ws = other_generator.new_workspace();
+    assert!(incompatible(g.regenerate_until(
+        &mut other_ws,
+        &old,
+        &mut p,
+        10
+    )));
 }

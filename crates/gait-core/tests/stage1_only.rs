@@ -27,16 +27,16 @@ fn stage1_only_is_pass_0_of_the_filter() {
     let command = WalkCommand::uniform(4, 0.15, 0.19, 0.082);
     let filtered = Generator::new(&robot, config(5))
         .expect("generator")
-        .generate(&command)
+        .generate(&command.clone().into())
         .expect("filtered");
     let mut g0 = Generator::new(&robot, config(0)).expect("a generator without filter passes");
-    let raw = g0.generate(&command).expect("stage 1 only");
+    let raw = g0.generate(&command.clone().into()).expect("stage 1 only");
     assert_eq!(raw.passes.len(), 1, "pass 0 only");
     assert!(filtered.passes.len() > 2);
     assert_eq!(raw.passes[0], filtered.passes[0]);
     assert_eq!(raw.zmp_multibody, filtered.zmp_of_pass(0));
     assert_eq!(raw.zmp_passes, raw.zmp_multibody);
-    assert_eq!(raw.t, filtered.t);
+    assert_eq!(raw.t(), filtered.t());
     assert_eq!(raw.converged, raw.passes[0].max_error <= 1e-3);
     // The waist is the LIPM CoM plus the nominal offset; the base of q is the waist.
     let offset = *g0.filter().waist_offset();
@@ -65,13 +65,15 @@ fn stage1_only_is_pass_0_of_the_filter() {
     };
     let walk_on = WalkCommand::uniform(3, 0.15, 0.19, 0.082);
     let again = g0
-        .regenerate(&raw, at, &walk_on)
+        .regenerate(&raw, at, &walk_on.clone().into())
         .expect("stage-1-only regeneration");
     assert_eq!(again.passes.len(), 1);
     let mut g5 = Generator::new(&robot, config(5)).expect("generator");
     for (g, old) in [(&mut g5, &raw), (&mut g0, &filtered)] {
-        match g.regenerate(old, at, &walk_on) {
-            Err(Error::Regen(RegenError::Incompatible { .. })) => {}
+        match g.regenerate(old, at, &walk_on.clone().into()) {
+            Err(Error::Regen(
+                RegenError::Incompatible { .. } | RegenError::OtherGenerator { .. },
+            )) => {}
             other => panic!("expected Incompatible, got {:?}", other.map(|p| p.len())),
         }
     }

@@ -6,7 +6,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use gait_core::filter::FilterError;
-use gait_core::generator::{Generator, GeneratorConfig, Pattern};
+use gait_core::generator::{Generator, GeneratorConfig, LimitError, Pattern};
 use gait_core::multibody::StateError;
 use gait_core::robot::{Robot, RobotDescription};
 use gait_core::stage1::{Phase, PlanError, WalkCommand};
@@ -55,8 +55,8 @@ fn print_passes(name: &str, pattern: &Pattern) {
 /// The paper's result (two iterations bring the error below 3 mm) and ours (below 1 mm within
 /// five), with the unfiltered error reported beside them. The tolerances are the issue's.
 fn check_convergence(name: &str, robot: &Robot) -> Pattern {
-    let mut generator = Generator::new(robot, GeneratorConfig::default()).expect("generator");
-    let pattern = generator.generate(&regular()).expect("regular walk");
+    let generator = Generator::new(robot, GeneratorConfig::default()).expect("generator");
+    let pattern = generator.generate(&regular().into()).expect("regular walk");
     print_passes(name, &pattern);
     let passes = &pattern.passes;
     assert!(
@@ -96,11 +96,11 @@ fn support_margin(pattern: &Pattern, robot: &Robot, k: usize, p: [f64; 2]) -> f6
     };
     let mut pts: Vec<[f64; 2]> = Vec::new();
     match pattern.phase()[k] {
-        Phase::LeftSupport => pts.extend(rect(&pattern.left_foot[k])),
-        Phase::RightSupport => pts.extend(rect(&pattern.right_foot[k])),
+        Phase::LeftSupport => pts.extend(rect(&pattern.left_foot()[k])),
+        Phase::RightSupport => pts.extend(rect(&pattern.right_foot()[k])),
         Phase::DoubleSupport => {
-            pts.extend(rect(&pattern.left_foot[k]));
-            pts.extend(rect(&pattern.right_foot[k]));
+            pts.extend(rect(&pattern.left_foot()[k]));
+            pts.extend(rect(&pattern.right_foot()[k]));
         }
     }
     hull_margin(&pts, p)
@@ -167,8 +167,8 @@ fn skipping_pass_0_keeps_pass_1_and_the_two_pass_result() {
         let mut config = GeneratorConfig::default();
         config.filter.max_passes = 2;
         config.filter.evaluate_unfiltered = evaluate_unfiltered;
-        let mut generator = Generator::new(&robot, config).expect("generator");
-        generator.generate(&regular()).expect("regular walk")
+        let generator = Generator::new(&robot, config).expect("generator");
+        generator.generate(&regular().into()).expect("regular walk")
     };
     let (with, without) = (two(true), two(false));
     print_passes("with pass 0", &with);
@@ -200,8 +200,8 @@ fn a_thinned_pass_1_moves_the_final_error_by_less_than_0_15_mm() {
         config.filter.max_passes = 2;
         config.filter.evaluate_unfiltered = false;
         config.filter.intermediate_spacing = spacing;
-        let mut generator = Generator::new(&robot, config).expect("generator");
-        generator.generate(&regular()).expect("regular walk")
+        let generator = Generator::new(&robot, config).expect("generator");
+        generator.generate(&regular().into()).expect("regular walk")
     };
     let (every, thinned) = (run(0.0), run(0.03));
     print_passes("pass 1 at every sample", &every);
@@ -273,9 +273,9 @@ fn regular_walk_converges_on_talos() {
 #[test]
 fn stored_state_reproduces_the_multibody_zmp() {
     let robot = gaitbot();
-    let mut generator = Generator::new(&robot, GeneratorConfig::default()).expect("generator");
+    let generator = Generator::new(&robot, GeneratorConfig::default()).expect("generator");
     let pattern = generator
-        .generate(&WalkCommand::uniform(4, 0.15, 0.19, 0.082))
+        .generate(&WalkCommand::uniform(4, 0.15, 0.19, 0.082).into())
         .expect("short walk");
     let model = robot.model();
     let mut data = gait_core::multibody::Data::new(model);
@@ -319,16 +319,16 @@ fn a_missed_tolerance_returns_the_pattern_or_an_error_when_strict() {
     let mut config = GeneratorConfig::default();
     config.filter.tolerance = 1e-9;
     config.filter.max_passes = 2;
-    let mut generator = Generator::new(&robot, config).expect("generator");
+    let generator = Generator::new(&robot, config).expect("generator");
     let command = WalkCommand::uniform(3, 0.15, 0.19, 0.082);
     let pattern = generator
-        .generate(&command)
+        .generate(&command.clone().into())
         .expect("a pattern, not converged");
     assert!(!pattern.converged);
     assert_eq!(pattern.passes.len(), 3, "pass 0 and two filter passes");
     config.strict = true;
-    let mut strict = Generator::new(&robot, config).expect("generator");
-    match strict.generate(&command) {
+    let strict = Generator::new(&robot, config).expect("generator");
+    match strict.generate(&command.clone().into()) {
         Err(Error::Filter(FilterError::NotConverged {
             passes, tolerance, ..
         })) => {
@@ -338,11 +338,11 @@ fn a_missed_tolerance_returns_the_pattern_or_an_error_when_strict() {
         other => panic!("expected NotConverged, got {other:?}"),
     }
     // The generator stays usable after the error.
-    assert!(strict.generate(&command).is_err());
+    assert!(strict.generate(&command.clone().into()).is_err());
     config.strict = false;
     assert!(Generator::new(&robot, config)
         .expect("generator")
-        .generate(&command)
+        .generate(&command.clone().into())
         .is_ok());
 }
 
@@ -354,9 +354,9 @@ fn an_unreachable_leg_pose_names_the_time_and_the_leg() {
         swing_height: 0.9,
         ..GeneratorConfig::default()
     };
-    let mut generator = Generator::new(&robot, config).expect("generator");
+    let generator = Generator::new(&robot, config).expect("generator");
     let err = generator
-        .generate(&WalkCommand::uniform(2, 0.15, 0.19, 0.082))
+        .generate(&WalkCommand::uniform(2, 0.15, 0.19, 0.082).into())
         .expect_err("unreachable");
     match err {
         Error::Filter(FilterError::AtSample {
@@ -404,16 +404,22 @@ fn nan_anywhere_is_refused() {
     config.filter.r = f64::NAN;
     assert!(Generator::new(&robot, config).is_err());
 
-    let mut generator = Generator::new(&robot, GeneratorConfig::default()).expect("generator");
+    let generator = Generator::new(&robot, GeneratorConfig::default()).expect("generator");
     let mut command = WalkCommand::uniform(3, 0.15, 0.19, 0.082);
     command.steps[1].apex_velocity = f64::NAN;
-    assert!(matches!(generator.generate(&command), Err(Error::Plan(_))));
+    assert!(matches!(
+        generator.generate(&command.clone().into()),
+        Err(Error::Plan(_))
+    ));
     command.steps[1].apex_velocity = 0.082;
     command.steps[2].width = f64::INFINITY;
-    assert!(matches!(generator.generate(&command), Err(Error::Plan(_))));
+    assert!(matches!(
+        generator.generate(&command.clone().into()),
+        Err(Error::Plan(_))
+    ));
     let empty = WalkCommand::uniform(0, 0.15, 0.19, 0.082);
     assert!(matches!(
-        generator.generate(&empty),
+        generator.generate(&empty.clone().into()),
         Err(Error::Plan(PlanError::NoSteps))
     ));
 }
@@ -425,10 +431,18 @@ fn a_pattern_longer_than_the_buffers_is_a_size_error() {
         max_duration: 5.0,
         ..GeneratorConfig::default()
     };
-    let mut generator = Generator::new(&robot, config).expect("generator");
+    let generator = Generator::new(&robot, config).expect("generator");
     let err = generator
-        .generate(&regular())
+        .generate(&regular().into())
         .expect_err("20 s in 5 s of buffers");
-    assert!(matches!(err, Error::Size(_)), "{err:?}");
-    assert!(err.to_string().contains("max_duration"), "{err}");
+    assert!(
+        matches!(err, Error::Limit(LimitError::Duration { .. })),
+        "{err:?}"
+    );
+    // The message names the keyword and what to raise it to (the walk lasts 22.67 s).
+    let msg = err.to_string();
+    assert!(
+        msg.contains("max_duration = 5 s") && msg.contains("at least 22.67"),
+        "{msg}"
+    );
 }

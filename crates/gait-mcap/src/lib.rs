@@ -203,7 +203,7 @@ pub fn write_pattern_to<W: Write + Seek>(
     };
 
     for k in 0..pattern.len() {
-        let t = pattern.t[k];
+        let t = pattern.t()[k];
         let ns = nanoseconds(t)?;
         let stamp = time(ns);
         if k == 0 {
@@ -232,7 +232,7 @@ pub fn write_pattern_to<W: Write + Seek>(
         write(topics::COM, k, ns, &point3(c.x, c.y, c.z))?;
         let [zx, zy] = pattern.zmp_multibody[k];
         write(topics::ZMP, k, ns, &point3(zx, zy, 0.0))?;
-        let [rx, ry] = pattern.zmp_reference[k];
+        let [rx, ry] = pattern.zmp_reference()[k];
         write(topics::ZMP_REFERENCE, k, ns, &point3(rx, ry, 0.0))?;
     }
     mcap.finish()?;
@@ -258,10 +258,10 @@ fn check_pattern(pattern: &Pattern, robot: &Robot) -> Result<(), Error> {
         ("v", pattern.v.len(), n * model.nv()),
         ("a", pattern.a.len(), n * model.nv()),
         ("com", pattern.com.len(), n),
-        ("zmp_reference", pattern.zmp_reference.len(), n),
+        ("zmp_reference", pattern.zmp_reference().len(), n),
         ("zmp_multibody", pattern.zmp_multibody.len(), n),
-        ("left_foot", pattern.left_foot.len(), n),
-        ("right_foot", pattern.right_foot.len(), n),
+        ("left_foot", pattern.left_foot().len(), n),
+        ("right_foot", pattern.right_foot().len(), n),
         ("phase", pattern.phase().len(), n),
     ];
     for (name, got, expected) in sizes {
@@ -271,13 +271,13 @@ fn check_pattern(pattern: &Pattern, robot: &Robot) -> Result<(), Error> {
             )));
         }
     }
-    let finite = pattern.t.iter().all(|x| x.is_finite())
+    let finite = pattern.t().iter().all(|x| x.is_finite())
         && pattern.q.iter().all(|x| x.is_finite())
         && pattern.v.iter().all(|x| x.is_finite())
         && pattern.a.iter().all(|x| x.is_finite())
         && pattern.com.iter().all(|c| c.iter().all(|x| x.is_finite()))
         && pattern
-            .zmp_reference
+            .zmp_reference()
             .iter()
             .flatten()
             .all(|x| x.is_finite())
@@ -493,7 +493,7 @@ impl Scene {
         });
         let c = pattern.com[k];
         let [zx, zy] = pattern.zmp_multibody[k];
-        let [rx, ry] = pattern.zmp_reference[k];
+        let [rx, ry] = pattern.zmp_reference()[k];
         let sphere = |x: f64, y: f64, z: f64, d: f64, col: Value| json!({ "pose": pose(x, y, z), "size": point3(d, d, d), "color": col });
         let com_drop = json!({
             "type": 0,
@@ -536,8 +536,8 @@ fn support_polygon(pattern: &Pattern, k: usize, (length, width): (f64, f64)) -> 
         ]
     };
     let (l, r) = (
-        corners(&pattern.left_foot[k]),
-        corners(&pattern.right_foot[k]),
+        corners(&pattern.left_foot()[k]),
+        corners(&pattern.right_foot()[k]),
     );
     match pattern.phase()[k] {
         Phase::LeftSupport => l.to_vec(),

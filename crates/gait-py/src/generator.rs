@@ -1,15 +1,15 @@
 //! `gait.Generator`: the two-stage generator for one robot.
 //!
-//! The core generator holds its buffers, so it sits behind a mutex: calls on one `Generator`
-//! run one at a time, calls on different generators run in parallel (the GIL is released
-//! while generating). A failed call leaves the core generator ready for the next one; should
-//! a call ever panic (a bug), the poisoned generator is rebuilt from its configuration.
+//! The core generator is immutable and `Sync` (`gait_core::generator`): the binding shares it
+//! in an `Arc`, and every call runs with a workspace of its own, taken from a small pool and
+//! given back after (the pool's lock is held only to take or return one, never during the
+//! work). Calls on one `Generator` therefore run in parallel (the GIL is released while
+//! generating). A call that panics (a bug) drops its workspace; nothing is left poisoned.
 
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::{Arc, Mutex};
 
 use gait_core::filter::FilterConfig;
-use gait_core::generator::{Generator as CoreGenerator, GeneratorConfig};
-use gait_core::robot::Robot as CoreRobot;
+use gait_core::generator::{Generator as CoreGenerator, GeneratorConfig, Workspace};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -20,35 +20,16 @@ use crate::pattern::Pattern;
 use crate::regen::{connection_from, ConnectionPoint};
 use crate::robot::Robot;
 
-/// Most samples a generator is sized for (`max_duration / dt`).
-const MAX_SAMPLES: usize = 100_000;
-
-/// Most steps of a command (`max_steps`).
-const MAX_STEPS: usize = 10_000;
+/// Workspaces kept for reuse: one per thread that calls at once is enough for a few threads;
+/// more are made on demand and dropped when the pool is full.
+const POOL: usize = 4;
 
 /// The generator of walking patterns for one robot.
 #[pyclass(frozen, module = "gait", name = "Generator")]
 pub struct Generator {
     robot: Py<Robot>,
-    config: GeneratorConfig,
-    inner: Mutex<CoreGenerator>,
-}
-
-/// Locks `inner`, rebuilding the generator if a panic poisoned it.
-fn lock<'a>(
-    inner: &'a Mutex<CoreGenerator>,
-    robot: &Arc<CoreRobot>,
-    config: GeneratorConfig,
-) -> Result<MutexGuard<'a, CoreGenerator>, GaitPyError> {
-    match inner.lock() {
-        Ok(guard) => Ok(guard),
-        Err(poisoned) => {
-            let mut guard = poisoned.into_inner();
-            *guard = CoreGenerator::with_shared(Arc::clone(robot), config)?;
-            inner.clear_poison();
-            Ok(guard)
-        }
-    }
+    inner: Arc<CoreGenerator>,
+    pool: Mutex<Vec<Workspace>>,
 }
 
 impl Generator {
@@ -56,14 +37,29 @@ impl Generator {
     pub fn with_core<R: Send>(
         &self,
         py: Python<'_>,
-        f: impl FnOnce(&mut CoreGenerator) -> Result<R, GaitPyError> + Send,
+        f: impl FnOnce(&CoreGenerator) -> Result<R, GaitPyError> + Send,
     ) -> Result<R, GaitPyError> {
-        let robot = Arc::clone(&self.robot.get().inner);
-        let config = self.config;
-        let inner = &self.inner;
+        let inner = &*self.inner;
+        py.detach(move || f(inner))
+    }
+
+    /// Runs `f` on the core generator and a workspace of the pool, with the GIL released.
+    pub fn with_workspace<R: Send>(
+        &self,
+        py: Python<'_>,
+        f: impl FnOnce(&CoreGenerator, &mut Workspace) -> Result<R, GaitPyError> + Send,
+    ) -> Result<R, GaitPyError> {
+        let (inner, pool) = (&*self.inner, &self.pool);
         py.detach(move || {
-            let mut generator = lock(inner, &robot, config)?;
-            f(&mut generator)
+            let taken = pool.lock().ok().and_then(|mut p| p.pop());
+            let mut ws = taken.unwrap_or_else(|| inner.new_workspace());
+            let result = f(inner, &mut ws);
+            if let Ok(mut p) = pool.lock() {
+                if p.len() < POOL {
+                    p.push(ws);
+                }
+            }
+            result
         })
     }
 
@@ -72,7 +68,9 @@ impl Generator {
         self.robot.clone_ref(py)
     }
 
-    /// The core pattern of `pattern`, which must be a `gait.Pattern` of this generator's robot.
+    /// The core pattern of `pattern`, which must be a `gait.Pattern`. Whether this generator
+    /// made it (the same robot and configuration) the core checks by the pattern's generator
+    /// identity.
     fn own_pattern(
         &self,
         context: &str,
@@ -84,19 +82,18 @@ impl Generator {
                 describe(pattern)
             ))
         })?;
-        let pattern = pattern.get();
-        let (own, theirs) = (&self.robot.get().inner, &pattern.robot.get().inner);
-        if !Arc::ptr_eq(own, theirs)
-            && (own.description().name != theirs.description().name
-                || own.model().nq() != theirs.model().nq())
-        {
-            return Err(parameter_error(format!(
-                "{context}: the pattern is for robot '{}', this generator for '{}'",
-                theirs.description().name,
-                own.description().name
-            )));
-        }
-        Ok(Arc::clone(&pattern.inner))
+        Ok(Arc::clone(&pattern.get().inner))
+    }
+
+    /// The core command of `command`, which must be a `gait.WalkCommand`.
+    fn command(context: &str, command: &Bound<'_, PyAny>) -> PyResult<gait_core::command::Command> {
+        let walk = command.cast::<WalkCommand>().map_err(|_| {
+            parameter_error(format!(
+                "{context}: command must be a gait.WalkCommand, got {}",
+                describe(command)
+            ))
+        })?;
+        Ok(walk.get().inner.clone().into())
     }
 }
 
@@ -185,58 +182,27 @@ impl Generator {
             strict: boolean_or(C, "strict", strict, d.strict)?,
             swing_limits: d.swing_limits,
         };
-        if config.filter.max_passes > 100 {
-            return Err(parameter_error(format!(
-                "{C}: max_passes = {} is invalid; expected 0 (stage 1 only) to 100 filter passes",
-                config.filter.max_passes
-            )));
-        }
-        if config.max_steps > MAX_STEPS {
-            return Err(parameter_error(format!(
-                "{C}: max_steps = {} is invalid; expected at most {MAX_STEPS}",
-                config.max_steps
-            )));
-        }
-        // Buffers are sized for the longest pattern at construction (a few kB per sample); a
-        // size the allocator cannot serve would abort the interpreter, so refuse it here.
-        let samples = config.max_duration / config.dt;
-        if config.dt > 0.0 && config.max_duration > 0.0 && samples > MAX_SAMPLES as f64 {
-            return Err(parameter_error(format!(
-                "{C}: max_duration / dt = {samples:.0} samples is more than the {MAX_SAMPLES} \
-                 a generator holds; shorten max_duration or raise dt"
-            )));
-        }
+        // The core checks every limit (GeneratorConfig::MAX_SAMPLES, MAX_STEPS,
+        // FilterConfig::MAX_PASSES, the range of dt) before it allocates anything.
         let shared = Arc::clone(&robot.get().inner);
         let inner = py
             .detach(move || CoreGenerator::with_shared(shared, config))
-            .map_err(GaitPyError::from)?;
+            .map_err(|e| core_error(C, e))?;
         Ok(Generator {
             robot: robot.clone().unbind(),
-            config,
-            inner: Mutex::new(inner),
+            inner: Arc::new(inner),
+            pool: Mutex::new(Vec::with_capacity(POOL)),
         })
     }
 
     /// Generates the pattern of `command` (stage 1, then the dynamics filter). The GIL is
     /// released while it runs.
     fn generate(&self, py: Python<'_>, command: &Bound<'_, PyAny>) -> PyResult<Pattern> {
-        let command = command
-            .cast::<WalkCommand>()
-            .map_err(|_| {
-                parameter_error(format!(
-                    "Generator.generate: command must be a gait.WalkCommand, got {}",
-                    describe(command)
-                ))
-            })?
-            .get()
-            .inner
-            .clone();
-        let robot = Arc::clone(&self.robot.get().inner);
-        let config = self.config;
-        let inner = &self.inner;
-        let pattern = py.detach(move || -> Result<_, GaitPyError> {
-            let mut generator = lock(inner, &robot, config)?;
-            Ok(generator.generate(&command)?)
+        let command = Self::command("Generator.generate", command)?;
+        let pattern = self.with_workspace(py, move |g, ws| {
+            let mut pattern = g.new_pattern();
+            g.generate_into(ws, &command, &mut pattern)?;
+            Ok(pattern)
         })?;
         Pattern::new(py, pattern, self.robot.clone_ref(py))
     }
@@ -254,19 +220,13 @@ impl Generator {
         const C: &str = "Generator.regenerate";
         let old = self.own_pattern(C, pattern)?;
         let at = connection_from(C, at)?;
-        let command = command
-            .cast::<WalkCommand>()
-            .map_err(|_| {
-                parameter_error(format!(
-                    "{C}: command must be a gait.WalkCommand, got {}",
-                    describe(command)
-                ))
-            })?
-            .get()
-            .inner
-            .clone();
+        let command = Self::command(C, command)?;
         let pattern = self
-            .with_core(py, move |g| Ok(g.regenerate(&old, at, &command)?))
+            .with_workspace(py, move |g, ws| {
+                let mut pattern = g.new_pattern();
+                g.regenerate_into(ws, &old, at, &command, &mut pattern)?;
+                Ok(pattern)
+            })
             .map_err(|e| core_error(C, e.0))?;
         Pattern::new(py, pattern, self.robot.clone_ref(py))
     }
@@ -298,7 +258,7 @@ impl Generator {
     /// The configuration as keyword arguments: `Generator(robot, **g.config)` is a copy.
     #[getter]
     fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let c = &self.config;
+        let c = self.inner.config();
         let d = PyDict::new(py);
         d.set_item("dt", c.dt)?;
         d.set_item("swing_height", c.swing_height)?;
@@ -323,11 +283,11 @@ impl Generator {
     /// Sampling period (s).
     #[getter]
     fn dt(&self) -> f64 {
-        self.config.dt
+        self.inner.config().dt
     }
 
     fn __repr__(&self) -> String {
-        let c = &self.config;
+        let c = self.inner.config();
         format!(
             "Generator('{}', dt={}, tolerance={}, max_passes={}, strict={})",
             self.robot.get().inner.description().name,

@@ -138,7 +138,7 @@ impl Pattern {
             .call_method1("array", (PyList::new(py, names)?, "<U6"))?;
         phase.getattr("flags")?.setattr("writeable", false)?;
         let arrays = Arrays {
-            t: array1(py, &inner.t)?.into_any().unbind(),
+            t: array1(py, inner.t())?.into_any().unbind(),
             q: array2(py, &inner.q, inner.nq)?.into_any().unbind(),
             v: array2(py, &inner.v, inner.nv)?.into_any().unbind(),
             a: array2(py, &inner.a, inner.nv)?.into_any().unbind(),
@@ -147,11 +147,11 @@ impl Pattern {
             waist: points3(py, &inner.waist)?.into_any().unbind(),
             waist_velocity: points3(py, &inner.waist_velocity)?.into_any().unbind(),
             waist_acceleration: points3(py, &inner.waist_acceleration)?.into_any().unbind(),
-            left_foot: points3(py, &inner.left_foot)?.into_any().unbind(),
-            right_foot: points3(py, &inner.right_foot)?.into_any().unbind(),
+            left_foot: points3(py, inner.left_foot())?.into_any().unbind(),
+            right_foot: points3(py, inner.right_foot())?.into_any().unbind(),
             left_hand: points3(py, &inner.left_hand)?.into_any().unbind(),
             right_hand: points3(py, &inner.right_hand)?.into_any().unbind(),
-            zmp_reference: points2(py, &inner.zmp_reference)?.into_any().unbind(),
+            zmp_reference: points2(py, inner.zmp_reference())?.into_any().unbind(),
             zmp_multibody: points2(py, &inner.zmp_multibody)?.into_any().unbind(),
             zmp_passes: zmp_passes.into_any().unbind(),
             phase: phase.unbind(),
@@ -397,7 +397,7 @@ impl Pattern {
 
     fn __repr__(&self) -> String {
         let p = &self.inner;
-        let duration = match (p.t.first(), p.t.last()) {
+        let duration = match (p.t().first(), p.t().last()) {
             (Some(a), Some(b)) => b - a,
             _ => 0.0,
         };

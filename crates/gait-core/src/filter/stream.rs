@@ -14,13 +14,14 @@
 
 use super::{
     lipm_cart, CartState, DynamicsFilter, Evaluations, FilterError, FilterInput, FilterOutput,
-    Pass1, PassStats, PreviewState, PreviewSum, Run,
+    FilterStart, FilterWorkspace, Pass1, PassStats, PreviewState, PreviewSum, Run,
 };
 use crate::multibody::{Model, WholeBody, WholeBodyData};
 use crate::preview::{windowed_preview, PreviewGains};
+use crate::regen::join::dense_after_join;
 
 /// A correction pass's servo between samples.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Servo {
     /// Controller states (cart-table correction and error integral).
     x: PreviewState,
@@ -38,7 +39,7 @@ struct Servo {
 }
 
 /// The state of a streamed run, its buffers sized at construction.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub(super) struct Stream {
     pub(super) active: bool,
     /// Samples of the run.
@@ -102,13 +103,14 @@ impl DynamicsFilter {
     /// start from rest, no filter pass (`max_passes == 0`), the infinite-horizon preview sum,
     /// or a thinned pass 1 that would be the last pass.
     pub fn stream_start(
-        &mut self,
+        &self,
+        ws: &mut FilterWorkspace,
         input: &FilterInput<'_>,
-        start: super::FilterStart<'_>,
+        start: FilterStart<'_>,
         out: &mut FilterOutput,
     ) -> Result<(), FilterError> {
-        self.stream.active = false;
-        let n = self.check_input(input, out)?;
+        ws.stream.active = false;
+        let n = self.check_input(ws, input, out)?;
         if start.from_rest {
             return Err(refused(
                 "FilterStart::from_rest",
@@ -142,9 +144,9 @@ impl DynamicsFilter {
         out.passes.clear();
         out.correction_gains.clear();
         out.converged = false;
-        self.pass1_feedforward(input, n)?;
-        let dense = self.dense_after_join(&start, n);
-        let st = &mut self.stream;
+        self.pass1_feedforward(ws, input, n)?;
+        let dense = dense_after_join(&start, self.gains.config().dt, n);
+        let st = &mut ws.stream;
         st.servos.clear();
         for c in &start.corrections[..passes - 1] {
             st.servos.push(Servo {
@@ -158,7 +160,7 @@ impl DynamicsFilter {
             });
             out.correction_gains.push(c.gain);
         }
-        let window = self.join_fix[0].jerks.len();
+        let window = self.join_fix[0].window();
         st.fix = if self.config.join_fix && n > window {
             window
         } else {
@@ -189,7 +191,8 @@ impl DynamicsFilter {
     /// failure ([`FilterError::AtSample`]), which ends the run.
     #[allow(clippy::too_many_arguments)]
     pub fn stream_advance(
-        &mut self,
+        &self,
+        ws: &mut FilterWorkspace,
         model: &Model,
         whole_body: &WholeBody,
         wd: &mut WholeBodyData,
@@ -198,7 +201,7 @@ impl DynamicsFilter {
         goal: usize,
         mut on_state: impl FnMut(usize, &WholeBodyData),
     ) -> Result<usize, FilterError> {
-        if !self.stream.active {
+        if !ws.stream.active {
             return Err(refused(
                 "streamed run",
                 f64::NAN,
@@ -211,21 +214,22 @@ impl DynamicsFilter {
             wd,
             input,
         };
-        let result = self.advance(run, out, goal, &mut on_state);
-        if !matches!(result, Ok(done) if done < self.stream.n) {
-            self.stream.active = false;
+        let result = self.advance(ws, run, out, goal, &mut on_state);
+        if !matches!(result, Ok(done) if done < ws.stream.n) {
+            ws.stream.active = false;
         }
         result
     }
 
     fn advance(
-        &mut self,
+        &self,
+        ws: &mut FilterWorkspace,
         run: &mut Run<'_, '_>,
         out: &mut FilterOutput,
         goal: usize,
         on_state: &mut impl FnMut(usize, &WholeBodyData),
     ) -> Result<usize, FilterError> {
-        let (n, passes, fix) = (self.stream.n, self.stream.passes, self.stream.fix);
+        let (n, passes, fix) = (ws.stream.n, ws.stream.passes, ws.stream.fix);
         super::SizeError::check("streamed run's samples", n, run.input.zmp_reference.len())?;
         super::SizeError::check("streamed run's samples", n, out.len)?;
         // How far each pass must be final: pass p final up to k needs its servo up to
@@ -245,53 +249,55 @@ impl DynamicsFilter {
             };
         }
         // Pass 1 (and pass 0 beside it).
-        let mut p1 = self.stream.pass1;
+        let mut p1 = ws.stream.pass1;
         if p1.k == 0 {
             run.wd.reset_seeds(run.whole_body);
         }
-        let dense = self.stream.dense;
+        let dense = ws.stream.dense;
         let thin1 = (thin(1), dense);
         while p1.ev.done < need[1] {
             let k = p1.k;
-            if let Some(mut ev) = self.stream.pass0 {
+            if let Some(mut ev) = ws.stream.pass0 {
                 [out.cart_x[k], out.cart_y[k]] = lipm_cart(run.input, k);
                 self.pass_zmp(run, out, (0, k), (false, 0), &mut ev, &mut |_, _| {})?;
-                self.stream.pass0 = Some(ev);
+                ws.stream.pass0 = Some(ev);
             }
             let mut record = |k: usize, wd: &WholeBodyData| {
                 if passes == 1 {
                     on_state(k, wd);
                 }
             };
-            let step = self.pass1_step(run, out, &mut p1, thin1, &mut record);
-            self.stream.pass1 = p1;
+            let step = self.pass1_step(ws, run, out, &mut p1, thin1, &mut record);
+            ws.stream.pass1 = p1;
             step?;
         }
         // The correction passes, each as far as the next needs.
         for (p, &need_p) in need.iter().enumerate().take(passes + 1).skip(2) {
-            let mut s = self.stream.servos[p - 2];
+            let mut s = ws.stream.servos[p - 2];
             while s.ev.done < need_p {
                 let k = s.next;
                 if k == 0 && fix > 0 {
                     for j in 0..=fix {
-                        let c = self.servo_step(out, p, &mut s, j);
-                        (self.stream.fixed_x[j], self.stream.fixed_y[j]) = (c[0], c[1]);
+                        let c = self.servo_step(ws, out, p, &mut s, j);
+                        (ws.stream.fixed_x[j], ws.stream.fixed_y[j]) = (c[0], c[1]);
                     }
-                    let base = (p - 2) * self.stream.capacity;
-                    let st = &mut self.stream;
+                    let base = (p - 2) * ws.stream.capacity;
+                    let (st, [jx, jy]) = (&mut ws.stream, &mut ws.join);
                     self.join_fix[0].apply(
+                        jx,
                         &st.targets_x[base..base + fix + 1],
                         &mut st.fixed_x[..fix + 1],
                     );
                     self.join_fix[1].apply(
+                        jy,
                         &st.targets_y[base..base + fix + 1],
                         &mut st.fixed_y[..fix + 1],
                     );
                 }
                 let c = if fix > 0 && k <= fix {
-                    [self.stream.fixed_x[k], self.stream.fixed_y[k]]
+                    [ws.stream.fixed_x[k], ws.stream.fixed_y[k]]
                 } else {
-                    self.servo_step(out, p, &mut s, k)
+                    self.servo_step(ws, out, p, &mut s, k)
                 };
                 let last = p == passes;
                 let mut record = |k: usize, wd: &WholeBodyData| {
@@ -300,6 +306,7 @@ impl DynamicsFilter {
                     }
                 };
                 let step = self.correction_step(
+                    ws,
                     run,
                     out,
                     (p, k),
@@ -310,15 +317,15 @@ impl DynamicsFilter {
                 );
                 step?;
                 s.next += 1;
-                self.stream.servos[p - 2] = s;
+                ws.stream.servos[p - 2] = s;
             }
         }
         let done = match passes {
             1 => p1.ev.done,
-            p => self.stream.servos[p - 2].ev.done,
+            p => ws.stream.servos[p - 2].ev.done,
         };
         if done == n {
-            self.finish_stream(out);
+            self.finish_stream(ws, out);
         }
         Ok(done)
     }
@@ -326,22 +333,23 @@ impl DynamicsFilter {
     /// The servo of correction pass `p` at sample `k` (its targets extended as its preview
     /// window needs; pass `p - 1` is final that far).
     fn servo_step(
-        &mut self,
+        &self,
+        ws: &mut FilterWorkspace,
         out: &FilterOutput,
         p: usize,
         s: &mut Servo,
         k: usize,
     ) -> [CartState; 2] {
-        let st = &mut self.stream;
+        let (st, sc) = (&mut ws.stream, &ws.scratch);
         let n = st.n;
         let horizon = self.gains.n_preview();
         let base = (p - 2) * st.capacity;
-        let prev = (p - 1) * out.capacity;
+        let prev = (p - 1) * out.capacity();
         let end = (k + horizon).min(n - 1);
         while s.targets <= end {
             let j = s.targets;
-            let (r, z) = (self.scratch.reference_x[j], out.zmp_passes[prev + j]);
-            let r_y = self.scratch.reference_y[j];
+            let (r, z) = (sc.reference_x[j], out.zmp_passes[prev + j]);
+            let r_y = sc.reference_y[j];
             st.targets_x[base + j] = (r - z[0]) / s.gain[0];
             st.targets_y[base + j] = (r_y - z[1]) / s.gain[1];
             s.targets += 1;
@@ -359,8 +367,8 @@ impl DynamicsFilter {
     }
 
     /// The streamed run's statistics into `out`.
-    fn finish_stream(&mut self, out: &mut FilterOutput) {
-        let st = &mut self.stream;
+    fn finish_stream(&self, ws: &mut FilterWorkspace, out: &mut FilterOutput) {
+        let st = &mut ws.stream;
         out.passes.push(match st.pass0 {
             Some(ev) => ev.stats(),
             None => PassStats {

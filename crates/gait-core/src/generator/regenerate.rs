@@ -1,11 +1,13 @@
 //! [`Generator::regenerate_into`]: a new pattern joined to an old one at a connection (paper
 //! section 5; the semantics are in [`crate::regen`]).
 
-use super::{filter_input, Generator, Pattern, Recorder, Streaming};
-use crate::filter::{CorrectionStart, FilterStart};
+use super::generate::{filter_input, Recorder};
+use super::{Generator, Pattern, Streaming, Workspace};
+use crate::command::Command;
+use crate::filter::FilterStart;
 use crate::regen::{Connection, ConnectionPoint, RegenError};
-use crate::stage1::{Phase, PivotSegment, Side, Stage1State, WalkCommand};
-use crate::{Error, SizeError};
+use crate::stage1::{Phase, PivotSegment, Side, Stage1Plan, Stage1State};
+use crate::Error;
 
 /// The ZMP of the pivot segment running at `t` (the last one starting at or before it).
 fn pivot_at(segments: &[PivotSegment], t: f64) -> Option<f64> {
@@ -18,41 +20,35 @@ fn pivot_at(segments: &[PivotSegment], t: f64) -> Option<f64> {
 
 impl Generator {
     /// Resolves `at` on `old`: the connection sample (the nearest sample to the connection
-    /// time), the foot in the air, the step in progress. Checks that `old` matches this
-    /// generator and that the connection falls in a single support of the walk.
+    /// time), the foot in the air, the step in progress. Checks that `old` was made by this
+    /// generator (its [`super::GeneratorId`]: the same robot and configuration) and is whole,
+    /// and that the connection falls in a single support of the walk.
+    ///
+    /// # Errors
+    /// [`RegenError::OtherGenerator`] for a pattern of another robot or configuration,
+    /// [`RegenError::Incompatible`] for one whose arrays do not fit together, and the
+    /// connection's errors.
     pub fn connection_point(
         &self,
         old: &Pattern,
         at: Connection,
     ) -> Result<ConnectionPoint, RegenError> {
+        if old.generator != self.identity {
+            return Err(RegenError::OtherGenerator {
+                pattern: old.generator.0,
+                generator: self.identity.0,
+            });
+        }
         let n = old.len();
         let model = self.robot.model();
         let plan = &old.stage1;
-        let consistent = n > 0
+        let consistent = old.is_whole()
             && old.dt == self.config.dt
             && old.nq == model.nq()
             && old.nv == model.nv()
-            && plan.len() == n
-            && old.q.len() == n * old.nq
-            && old.v.len() == n * old.nv
-            && old.a.len() == n * old.nv
-            && old.preview_x.len() == n
-            && old.preview_y.len() == n
-            && old.waist.len() == n
-            && old.waist_velocity.len() == n
-            && old.waist_acceleration.len() == n
-            && old.com.len() == n
-            && old.left_hand.len() == n
-            && old.right_hand.len() == n
-            && old.zmp_reference.len() == n
-            && old.zmp_multibody.len() == n
-            && !old.passes.is_empty()
-            && old.zmp_passes.len() == n * old.passes.len()
             && old.passes.len() <= self.config.filter.max_passes + 1
             // a stage-1-only pattern (pass 0 alone) has no filter states to continue
-            && (old.passes.len() >= 2) == (self.config.filter.max_passes >= 1)
-            && old.corrections_x.len() == n * old.correction_gains.len()
-            && old.corrections_y.len() == n * old.correction_gains.len();
+            && (old.passes.len() >= 2) == (self.config.filter.max_passes >= 1);
         if !consistent {
             return Err(RegenError::Incompatible {
                 what: "sampling period, model size or array lengths",
@@ -82,13 +78,13 @@ impl Generator {
         if time < 0.0 {
             return Err(RegenError::BeforeStart { time });
         }
-        let duration = old.t[n - 1];
+        let duration = old.t()[n - 1];
         let k = (time / old.dt).round();
         if k >= n as f64 {
             return Err(RegenError::AfterEnd { time, duration });
         }
         let k = k as usize;
-        let t_c = old.t[k];
+        let t_c = old.t()[k];
         let swing = match plan.phase[k] {
             Phase::LeftSupport => Side::Right,
             Phase::RightSupport => Side::Left,
@@ -121,14 +117,16 @@ impl Generator {
 
     /// Regenerates `old` from the connection `at` with `new_command` (allocating a new
     /// pattern; see [`Generator::regenerate_into`]).
+    #[must_use = "the regenerated pattern is the result"]
     pub fn regenerate(
-        &mut self,
+        &self,
         old: &Pattern,
         at: Connection,
-        new_command: &WalkCommand,
+        new_command: &Command,
     ) -> Result<Pattern, Error> {
+        let mut ws = self.new_workspace();
         let mut pattern = self.new_pattern();
-        self.regenerate_into(old, at, new_command, &mut pattern)?;
+        self.regenerate_into(&mut ws, old, at, new_command, &mut pattern)?;
         Ok(pattern)
     }
 
@@ -142,20 +140,22 @@ impl Generator {
     /// filtered over the regenerated samples only (stage 2, from the old final waist state
     /// and pass-1 error integral at `k_c`). [`Pattern::passes`] are the statistics of samples
     /// `k_c..`. Allocation-free when `pattern` came from [`Generator::new_pattern`] and the
-    /// joined walk fits [`super::GeneratorConfig::max_steps`] and `max_duration`.
+    /// joined walk fits [`super::GeneratorConfig::max_steps`] and `max_duration`; `ws` and
+    /// `pattern` from [`Generator::new_workspace`] and [`Generator::new_pattern`].
     ///
     /// # Errors
     /// [`Error::Regen`] when the connection or the new command is infeasible (with the
-    /// reason), [`Error::Size`] when the joined walk does not fit the buffers, and the
-    /// filter's errors.
+    /// reason) or `old` is another generator's, [`Error::Limit`] when the joined walk does
+    /// not fit the buffers, and the filter's errors.
     pub fn regenerate_into(
-        &mut self,
+        &self,
+        ws: &mut Workspace,
         old: &Pattern,
         at: Connection,
-        new_command: &WalkCommand,
+        new_command: &Command,
         pattern: &mut Pattern,
     ) -> Result<(), Error> {
-        self.regenerate_with(old, at, new_command, pattern, false)
+        self.regenerate_with(ws, old, at, new_command, pattern, false)
     }
 
     /// Starts a streamed regeneration of `old` from `at` into `pattern`, and returns once
@@ -169,7 +169,7 @@ impl Generator {
     /// per pass. The finished pattern is
     /// [`Generator::regenerate_into`]'s to round-off, with the passes the old pattern had
     /// (no more are added if the tolerance is missed). Until it is finished, only the
-    /// arrays [`Pattern::ready`] names are whole; any other call on this generator that
+    /// arrays [`Pattern::ready`] names are whole; any other call with this workspace that
     /// generates abandons it. Allocation-free as [`Generator::regenerate_into`].
     ///
     /// # Errors
@@ -177,15 +177,16 @@ impl Generator {
     /// configuration a streamed run does not support (no filter pass, the infinite-horizon
     /// preview sum, a thinned pass 1 as the last pass).
     pub fn regenerate_start(
-        &mut self,
+        &self,
+        ws: &mut Workspace,
         old: &Pattern,
         at: Connection,
-        new_command: &WalkCommand,
+        new_command: &Command,
         pattern: &mut Pattern,
         until: usize,
     ) -> Result<usize, Error> {
-        self.regenerate_with(old, at, new_command, pattern, true)?;
-        self.regenerate_until(old, pattern, until)
+        self.regenerate_with(ws, old, at, new_command, pattern, true)?;
+        self.regenerate_until(ws, old, pattern, until)
     }
 
     /// Continues the streamed regeneration of `old` into `pattern` until samples `..until`
@@ -198,19 +199,21 @@ impl Generator {
     /// `pattern` are not its own; a sample's failure ([`crate::filter::FilterError::AtSample`]), which ends
     /// it; with [`super::GeneratorConfig::strict`], [`crate::filter::FilterError::NotConverged`] at the end.
     pub fn regenerate_until(
-        &mut self,
+        &self,
+        ws: &mut Workspace,
         old: &Pattern,
         pattern: &mut Pattern,
         until: usize,
     ) -> Result<usize, Error> {
-        let Some(run) = self.streaming else {
+        self.check_workspace(ws)?;
+        let Some(run) = ws.streaming else {
             return Err(RegenError::Incompatible {
                 what: "no streamed regeneration under way (Generator::regenerate_start)",
             }
             .into());
         };
         let k0 = run.connection.sample;
-        let n = self.plan.len();
+        let n = ws.plan.len();
         if old.len() != run.old_len
             || pattern.len() != k0 + n
             || pattern.connection.map(|c| c.sample) != Some(k0)
@@ -220,21 +223,22 @@ impl Generator {
             }
             .into());
         }
-        let input = filter_input(&self.plan, &self.soles);
+        let input = filter_input(&ws.plan, &ws.soles);
         let mut record = Recorder::new(pattern, k0, self.hands, self.whole_body.reduced_model());
         let advanced = self.filter.stream_advance(
+            &mut ws.filter,
             self.robot.model(),
             &self.whole_body,
-            &mut self.wd,
+            &mut ws.wd,
             &input,
-            &mut self.out,
+            &mut ws.out,
             until.saturating_sub(k0).max(1),
             |k, wd| record.record(k, wd),
         );
         let done = match advanced {
             Ok(done) => done,
             Err(e) => {
-                self.streaming = None;
+                ws.streaming = None;
                 return Err(e.into());
             }
         };
@@ -242,10 +246,8 @@ impl Generator {
         if done < n {
             return Ok(pattern.ready);
         }
-        self.streaming = None;
-        let plan = std::mem::take(&mut self.plan);
-        let finished = self.finish_pattern(&plan, pattern, Some((old, k0)));
-        self.plan = plan;
+        ws.streaming = None;
+        let finished = self.finish_pattern(ws, &ws.plan, pattern, Some((old, k0)));
         pattern.connection = Some(run.connection);
         finished.map(|_| pattern.ready)
     }
@@ -253,24 +255,24 @@ impl Generator {
     /// [`Generator::regenerate_into`], or with `streamed` the start of
     /// [`Generator::regenerate_start`] (nothing filtered yet).
     fn regenerate_with(
-        &mut self,
+        &self,
+        ws: &mut Workspace,
         old: &Pattern,
         at: Connection,
-        new_command: &WalkCommand,
+        new_command: &Command,
         pattern: &mut Pattern,
         streamed: bool,
     ) -> Result<(), Error> {
-        self.streaming = None;
+        self.check_workspace(ws)?;
+        ws.streaming = None;
         let cp = self.connection_point(old, at)?;
-        let steps = cp.step + new_command.steps.len();
-        if new_command.steps.len() > self.config.max_steps || steps > self.config.max_steps {
-            return Err(SizeError {
-                name: "steps of the joined walk (GeneratorConfig::max_steps)",
-                expected: self.config.max_steps,
-                got: steps,
-            }
-            .into());
-        }
+        let new_command = new_command.walk();
+        self.check_steps(
+            new_command
+                .steps
+                .len()
+                .max(cp.step + new_command.steps.len()),
+        )?;
         let k = cp.sample;
         let p = &old.stage1;
         let (swing_position, swing_velocity, swing_acceleration) = match cp.swing {
@@ -297,8 +299,8 @@ impl Generator {
             swing_velocity,
             swing_acceleration,
         };
-        let mut plan = std::mem::take(&mut self.plan);
-        let mut corrections = std::mem::take(&mut self.corrections);
+        let mut plan = std::mem::take(&mut ws.plan);
+        let mut corrections = std::mem::take(&mut ws.corrections);
         let result = self
             .planner
             .plan_from_state_into(&state, new_command, &mut plan)
@@ -312,52 +314,40 @@ impl Generator {
                 }
                 // Paper 5.2: every pass continues the old pass of its rank from its state at
                 // k_c, so the final waist keeps position, velocity and acceleration there.
-                let m = old.len();
-                corrections.clear();
-                for (q, gain) in old.correction_gains.iter().enumerate() {
-                    corrections.push(CorrectionStart {
-                        x: old.corrections_x[q * m + k],
-                        y: old.corrections_y[q * m + k],
-                        gain: *gain,
-                    });
-                }
-                let start = FilterStart {
-                    x: old.preview_x[k],
-                    y: old.preview_y[k],
-                    from_rest: false,
-                    corrections: &corrections,
-                };
-                let filtered = if streamed {
-                    self.stream_plan(&plan, start, pattern, old, cp)
-                } else {
-                    self.filter_plan(&plan, start, pattern, Some((old, k)))
-                };
+                let start = old.filter_states.start_at(k, old.len(), &mut corrections);
                 pattern
                     .stage1
                     .join_from(&old.stage1, &plan, k, cp.support_footstep, cp.step);
+                let filtered = if streamed {
+                    self.stream_plan(ws, &plan, start, pattern, old, cp)
+                } else {
+                    self.filter_plan(ws, &plan, start, pattern, Some((old, k)))
+                };
                 pattern.connection = Some(cp);
                 filtered
             });
-        self.plan = plan;
-        self.corrections = corrections;
+        ws.plan = plan;
+        ws.corrections = corrections;
         result
     }
 
     /// Prepares `pattern` for a streamed run of `plan` joined to `old` at `cp` and starts it.
     fn stream_plan(
-        &mut self,
-        plan: &crate::stage1::Stage1Plan,
+        &self,
+        ws: &mut Workspace,
+        plan: &Stage1Plan,
         start: FilterStart<'_>,
         pattern: &mut Pattern,
         old: &Pattern,
         cp: ConnectionPoint,
     ) -> Result<(), Error> {
         let prefix = Some((old, cp.sample));
-        self.prepare_pattern(plan, pattern, prefix)?;
+        self.prepare_pattern(ws, plan, pattern, prefix)?;
         pattern.ready = cp.sample;
-        let input = filter_input(plan, &self.soles);
-        self.filter.stream_start(&input, start, &mut self.out)?;
-        self.streaming = Some(Streaming {
+        let input = filter_input(plan, &ws.soles);
+        self.filter
+            .stream_start(&mut ws.filter, &input, start, &mut ws.out)?;
+        ws.streaming = Some(Streaming {
             connection: cp,
             old_len: old.len(),
         });

@@ -26,7 +26,7 @@ pub fn scenario(name: &str) -> Scenario {
 /// Every array of `new` before sample `k` equals `old`'s, bit for bit.
 pub fn assert_prefix_identical(old: &Pattern, new: &Pattern, k: usize) {
     let (nq, nv) = (old.nq, old.nv);
-    assert_eq!(&new.t[..k], &old.t[..k], "t");
+    assert_eq!(&new.t()[..k], &old.t()[..k], "t");
     assert_eq!(&new.q[..k * nq], &old.q[..k * nq], "q");
     assert_eq!(&new.v[..k * nv], &old.v[..k * nv], "v");
     assert_eq!(&new.a[..k * nv], &old.a[..k * nv], "a");
@@ -40,15 +40,13 @@ pub fn assert_prefix_identical(old: &Pattern, new: &Pattern, k: usize) {
         waist_velocity,
         waist_acceleration,
         com,
-        left_foot,
-        right_foot,
         left_hand,
         right_hand,
-        zmp_reference,
-        zmp_multibody,
-        preview_x,
-        preview_y
+        zmp_multibody
     );
+    let (fs_new, fs_old) = (&new.filter_states, &old.filter_states);
+    assert_eq!(&fs_new.pass1_x[..k], &fs_old.pass1_x[..k], "pass1_x");
+    assert_eq!(&fs_new.pass1_y[..k], &fs_old.pass1_y[..k], "pass1_y");
     macro_rules! same_plan {
         ($($f:ident),*) => {$(
             assert_eq!(&new.stage1.$f[..k], &old.stage1.$f[..k], stringify!($f));

@@ -21,9 +21,9 @@
 //! * **Stage 2** filters the regenerated samples only (paper 5.2: "the initial value of the
 //!   state vector ... at the connection point, obtained from the Preview Controller when
 //!   generating the original pattern"). Every pass continues the old pass of the same rank:
-//!   pass 1 from its state at `k_c` ([`crate::generator::Pattern::preview_x`]: cart state and
+//!   pass 1 from its state at `k_c` ([`crate::regen::FilterStates::pass1_x`]: cart state and
 //!   error integral), each correction pass `p >= 2` from its own state there
-//!   ([`crate::generator::Pattern::corrections_x`]) with the old pass's response gain, extra
+//!   ([`crate::regen::FilterStates::corrections_x`]) with the old pass's response gain, extra
 //!   passes from zero; at least as many passes run as the old pattern had. The final waist
 //!   (pass 1 plus the corrections) is then the old one at `k_c` in position, velocity and
 //!   acceleration, and a regeneration with the command the old pattern was already walking
@@ -45,6 +45,10 @@
 //! * Only the LIPM state, the feet and the filter states are continued: the command of the
 //!   old pattern is not needed, but a regeneration cannot change the past (a connection in a
 //!   double support, when the pendulum changes support, is refused).
+
+pub mod join;
+
+pub use join::{CorrectionStart, FilterStart, FilterStates};
 
 use crate::stage1::{PlanError, Side};
 use thiserror::Error;
@@ -137,6 +141,15 @@ pub enum RegenError {
     Incompatible {
         /// What differs.
         what: &'static str,
+    },
+    /// The old pattern was made by another generator: another robot (even one with the same
+    /// joint names and sizes) or another configuration ([`crate::generator::GeneratorId`]).
+    #[error("the old pattern was made by another generator (identity {pattern:016x}, this generator {generator:016x}): another robot model or configuration; regenerate with the generator that made it")]
+    OtherGenerator {
+        /// The pattern's generator identity.
+        pattern: u64,
+        /// This generator's identity.
+        generator: u64,
     },
     /// Too little time is left for the swing foot to reach its new landing: the new first
     /// step's touchdown comes less than the minimum swing time after the connection.

@@ -1,0 +1,344 @@
+//! [`Generator::generate_into`]: stage 1, then the dynamics filter, into a pattern; and the
+//! filling of a pattern from the filter's output, shared with the regeneration.
+
+use super::{sole_reference, Generator, LimitError, Pattern, Workspace};
+use crate::command::Command;
+use crate::filter::{FilterError, FilterInput, FilterStart};
+use crate::math::Vec3;
+use crate::multibody::{BodyReference, Model, Pose3, WholeBodyData};
+use crate::preview::PreviewState;
+use crate::stage1::Stage1Plan;
+use crate::Error;
+
+impl Generator {
+    /// Generates the pattern of `command` (allocating a workspace and a pattern; see
+    /// [`Generator::generate_into`]).
+    #[must_use = "the pattern is the result"]
+    pub fn generate(&self, command: &Command) -> Result<Pattern, Error> {
+        let mut ws = self.new_workspace();
+        let mut pattern = self.new_pattern();
+        self.generate_into(&mut ws, command, &mut pattern)?;
+        Ok(pattern)
+    }
+
+    /// Runs stage 1 and stage 2 for `command` and fills `pattern`, with the buffers of `ws`.
+    /// Allocation-free when `ws` and `pattern` came from [`Generator::new_workspace`] and
+    /// [`Generator::new_pattern`] and the command fits [`super::GeneratorConfig::max_steps`]
+    /// and [`super::GeneratorConfig::max_duration`].
+    ///
+    /// # Errors
+    /// [`Error::Limit`] for a command longer than the buffers (with the limit to raise), the
+    /// planner's and the filter's errors; with [`super::GeneratorConfig::strict`],
+    /// [`FilterError::NotConverged`].
+    pub fn generate_into(
+        &self,
+        ws: &mut Workspace,
+        command: &Command,
+        pattern: &mut Pattern,
+    ) -> Result<(), Error> {
+        self.check_workspace(ws)?;
+        ws.streaming = None;
+        let walk = command.walk();
+        self.check_steps(walk.steps.len())?;
+        let mut plan = std::mem::take(&mut ws.plan);
+        let result = self.planner.plan_into(walk, &mut plan);
+        let result = result.map_err(Error::from).and_then(|_| {
+            let start = self.filter.start_at_rest(&plan.com[0]);
+            self.filter_plan(ws, &plan, start, pattern, None)
+        });
+        ws.plan = plan;
+        result
+    }
+
+    /// `steps` fit [`super::GeneratorConfig::max_steps`].
+    pub(super) fn check_steps(&self, steps: usize) -> Result<(), Error> {
+        if steps > self.config.max_steps {
+            return Err(LimitError::Steps {
+                steps,
+                max_steps: self.config.max_steps,
+            }
+            .into());
+        }
+        Ok(())
+    }
+
+    /// Stage 2 over a stage-1 plan, from the filter state `start`, into `pattern`.
+    ///
+    /// With `prefix = Some((old, k0))` the plan covers samples `k0..` of a regenerated walk:
+    /// samples `0..k0` of every array are copied from `old`, the filter runs over the plan's
+    /// samples only and fills samples `k0..`; [`Pattern::stage1`] must already be the joined
+    /// plan (the caller joins the two). [`Pattern::zmp_of_pass`]`(p)` before `k0` holds
+    /// `old`'s pass `p` (its last pass if it had fewer).
+    pub(super) fn filter_plan(
+        &self,
+        ws: &mut Workspace,
+        plan: &Stage1Plan,
+        start: FilterStart<'_>,
+        pattern: &mut Pattern,
+        prefix: Option<(&Pattern, usize)>,
+    ) -> Result<(), Error> {
+        ws.streaming = None;
+        let k0 = self.prepare_pattern(ws, plan, pattern, prefix)?;
+        let input = filter_input(plan, &ws.soles);
+        let mut record = Recorder::new(pattern, k0, self.hands, self.whole_body.reduced_model());
+        self.filter.run_into(
+            &mut ws.filter,
+            self.robot.model(),
+            &self.whole_body,
+            &mut ws.wd,
+            &input,
+            start,
+            &mut ws.out,
+            |k, wd| record.record(k, wd),
+        )?;
+        self.finish_pattern(ws, plan, pattern, prefix)
+    }
+
+    /// Sizes `pattern` for `plan` (after `k0` samples of `old` with a prefix), copies the
+    /// prefix's states, fills the arrays that come from the plan alone, sets the sole
+    /// references, and returns `k0`.
+    pub(super) fn prepare_pattern(
+        &self,
+        ws: &mut Workspace,
+        plan: &Stage1Plan,
+        pattern: &mut Pattern,
+        prefix: Option<(&Pattern, usize)>,
+    ) -> Result<usize, Error> {
+        let n = plan.len();
+        let k0 = prefix.map_or(0, |(_, k0)| k0);
+        let total = k0 + n;
+        if total > self.capacity {
+            let dt = self.config.dt;
+            return Err(LimitError::Duration {
+                samples: total,
+                capacity: self.capacity,
+                duration: (total - 1) as f64 * dt,
+                dt,
+                max_duration: self.config.max_duration,
+            }
+            .into());
+        }
+        for k in 0..n {
+            ws.soles[0][k] = sole_reference(
+                &plan.left_foot[k],
+                &plan.left_foot_vel[k],
+                &plan.left_foot_acc[k],
+            );
+            ws.soles[1][k] = sole_reference(
+                &plan.right_foot[k],
+                &plan.right_foot_vel[k],
+                &plan.right_foot_acc[k],
+            );
+        }
+        let model = self.robot.model();
+        let (nq, nv) = (model.nq(), model.nv());
+        pattern.dt = self.config.dt;
+        pattern.nq = nq;
+        pattern.nv = nv;
+        pattern.generator = self.identity;
+        pattern.ready = 0;
+        pattern.q.resize(total * nq, 0.0);
+        pattern.v.resize(total * nv, 0.0);
+        pattern.a.resize(total * nv, 0.0);
+        pattern.com.resize(total, Vec3::zeros());
+        pattern.left_hand.resize(total, Vec3::zeros());
+        pattern.right_hand.resize(total, Vec3::zeros());
+        if let Some((old, k0)) = prefix {
+            pattern.q[..k0 * nq].copy_from_slice(&old.q[..k0 * nq]);
+            pattern.v[..k0 * nv].copy_from_slice(&old.v[..k0 * nv]);
+            pattern.a[..k0 * nv].copy_from_slice(&old.a[..k0 * nv]);
+            pattern.com[..k0].copy_from_slice(&old.com[..k0]);
+            pattern.left_hand[..k0].copy_from_slice(&old.left_hand[..k0]);
+            pattern.right_hand[..k0].copy_from_slice(&old.right_hand[..k0]);
+        } else {
+            // The arrays that come from the plan alone: the plan itself.
+            pattern.stage1.clone_from(plan);
+        }
+        Ok(k0)
+    }
+
+    /// Fills the rest of `pattern` from the filter's output once every sample is final.
+    pub(super) fn finish_pattern(
+        &self,
+        ws: &Workspace,
+        plan: &Stage1Plan,
+        pattern: &mut Pattern,
+        prefix: Option<(&Pattern, usize)>,
+    ) -> Result<(), Error> {
+        let n = plan.len();
+        let k0 = prefix.map_or(0, |(_, k0)| k0);
+        let out = &ws.out;
+        let old = prefix.map(|(old, _)| old);
+        pattern.zmp_multibody.clear();
+        pattern
+            .zmp_multibody
+            .extend_from_slice(head(old, k0, |o| &o.zmp_multibody));
+        pattern.zmp_multibody.extend_from_slice(out.zmp_final());
+        pattern.zmp_passes.clear();
+        for p in 0..out.passes.len() {
+            if let Some(o) = old {
+                let last = o.passes.len().saturating_sub(1);
+                pattern
+                    .zmp_passes
+                    .extend_from_slice(&o.zmp_of_pass(p.min(last))[..k0]);
+            }
+            pattern.zmp_passes.extend_from_slice(out.zmp_of_pass(p));
+        }
+        pattern.passes.clear();
+        pattern.passes.extend_from_slice(&out.passes);
+        pattern.converged = out.converged;
+        let offset = *self.filter.waist_offset();
+        pattern.waist.clear();
+        pattern.waist_velocity.clear();
+        pattern.waist_acceleration.clear();
+        pattern.waist.extend_from_slice(head(old, k0, |o| &o.waist));
+        pattern
+            .waist_velocity
+            .extend_from_slice(head(old, k0, |o| &o.waist_velocity));
+        pattern
+            .waist_acceleration
+            .extend_from_slice(head(old, k0, |o| &o.waist_acceleration));
+        for k in 0..n {
+            let (cx, cy) = (out.cart_x[k], out.cart_y[k]);
+            pattern
+                .waist
+                .push(Vec3::new(cx[0] + offset.x, cy[0] + offset.y, offset.z));
+            pattern.waist_velocity.push(Vec3::new(cx[1], cy[1], 0.0));
+            pattern
+                .waist_acceleration
+                .push(Vec3::new(cx[2], cy[2], 0.0));
+        }
+        if self.hands.is_none() {
+            pattern.left_hand.copy_from_slice(&pattern.waist);
+            pattern.right_hand.copy_from_slice(&pattern.waist);
+        }
+        let states = &mut pattern.filter_states;
+        let old_states = old.map(|o| &o.filter_states);
+        states.pass1_x.clear();
+        states
+            .pass1_x
+            .extend_from_slice(old_states.map_or(&[][..], |o| &o.pass1_x[..k0]));
+        states.pass1_x.extend_from_slice(&out.start_x[..n]);
+        states.pass1_y.clear();
+        states
+            .pass1_y
+            .extend_from_slice(old_states.map_or(&[][..], |o| &o.pass1_y[..k0]));
+        states.pass1_y.extend_from_slice(&out.start_y[..n]);
+        states.corrections_x.clear();
+        states.corrections_y.clear();
+        for q in 0..out.correction_gains.len() {
+            if let Some(o) = old {
+                // Before the connection: the old pass of this rank, zero if it had none.
+                let (m, os) = (o.len(), &o.filter_states);
+                if q < os.correction_gains.len() {
+                    let r = q * m..q * m + k0;
+                    states
+                        .corrections_x
+                        .extend_from_slice(&os.corrections_x[r.clone()]);
+                    states.corrections_y.extend_from_slice(&os.corrections_y[r]);
+                } else {
+                    let zero = std::iter::repeat(PreviewState::default()).take(k0);
+                    states.corrections_x.extend(zero.clone());
+                    states.corrections_y.extend(zero);
+                }
+            }
+            let (cx, cy) = out.corrections_of_pass(q + 2);
+            states.corrections_x.extend_from_slice(cx);
+            states.corrections_y.extend_from_slice(cy);
+        }
+        states.correction_gains.clear();
+        states
+            .correction_gains
+            .extend_from_slice(&out.correction_gains);
+        pattern.connection = None;
+        pattern.ready = k0 + n;
+        if self.config.strict && !out.converged {
+            let last = out.passes.last().copied().unwrap_or_default();
+            return Err(FilterError::NotConverged {
+                passes: out.passes.len() - 1,
+                max_error: last.max_error,
+                tolerance: self.config.filter.tolerance,
+            }
+            .into());
+        }
+        Ok(())
+    }
+}
+
+/// The first `k0` entries of an `old` array (none without a prefix).
+fn head<'a, T>(old: Option<&'a Pattern>, k0: usize, f: impl Fn(&'a Pattern) -> &'a [T]) -> &'a [T] {
+    old.map_or(&[], |o| &f(o)[..k0])
+}
+
+/// The filter's input for `plan` with the sole references `soles`.
+pub(super) fn filter_input<'a>(
+    plan: &'a Stage1Plan,
+    soles: &'a [Vec<BodyReference>; 2],
+) -> FilterInput<'a> {
+    let n = plan.len();
+    FilterInput {
+        t0: plan.t.first().copied().unwrap_or(0.0),
+        zmp_reference: &plan.zmp_ref,
+        com: &plan.com,
+        com_velocity: &plan.com_vel,
+        com_acceleration: &plan.com_acc,
+        left_sole: &soles[0][..n],
+        right_sole: &soles[1][..n],
+    }
+}
+
+/// Writes a sample's whole-body state into a pattern (`q`, `v`, `a`, CoM, hands), at sample
+/// `k0 + k` for the filter's sample `k`.
+pub(super) struct Recorder<'a> {
+    q: &'a mut [f64],
+    v: &'a mut [f64],
+    a: &'a mut [f64],
+    com: &'a mut [Vec3],
+    left_hand: &'a mut [Vec3],
+    right_hand: &'a mut [Vec3],
+    k0: usize,
+    hands: Option<[usize; 2]>,
+    reduced: &'a Model,
+}
+
+impl<'a> Recorder<'a> {
+    pub(super) fn new(
+        pattern: &'a mut Pattern,
+        k0: usize,
+        hands: Option<[usize; 2]>,
+        reduced: &'a Model,
+    ) -> Self {
+        Recorder {
+            q: &mut pattern.q,
+            v: &mut pattern.v,
+            a: &mut pattern.a,
+            com: &mut pattern.com,
+            left_hand: &mut pattern.left_hand,
+            right_hand: &mut pattern.right_hand,
+            k0,
+            hands,
+            reduced,
+        }
+    }
+
+    pub(super) fn record(&mut self, k: usize, wd: &WholeBodyData) {
+        let k = self.k0 + k;
+        let (q, v, a) = (wd.q(), wd.v(), wd.a());
+        let (nq, nv) = (q.len(), v.len());
+        self.q[k * nq..(k + 1) * nq].copy_from_slice(q);
+        self.v[k * nv..(k + 1) * nv].copy_from_slice(v);
+        self.a[k * nv..(k + 1) * nv].copy_from_slice(a);
+        let data = wd.data();
+        self.com[k] = data.com().position;
+        if let Some([l, r]) = self.hands {
+            self.left_hand[k] = frame_position(self.reduced, data.world_from_bodies(), l);
+            self.right_hand[k] = frame_position(self.reduced, data.world_from_bodies(), r);
+        }
+    }
+}
+
+fn frame_position(model: &Model, world_from_body: &[Pose3], frame: usize) -> Vec3 {
+    let f = &model.frames[frame];
+    let origin = nalgebra::Point3::from(f.body_from_frame.translation.vector);
+    world_from_body[f.body].transform_point(&origin).coords
+}

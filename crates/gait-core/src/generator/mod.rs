@@ -1,0 +1,307 @@
+//! The generator: stage 1 and stage 2 together, from a command to the final pattern.
+//!
+//! As the multibody algorithms split a `Model` from its `Data`, the generator splits what is
+//! fixed from what is written: a [`Generator`] (the robot, the configuration, the stage-1
+//! planner, the filter's gains and the robot's response model, all computed once in
+//! [`Generator::new`], immutable and `Sync` after) and a [`Workspace`] (every buffer and
+//! stream state a generation writes, sized once by [`Generator::new_workspace`]). The
+//! algorithms are methods on `&Generator` that take the workspace and the output:
+//! [`Generator::generate_into`]`(&mut workspace, &command, &mut pattern)`. They are methods
+//! rather than free functions because a generator is the one type they all start from: the
+//! method reads as the paper's "the generator generates", needs no import per algorithm, and
+//! `Generator::generate_into(&generator, ...)` is the free-function form of the same call.
+//! One generator serves any number of threads, each with its own workspace.
+//!
+//! ```no_run
+//! use gait_core::command::WalkCommand;
+//! use gait_core::generator::{Generator, GeneratorConfig};
+//! use gait_core::robot::Robot;
+//!
+//! let robot = Robot::load("models/gaitbot.toml")?;
+//! let generator = Generator::new(&robot, GeneratorConfig::default())?;
+//! let (mut workspace, mut pattern) = (generator.new_workspace(), generator.new_pattern());
+//! let command = WalkCommand::uniform(14, 0.15, 0.19, 0.082).into();
+//! generator.generate_into(&mut workspace, &command, &mut pattern)?; // allocation-free
+//! println!("{:?}", pattern.passes);
+//! # Ok::<(), gait_core::Error>(())
+//! ```
+
+use std::sync::Arc;
+
+use crate::filter::{
+    CorrectionStart, DynamicsFilter, FilterOutput, FilterWorkspace, ResponseModel,
+};
+use crate::math::{Iso3, Vec3};
+use crate::multibody::{
+    center_of_mass, BodyReference, Data, LegChain, Side, WholeBody, WholeBodyData,
+};
+use crate::regen::ConnectionPoint;
+use crate::robot::{ModelError, Robot};
+use crate::stage1::{Planner, Stage1Config, Stage1Plan, StepLimits};
+use crate::Error;
+use nalgebra::{Translation3, UnitQuaternion};
+
+mod config;
+mod generate;
+mod identity;
+mod pattern;
+mod regenerate;
+
+pub use config::{GeneratorConfig, LimitError};
+pub use identity::GeneratorId;
+pub use pattern::Pattern;
+
+/// The generator of walking patterns for one robot and configuration: immutable after
+/// [`Generator::new`] and `Sync`, so one generator (in an `Arc`) serves a [`Workspace`] per
+/// thread. Construction allocates; generating into a workspace and a pattern does not.
+#[derive(Debug, Clone)]
+pub struct Generator {
+    robot: Arc<Robot>,
+    config: GeneratorConfig,
+    planner: Planner,
+    filter: DynamicsFilter,
+    whole_body: WholeBody,
+    /// Hand frames (left, right), if any.
+    hands: Option<[usize; 2]>,
+    capacity: usize,
+    identity: GeneratorId,
+}
+
+/// Every buffer and stream state a [`Generator`]'s algorithms write, sized once by
+/// [`Generator::new_workspace`] and never resized. A workspace belongs to the generator that
+/// made it (checked on every call).
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    /// Whole-body scratch of the filter's evaluations (IK seeds, kinematics).
+    wd: WholeBodyData,
+    /// Stage-1 plan of the current call (of the regenerated part, for a regeneration).
+    plan: Stage1Plan,
+    /// Sole references of every sample, left then right (the filter's input).
+    soles: [Vec<BodyReference>; 2],
+    /// The filter's buffers.
+    filter: FilterWorkspace,
+    /// The filter's output.
+    out: FilterOutput,
+    /// Starts of the correction passes of a regeneration.
+    corrections: Vec<CorrectionStart>,
+    /// The streamed regeneration under way ([`Generator::regenerate_start`]).
+    streaming: Option<Streaming>,
+    /// The generator it was sized for.
+    generator: GeneratorId,
+}
+
+/// A streamed regeneration under way: where its pattern joins the old one, and the old
+/// pattern's length (to recognise it).
+#[derive(Debug, Clone, Copy)]
+struct Streaming {
+    connection: ConnectionPoint,
+    old_len: usize,
+}
+
+fn sole_reference(p: &Vec3, v: &Vec3, a: &Vec3) -> BodyReference {
+    BodyReference {
+        pose: Iso3::from_parts(Translation3::from(*p), UnitQuaternion::identity()),
+        linear_velocity: *v,
+        angular_velocity: Vec3::zeros(),
+        linear_acceleration: *a,
+        angular_acceleration: Vec3::zeros(),
+    }
+}
+
+impl Generator {
+    /// A generator for `robot` (cloned into an `Arc`; see [`Generator::with_shared`]).
+    pub fn new(robot: &Robot, config: GeneratorConfig) -> Result<Self, Error> {
+        Self::with_shared(Arc::new(robot.clone()), config)
+    }
+
+    /// A generator for a shared `robot`: checks the configuration, computes the stage-1
+    /// planner, the nominal posture's waist offset, the robot's response model and the
+    /// filter's gains. Allocates; nothing is computed or changed after.
+    ///
+    /// # Errors
+    /// [`Error::Limit`] for a parameter out of the generator's range (named, with the range
+    /// in numbers), the stages' parameter errors, and [`Error::Model`] for a nominal posture
+    /// the legs cannot take.
+    pub fn with_shared(robot: Arc<Robot>, config: GeneratorConfig) -> Result<Self, Error> {
+        let model = robot.model();
+        let desc = robot.description();
+        let capacity = config.validate(desc.nominal.com_height)?;
+        config.filter.validate(config.dt)?;
+        let stage1 = Stage1Config {
+            com_height: desc.nominal.com_height,
+            dt: config.dt,
+            sole_length: desc.feet.sole_length,
+            sole_width: desc.feet.sole_width,
+            foot_separation: desc.nominal.foot_separation,
+            swing_height: config.swing_height,
+            double_support: config.double_support,
+            zmp_filter_window: config.zmp_filter_window,
+            rest_time: config.rest_time,
+            swing_limits: config.swing_limits,
+            limits: StepLimits {
+                max_stride: desc.limits.max_stride,
+                min_step_width: desc.limits.min_step_width,
+                max_step_width: desc.limits.max_step_width,
+            },
+            ..Stage1Config::default()
+        };
+        let planner = Planner::new(stage1)?;
+        let left = LegChain::new(
+            model,
+            Side::Left,
+            robot.left_leg_joints(),
+            robot.left_sole_frame(),
+        )?;
+        let right = LegChain::new(
+            model,
+            Side::Right,
+            robot.right_leg_joints(),
+            robot.right_sole_frame(),
+        )?;
+        let nominal = robot.nominal_joint_positions();
+        let whole_body = WholeBody::new(model, left, right, &nominal).map_err(invalid_nominal)?;
+        let waist_offset = nominal_waist_offset(&robot)?;
+        let preview = config.filter.preview(config.dt, desc.nominal.com_height);
+        // The response model about the standing posture (the soles at rest, side by side).
+        let mut wd = WholeBodyData::new(model, &whole_body);
+        let half = 0.5 * desc.nominal.foot_separation;
+        let standing =
+            |y: f64| sole_reference(&Vec3::new(0.0, y, 0.0), &Vec3::zeros(), &Vec3::zeros());
+        let response = ResponseModel::measure(
+            model,
+            &whole_body,
+            &mut wd,
+            &waist_offset,
+            preview.gravity,
+            &standing(half),
+            &standing(-half),
+        )?;
+        let filter = DynamicsFilter::new(
+            config.filter,
+            config.dt,
+            desc.nominal.com_height,
+            waist_offset,
+            capacity,
+            response,
+        )?;
+        let hands = robot.hand_frames();
+        let identity = GeneratorId::of(&robot, &config);
+        Ok(Generator {
+            config,
+            planner,
+            filter,
+            whole_body,
+            hands,
+            capacity,
+            identity,
+            robot,
+        })
+    }
+
+    /// A workspace sized for this generator (allocates).
+    pub fn new_workspace(&self) -> Workspace {
+        let model = self.robot.model();
+        let capacity = self.capacity;
+        let standing = sole_reference(&Vec3::zeros(), &Vec3::zeros(), &Vec3::zeros());
+        let passes = self.config.filter.max_passes;
+        Workspace {
+            wd: WholeBodyData::new(model, &self.whole_body),
+            plan: Stage1Plan::with_capacity(capacity, self.config.max_steps + 4),
+            soles: [vec![standing; capacity], vec![standing; capacity]],
+            filter: self.filter.new_workspace(),
+            out: FilterOutput::new(capacity, passes),
+            corrections: Vec::with_capacity(passes),
+            streaming: None,
+            generator: self.identity,
+        }
+    }
+
+    /// A pattern with buffers sized for this generator (allocates).
+    pub fn new_pattern(&self) -> Pattern {
+        let m = self.robot.model();
+        Pattern::with_capacity(
+            self.capacity,
+            self.config.max_steps + 4,
+            self.config.filter.max_passes,
+            (m.nq(), m.nv()),
+            self.identity,
+        )
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The shared robot.
+    pub fn shared_robot(&self) -> &Arc<Robot> {
+        &self.robot
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &GeneratorConfig {
+        &self.config
+    }
+
+    /// The dynamics filter (its gains, response model and waist offset).
+    pub fn filter(&self) -> &DynamicsFilter {
+        &self.filter
+    }
+
+    /// Samples a pattern may have at most.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// The generator's identity: its robot and configuration ([`GeneratorId`]).
+    pub fn identity(&self) -> GeneratorId {
+        self.identity
+    }
+
+    /// `ws` is this generator's (made by [`Generator::new_workspace`] of this or an equal
+    /// generator).
+    fn check_workspace(&self, ws: &Workspace) -> Result<(), Error> {
+        if ws.generator != self.identity {
+            return Err(crate::regen::RegenError::Incompatible {
+                what: "the workspace was made by another generator (Generator::new_workspace)",
+            }
+            .into());
+        }
+        Ok(())
+    }
+}
+
+fn invalid_nominal(e: crate::multibody::MultibodyError) -> Error {
+    Error::Model(ModelError::InvalidDescription {
+        field: "nominal.joints".into(),
+        reason: e.to_string(),
+    })
+}
+
+/// The waist's offset from the CoM in the nominal posture (horizontal), with the waist height
+/// above the soles as `z`: [`Robot::nominal_configuration`] stands the robot with the sole
+/// midpoint at the origin, so the base position there is that offset plus the CoM.
+fn nominal_waist_offset(robot: &Robot) -> Result<Vec3, Error> {
+    let model = robot.model();
+    let q = robot.nominal_configuration().map_err(invalid_nominal)?;
+    let zeros = vec![0.0; model.nv()];
+    let mut data = Data::new(model);
+    let com = center_of_mass(model, &mut data, &q, &zeros, &zeros)
+        .map_err(invalid_nominal)?
+        .position;
+    Ok(Vec3::new(q[0] - com.x, q[1] - com.y, q[2]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Generator;
+
+    /// One generator serves several threads: it is `Sync` (and `Send`), with nothing a
+    /// generation writes inside it.
+    #[test]
+    fn the_generator_is_sync() {
+        fn sync<T: Sync + Send>() {}
+        sync::<Generator>();
+        sync::<super::Workspace>();
+    }
+}
