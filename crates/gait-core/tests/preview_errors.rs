@@ -84,7 +84,9 @@ mod preview {
     }
 
     /// Qe = 0: the error integrator is not weighted, there is no stabilising solution (the
-    /// closed loop keeps an eigenvalue at 1), also with Qx != 0.
+    /// closed loop keeps an eigenvalue at 1), also with Qx != 0. It is refused up front,
+    /// naming qe, before the Riccati iteration (which reported a NaN residual or a spectral
+    /// radius of 1 without naming the input).
     #[test]
     fn nothing_to_track_is_an_error() {
         for qx in [0.0, 1.0] {
@@ -93,14 +95,31 @@ mod preview {
                 ..PreviewConfig::default()
             }
             .with_qx_scalar(qx);
+            let e = PreviewGains::new(&c).expect_err("qe = 0");
             assert!(
-                matches!(
-                    PreviewGains::new(&c),
-                    Err(PreviewError::NotStabilizing { .. })
-                ),
-                "qx {qx}"
+                matches!(e, PreviewError::Parameter { name: "qe", .. }),
+                "qx {qx}: {e:?}"
+            );
+            assert!(
+                e.to_string().contains("qe = 0") && e.to_string().contains("> 0"),
+                "{e}"
             );
         }
+    }
+
+    /// The preview-sample limit is stated in numbers, and it is the constant the check uses.
+    #[test]
+    fn a_huge_horizon_names_the_limit_in_numbers() {
+        let c = PreviewConfig {
+            horizon: 1e9,
+            ..PreviewConfig::default()
+        };
+        let msg = PreviewGains::new(&c).expect_err("huge horizon").to_string();
+        let limit = PreviewConfig::MAX_PREVIEW_SAMPLES.to_string();
+        assert!(
+            msg.contains("horizon = 1000000000") && msg.contains(&limit),
+            "{msg}"
+        );
     }
 
     #[test]

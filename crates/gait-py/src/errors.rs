@@ -16,7 +16,9 @@
 //! ```
 //!
 //! The classes are made once at import with `type(name, bases, {})`, so that they can derive
-//! from both `GaitError` and the matching built-in exception.
+//! from both `GaitError` and the matching built-in exception (pyo3's `create_exception!` takes
+//! one base), and kept in a `PyOnceLock`: raising one reads the stored class, it does not look
+//! it up in the module by name.
 
 use gait_core::filter::FilterError;
 use gait_core::multibody::StateError;
@@ -26,6 +28,7 @@ use gait_core::scenario::ScenarioError;
 use gait_core::stage1::PlanError;
 use pyo3::exceptions::{PyException, PyFileNotFoundError, PyOSError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple, PyType};
 
 /// Names of the exception classes, in creation order, with their bases.
@@ -47,11 +50,28 @@ const HIERARCHY: &[(&str, &[&str])] = &[
     ("OutputError", &["GaitError", "OSError"]),
 ];
 
-/// Creates the exception classes and adds them to the module.
+/// The classes of [`HIERARCHY`], in its order, made once by [`register`].
+static CLASSES: PyOnceLock<Vec<Py<PyType>>> = PyOnceLock::new();
+
+/// Creates the exception classes (once per process) and adds them to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
-    let builtins = py.import("builtins")?;
-    let type_fn = builtins.getattr("type")?;
+    if CLASSES.get(py).is_none() {
+        let made = make_classes(py)?;
+        // Another initialisation may have made them first: the first set stays.
+        let _ = CLASSES.set(py, made);
+    }
+    if let Some(classes) = CLASSES.get(py) {
+        for ((name, _), cls) in HIERARCHY.iter().zip(classes) {
+            m.add(*name, cls.bind(py))?;
+        }
+    }
+    Ok(())
+}
+
+fn make_classes(py: Python<'_>) -> PyResult<Vec<Py<PyType>>> {
+    let type_fn = py.import("builtins")?.getattr("type")?;
+    let mut made: Vec<Py<PyType>> = Vec::with_capacity(HIERARCHY.len());
     for (name, bases) in HIERARCHY {
         let mut base_objs = Vec::with_capacity(bases.len());
         for base in bases.iter() {
@@ -60,27 +80,35 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
                 "ValueError" => py.get_type::<PyValueError>().into_any(),
                 "FileNotFoundError" => py.get_type::<PyFileNotFoundError>().into_any(),
                 "OSError" => py.get_type::<PyOSError>().into_any(),
-                local => m.getattr(local)?,
+                // HIERARCHY lists every base before its subclasses.
+                local => match index_of(local).and_then(|i| made.get(i)) {
+                    Some(cls) => cls.bind(py).clone().into_any(),
+                    None => return Err(pyo3::exceptions::PyRuntimeError::new_err(local)),
+                },
             };
             base_objs.push(obj);
         }
         let dict = PyDict::new(py);
         dict.set_item("__module__", "gait")?;
         let cls = type_fn.call1((*name, PyTuple::new(py, base_objs)?, dict))?;
-        m.add(*name, cls)?;
+        made.push(cls.cast_into::<PyType>()?.unbind());
     }
-    Ok(())
+    Ok(made)
 }
 
-/// An exception of class `name` (one of [`HIERARCHY`]) with `message`.
+/// The position of class `name` in [`HIERARCHY`].
+fn index_of(name: &str) -> Option<usize> {
+    HIERARCHY.iter().position(|(n, _)| *n == name)
+}
+
+/// An exception of class `name` (one of [`HIERARCHY`]; `GaitError` for another name, a bug
+/// of the binding) with `message`.
 pub fn raise(py: Python<'_>, name: &str, message: String) -> PyErr {
-    let cls = py
-        .import("gait._gait")
-        .and_then(|m| m.getattr(name))
-        .and_then(|c| c.cast_into::<PyType>().map_err(PyErr::from));
-    match cls {
-        Ok(cls) => PyErr::from_type(cls, message),
-        Err(e) => e,
+    let i = index_of(name).unwrap_or(0);
+    match CLASSES.get(py) {
+        Some(classes) => PyErr::from_type(classes[i].bind(py).clone(), message),
+        // The module was never initialised: no class to raise.
+        None => pyo3::exceptions::PyRuntimeError::new_err(message),
     }
 }
 
@@ -133,6 +161,7 @@ fn class_of(e: &gait_core::Error) -> &'static str {
         E::Filter(
             FilterError::Parameter { .. } | FilterError::Preview(_) | FilterError::Size(_),
         ) => "ParameterError",
+        E::Limit(_) => "ParameterError",
         E::Scenario(ScenarioError::Io { .. }) => "ScenarioNotFoundError",
         E::Scenario(_) => "InvalidScenarioError",
         // The same rule for regenerations: a connection outside the pattern (or not a number)
@@ -145,7 +174,8 @@ fn class_of(e: &gait_core::Error) -> &'static str {
             | RegenError::BeforeStart { .. }
             | RegenError::AfterEnd { .. }
             | RegenError::NoSuchStep { .. }
-            | RegenError::Incompatible { .. },
+            | RegenError::Incompatible { .. }
+            | RegenError::OtherGenerator { .. },
         ) => "ParameterError",
         E::Regen(_) => "PlanError",
         _ => "GaitError",

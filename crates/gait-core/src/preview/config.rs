@@ -17,7 +17,8 @@ pub struct PreviewConfig {
     pub com_height: f64,
     /// Gravity (m/s^2), `> 0`. Default [`GRAVITY`].
     pub gravity: f64,
-    /// Weight of the squared ZMP error, `>= 0`. Default 1.
+    /// Weight of the squared ZMP error, `> 0` (with 0 the error integrator is not weighed
+    /// and the Riccati equation has no stabilising solution). Default 1.
     pub qe: f64,
     /// Weight of the state increments `Δx = [Δc, Δc', Δc'']`, symmetric positive
     /// semidefinite. Default 0.
@@ -62,7 +63,7 @@ fn positive(name: &'static str, value: f64) -> Result<(), PreviewError> {
 
 impl PreviewConfig {
     /// Upper bound on the number of preview samples (guards against a huge allocation from a
-    /// mistyped horizon).
+    /// mistyped horizon). Its value is written out in [`PreviewConfig::validate`]'s message.
     pub const MAX_PREVIEW_SAMPLES: usize = 1_000_000;
 
     /// The default configuration with sample time `dt` (s) and CoM height `com_height` (m).
@@ -86,8 +87,12 @@ impl PreviewConfig {
         positive("com_height", self.com_height)?;
         positive("gravity", self.gravity)?;
         positive("r", self.r)?;
-        if !(self.qe.is_finite() && self.qe >= 0.0) {
-            return Err(bad("qe", self.qe, "a finite number >= 0"));
+        if !(self.qe.is_finite() && self.qe > 0.0) {
+            return Err(bad(
+                "qe",
+                self.qe,
+                "a finite weight > 0 of the ZMP error: with 0 nothing is tracked (no stabilising Riccati solution)",
+            ));
         }
         validate_qx(&self.qx)?;
         if !(self.horizon.is_finite() && self.horizon > 0.0) {
@@ -109,7 +114,7 @@ impl PreviewConfig {
             return Err(bad(
                 "horizon",
                 self.horizon,
-                "at most PreviewConfig::MAX_PREVIEW_SAMPLES preview samples",
+                "at most 1000000 preview samples (horizon / dt): lower the horizon or raise dt",
             ));
         }
         // `samples` is an integer in [1, MAX_PREVIEW_SAMPLES], so the cast is exact.
