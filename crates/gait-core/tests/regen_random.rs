@@ -1,6 +1,14 @@
 //! 200 random connection times with random commands: every result is continuous at its
 //! connection and equal to the old pattern before it, or a typed error that says why. No
 //! panic. A 6-step walk with the default filter (five passes) keeps the test short (~2 s).
+//!
+//! What is asserted beyond that: a connection the old pattern cannot take (before the
+//! start, after the end, in a double support, a step it does not have) is refused with
+//! exactly the error `connection_point` gives, and a command that swings the wrong foot with
+//! `SwingSide`; of the rest (a feasible connection, a random command), at least a quarter
+//! succeed; and the final-pass ZMP error over the regenerated parts has the median and
+//! worst case that `regen`'s documentation states (1.9 mm and 6.9 mm), true to their printed
+//! digit.
 
 mod regen_support;
 
@@ -25,6 +33,7 @@ fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
     let mut outcomes: BTreeMap<String, usize> = BTreeMap::new();
     let mut worst_jump: f64 = 0.0;
     let mut zmp_errors = Vec::new();
+    let mut feasible = 0;
     for case in 0..200 {
         // Mostly inside the walk, some before the start and after the end.
         let t = rng.random_range(-0.5..duration + 0.5);
@@ -53,13 +62,24 @@ fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
             steps[0].apex_offset = -rng.random_range(0.005..0.04);
         }
         // The swing side from the connection when there is one (else any: it must fail).
-        let first_swing = match g.connection_point(&old, at) {
+        let connection = g.connection_point(&old, at);
+        let first_swing = match connection {
             Ok(cp) if rng.random_bool(0.95) => cp.swing,
             Ok(cp) => cp.swing.other(),
             Err(_) => gait_core::stage1::Side::Right,
         };
         let command = WalkCommand { first_swing, steps }.into();
-        match g.regenerate_into(&mut ws, &old, at, &command, &mut pattern) {
+        let result = g.regenerate_into(&mut ws, &old, at, &command, &mut pattern);
+        // Refusals of the connection or the swing side are exactly those.
+        match (connection, &result) {
+            (Err(c), r) => assert_eq!(r, &Err(Error::Regen(c)), "case {case}"),
+            (Ok(cp), r) if cp.swing != first_swing => assert!(
+                matches!(r, Err(Error::Regen(RegenError::SwingSide { .. }))),
+                "case {case}: {r:?}"
+            ),
+            (Ok(_), _) => feasible += 1,
+        }
+        match result {
             Ok(()) => {
                 let k = pattern.connection.expect("regenerated").sample;
                 assert_prefix_identical(&old, &pattern, k);
@@ -105,8 +125,14 @@ fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
             (1e3 * worst.0, 1e3 * worst.1)
         );
     }
-    assert!(
-        outcomes.get("ok").copied().unwrap_or(0) >= 20,
-        "{outcomes:?}"
-    );
+    // Measured with this seed: 36 of 117 feasible cases succeed (31 %); the others are
+    // plans that do not exist from the state (the CoM would cross the foot, the direction
+    // reverses), swings too short or abrupt, and legs that cannot reach. A quarter leaves
+    // room for a few cases to change with a legitimate change of a planner limit.
+    let ok = outcomes.get("ok").copied().unwrap_or(0);
+    println!("{ok} of {feasible} regenerations with a feasible connection succeed");
+    assert!(4 * ok >= feasible && feasible >= 100, "{ok} of {feasible}: {outcomes:?}");
+    let median = zmp_errors[zmp_errors.len() / 2].0;
+    let worst = zmp_errors.last().expect("successes").0;
+    assert!(median < 1.95e-3 && worst < 6.95e-3, "median {median} m, worst {worst} m");
 }
