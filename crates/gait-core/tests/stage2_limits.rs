@@ -78,7 +78,7 @@ fn a_pattern_of_another_robot_is_not_regenerated() {
         matches!(err, Error::Regen(RegenError::OtherGenerator { .. })),
         "{err:?}"
     );
-    assert!(err.to_string().contains("another generator"), "{err}");
+    assert!(err.to_string().contains("another generator made it"), "{err}");
     assert_ne!(light.identity(), heavy.identity());
     light
         .regenerate(&old, at, &walk_on)

@@ -50,8 +50,8 @@ pub struct FilterConfig {
     /// the jerk). The last pass is evaluated at every sample, so the error reported for the
     /// pattern is exact; the thinned passes' statistics are over their evaluated samples and
     /// none of them ends the passes early: with a spacing the filter always runs
-    /// `max_passes` (which must be at least 2). What a spacing costs in accuracy and saves in
-    /// time is measured in BENCHMARKS.md.
+    /// `max_passes` (which must be at least 2). What a spacing costs in accuracy is measured in
+    /// docs/method.md, what it saves in time in BENCHMARKS.md.
     pub intermediate_spacing: f64,
 }
 

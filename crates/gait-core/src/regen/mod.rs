@@ -144,7 +144,7 @@ pub enum RegenError {
     },
     /// The old pattern was made by another generator: another robot (even one with the same
     /// joint names and sizes) or another configuration ([`crate::generator::GeneratorId`]).
-    #[error("the old pattern was made by another generator (identity {pattern:016x}, this generator {generator:016x}): another robot model or configuration; regenerate with the generator that made it")]
+    #[error("the old pattern does not match this generator: another generator made it (identity {pattern:016x}, this one {generator:016x}), with another robot model or configuration; regenerate with the generator that made it")]
     OtherGenerator {
         /// The pattern's generator identity.
         pattern: u64,
