@@ -242,9 +242,10 @@ class Generator:
     """The two-stage generator for one robot: LIPM stepping, then the dynamics filter
     (ZMP preview control with the multibody ZMP in the loop).
 
-    Construction computes the preview gains and sizes every buffer; ``generate`` releases the
-    GIL. Calls on one generator run one at a time; use one generator per thread to run in
-    parallel. A failed call leaves the generator usable.
+    Construction computes the preview gains and the robot's response model once; the
+    generator is immutable after. ``generate`` and ``regenerate`` release the GIL and each
+    run with a workspace of their own (from a small pool), so calls on one generator from
+    several threads run in parallel. A failed call leaves the generator usable.
     """
 
     def __new__(

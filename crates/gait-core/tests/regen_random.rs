@@ -131,8 +131,14 @@ fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
     // room for a few cases to change with a legitimate change of a planner limit.
     let ok = outcomes.get("ok").copied().unwrap_or(0);
     println!("{ok} of {feasible} regenerations with a feasible connection succeed");
-    assert!(4 * ok >= feasible && feasible >= 100, "{ok} of {feasible}: {outcomes:?}");
+    assert!(
+        4 * ok >= feasible && feasible >= 100,
+        "{ok} of {feasible}: {outcomes:?}"
+    );
     let median = zmp_errors[zmp_errors.len() / 2].0;
     let worst = zmp_errors.last().expect("successes").0;
-    assert!(median < 1.95e-3 && worst < 6.95e-3, "median {median} m, worst {worst} m");
+    assert!(
+        median < 1.95e-3 && worst < 6.95e-3,
+        "median {median} m, worst {worst} m"
+    );
 }

@@ -78,7 +78,10 @@ fn a_pattern_of_another_robot_is_not_regenerated() {
         matches!(err, Error::Regen(RegenError::OtherGenerator { .. })),
         "{err:?}"
     );
-    assert!(err.to_string().contains("another generator made it"), "{err}");
+    assert!(
+        err.to_string().contains("another generator made it"),
+        "{err}"
+    );
     assert_ne!(light.identity(), heavy.identity());
     light
         .regenerate(&old, at, &walk_on)
@@ -242,7 +245,8 @@ fn max_passes_has_one_limit() {
 /// message names them.
 #[test]
 fn preview_weights_are_checked_up_front() {
-    let cases: [(&str, fn(&mut FilterConfig, f64), &[f64]); 3] = [
+    type Case = (&'static str, fn(&mut FilterConfig, f64), &'static [f64]);
+    let cases: [Case; 3] = [
         ("qe", |f, v| f.qe = v, &[0.0, -1.0, f64::NAN, f64::INFINITY]),
         ("r", |f, v| f.r = v, &[0.0, -1e-6, f64::NAN, f64::INFINITY]),
         ("qx", |f, v| f.qx = v, &[-1.0, f64::NAN, f64::INFINITY]),

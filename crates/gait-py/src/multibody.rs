@@ -47,6 +47,11 @@ pub(crate) struct Input {
 /// are a `ParameterError`).
 pub(crate) fn input(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Input> {
     let py = obj.py();
+    if obj.is_none() {
+        return Err(parameter_error(format!(
+            "{name} must be a float64 array, got None"
+        )));
+    }
     if let Ok(dtype) = obj.getattr("dtype") {
         let kind: String = dtype.getattr("kind")?.extract()?;
         if !"biuf".contains(kind.as_str()) {

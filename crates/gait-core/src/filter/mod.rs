@@ -271,6 +271,7 @@ impl DynamicsFilter {
     }
 
     /// A workspace sized for this filter (allocates).
+    #[must_use]
     pub fn new_workspace(&self) -> FilterWorkspace {
         let capacity = self.capacity;
         let scratch = Scratch {

@@ -199,6 +199,7 @@ impl Generator {
     }
 
     /// A workspace sized for this generator (allocates).
+    #[must_use]
     pub fn new_workspace(&self) -> Workspace {
         let model = self.robot.model();
         let capacity = self.capacity;
@@ -217,6 +218,7 @@ impl Generator {
     }
 
     /// A pattern with buffers sized for this generator (allocates).
+    #[must_use]
     pub fn new_pattern(&self) -> Pattern {
         let m = self.robot.model();
         Pattern::with_capacity(
