@@ -446,3 +446,38 @@ fn a_pattern_longer_than_the_buffers_is_a_size_error() {
         "{msg}"
     );
 }
+
+/// One generator serves several threads at once (Model/Data: the generator is immutable, each
+/// thread has its own workspace): the patterns are bit-identical to a single thread's.
+#[test]
+fn one_generator_serves_two_threads_with_identical_results() {
+    let robot = gaitbot();
+    let generator = Generator::new(&robot, GeneratorConfig::default()).expect("generator");
+    let command = regular().into();
+    let alone = generator.generate(&command).expect("regular walk");
+    let patterns: Vec<Pattern> = std::thread::scope(|s| {
+        let workers: Vec<_> = (0..2)
+            .map(|_| {
+                s.spawn(|| {
+                    let mut ws = generator.new_workspace();
+                    let mut p = generator.new_pattern();
+                    for _ in 0..2 {
+                        generator
+                            .generate_into(&mut ws, &command, &mut p)
+                            .expect("regular walk");
+                    }
+                    p
+                })
+            })
+            .collect();
+        workers
+            .into_iter()
+            .map(|w| w.join().expect("no panic"))
+            .collect()
+    });
+    for p in &patterns {
+        assert_eq!(p.q, alone.q);
+        assert_eq!(p.zmp_multibody, alone.zmp_multibody);
+        assert_eq!(p.passes, alone.passes);
+    }
+}
