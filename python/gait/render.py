@@ -883,7 +883,8 @@ def render_simulation(pattern, path, *, mode: str = "ideal", feedforward: bool =
         threshold = _sim.DEFAULT.contact_force_threshold
         if result.fell:
             story.fall = float(result.fall_time)
-        end = story.t1 if not result.fell else min(story.t1, story.fall + hold)
+        end = story.t1 if not result.fell else story.fall + hold  # may outlast the pattern
+        story.t1 = end
         times = frame_times(story.t0, end, fps, speed)
         m = stage.m
 
