@@ -136,7 +136,8 @@ def test_simulation_video_shows_the_fall(tmp_path):
 
 def test_missing_encoder_names_the_package(walk, tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)  # import raises ImportError
-    with pytest.raises(gait.RenderUnavailableError, match=r"imageio-ffmpeg.*pip install 'gait\[render\]'") as err:
+    match = r"imageio-ffmpeg.*pip install 'gait\[render\]'"
+    with pytest.raises(gait.RenderUnavailableError, match=match) as err:
         gait.render(walk, tmp_path / "x.mp4", size=(W, H), start=3.0, stop=3.1)
     assert isinstance(err.value, gait.GaitError) and isinstance(err.value, ImportError)
     assert not (tmp_path / "x.mp4").exists()

@@ -32,7 +32,7 @@ import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Dict, Iterator, List, Optional, Sequence, Tuple
+from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -245,8 +245,8 @@ _CONNECTION, _FALL = (200, 40, 200), (225, 30, 30)
 def _visual_model(urdf_path: Path, description: dict, size: Tuple[int, int]):
     """The robot with its URDF geometry (gait.sim's physics model discards the visual
     geoms), a free joint named ``base`` on the base link as in :func:`gait.sim.build_model`,
-    a checker floor (0.5 m squares), a sun light (no shadows: on llvmpipe they speckle) and an off-screen buffer of
-    ``size``."""
+    a checker floor (0.5 m squares), a sun light (no shadows: on llvmpipe they speckle) and
+    an off-screen buffer of ``size``."""
     import mujoco
 
     spec = mujoco.MjSpec.from_file(str(urdf_path))
@@ -494,7 +494,8 @@ class _Painter:
         dr.line([a, b], fill=rgb + (230,), width=max(2, int(u / 1.5)))
         ang = math.atan2(b[1] - a[1], b[0] - a[0])
         head = 2.5 * u
-        pts = [b] + [(b[0] - head * math.cos(ang + s), b[1] - head * math.sin(ang + s)) for s in (0.45, -0.45)]
+        pts = [b] + [(b[0] - head * math.cos(ang + s), b[1] - head * math.sin(ang + s))
+                     for s in (0.45, -0.45)]
         dr.polygon(pts, fill=rgb + (230,))
 
     def _caption(self, dr, shot: _Shot) -> None:
@@ -513,7 +514,9 @@ class _Painter:
         if st.connection is not None and st.connection <= shot.t < st.connection + 2.0 * st.speed:
             self._banner(dr, f"regeneration: the new plan joins at t = {st.connection:.2f} s", _CONNECTION)
         if st.fall is not None and shot.t >= st.fall:
-            self._banner(dr, f"FALL at t = {st.fall:.2f} s (base below 70 % height or tilted > 30 deg)", _FALL)
+            fall = _sim.DEFAULT
+            self._banner(dr, f"FALL at t = {st.fall:.2f} s (base below {100 * fall.fall_height_ratio:.0f} % "
+                         f"height or tilted > {math.degrees(fall.fall_tilt):.0f} deg)", _FALL)
         legend = [("reference ZMP", "ref"), ("multibody ZMP", "mb")]
         if st.mode != "as planned":
             legend += [("measured CoP", "cop"), ("contact force", "force")]
@@ -529,7 +532,8 @@ class _Painter:
             if kind == "ref":
                 dr.ellipse([cx - r, cy - r, cx + r, cy + r], fill=_ZMP_REF + (255,), outline=(0, 0, 0, 255))
             elif kind == "mb":
-                dr.ellipse([cx - r, cy - r, cx + r, cy + r], outline=_ZMP_MB + (255,), width=max(2, int(u / 1.5)))
+                dr.ellipse([cx - r, cy - r, cx + r, cy + r], outline=_ZMP_MB + (255,),
+                           width=max(2, int(u / 1.5)))
             elif kind == "cop":
                 dr.line([cx - r, cy - r, cx + r, cy + r], fill=_COP + (255,), width=2)
                 dr.line([cx - r, cy + r, cx + r, cy - r], fill=_COP + (255,), width=2)
@@ -585,7 +589,8 @@ class _Plan:
         self.t = np.asarray(getattr(pattern, "t"), dtype=float)
         self.q = np.asarray(getattr(pattern, "q"), dtype=float)
         names = list(getattr(pattern, "joint_names", None) or _sim.pinocchio_joint_order(urdf_path))
-        if self.q.ndim != 2 or self.q.shape[1] != 7 + len(names) or len(self.t) != len(self.q) or len(self.t) < 2:
+        n = len(self.t)
+        if self.q.ndim != 2 or self.q.shape[1] != 7 + len(names) or len(self.q) != n or n < 2:
             raise RenderParameterError(
                 f"pattern.q has shape {self.q.shape} for {len(self.t)} sample times; expected "
                 f"(N >= 2, {7 + len(names)}): base pose (7) and the joints {names[:3]}...")
@@ -810,6 +815,12 @@ def _setup(pattern, path, fps, size, camera, speed, robot, start, stop, title, m
                    robot=str(description.get("name", "")) or urdf_path.stem, t0=0.0, t1=0.0,
                    footprints=[], sole=(0.2, 0.1), mode=mode, speed=float(speed))
     stage = _Stage(urdf_path, description, size, story)
+    if camera == "top":
+        # a narrow view from far away (nearly orthographic), lit less: seen from above the
+        # floor faces both lights and would saturate
+        stage.m.vis.global_.fovy = 12.0
+        stage.m.vis.headlight.diffuse[:] = 0.15
+        stage.m.light_diffuse[:] = 0.45
     try:
         plan = _Plan(pattern, stage.m, urdf_path, description)
         story.t0, story.t1 = _span(plan, start, stop)
@@ -928,7 +939,8 @@ def _video_options(p, video_flag: str) -> None:
                    "(default 30; for a GIF 10, 20 or 25 play at their speed)")
     p.add_argument("--size", type=_size, default=(960, 540), help="WIDTHxHEIGHT in pixels (default 960x540)")
     p.add_argument("--camera", choices=CAMERAS, default="follow",
-                   help="follow: a three-quarter view tracking the walk; side, top: fixed views of the whole walk")
+                   help="follow: a three-quarter view tracking the walk; side, top: fixed views of "
+                   "the whole walk")
     p.add_argument("--speed", type=float, default=1.0, help="pattern seconds per video second (default 1)")
 
 
@@ -940,7 +952,8 @@ def add_cli(subparsers, simulate_parser=None) -> None:
         description="Generate a scenario (its final pattern, or --pattern LABEL) or read a pattern "
         "saved with gait.sim.save_pattern, and write a video of the robot playing it as planned, "
         "with the footprints, the reference and multibody ZMP and the connection of a regeneration.")
-    r.add_argument("pattern", help="a scenario name (see `gait scenarios`), a scenario TOML, or a pattern FILE.npz")
+    r.add_argument("pattern", help="a scenario name (see `gait scenarios`), a scenario TOML, or a "
+                   "pattern FILE.npz")
     r.add_argument("-o", "--output", required=True, help="the video: .mp4, .m4v, .mov, .mkv or .gif")
     r.add_argument("--robot", help="robot description (bundled name or TOML path); default gaitbot, "
                    "or the robot a FILE.npz names")
@@ -951,8 +964,8 @@ def add_cli(subparsers, simulate_parser=None) -> None:
     _video_options(r, "video")
     r.set_defaults(func=_cmd_render)
     if simulate_parser is not None:
-        simulate_parser.add_argument("--video", help="also write a video of the simulation (.mp4, .gif, ...): "
-                                     "the measured CoP, contact forces and a fall as it happens")
+        simulate_parser.add_argument("--video", help="also write a video of the simulation (.mp4, .gif, "
+                                     "...): the measured CoP, contact forces and a fall as it happens")
         _video_options(simulate_parser, "--video")
 
 
@@ -974,7 +987,8 @@ def load_for_cli(source: str, robot: Optional[str], dt: float, label: Optional[s
     if label not in patterns:
         raise RenderParameterError(f"--label {label!r}: the scenario {scenario.name!r} has the "
                                    f"patterns {', '.join(patterns)}")
-    title = scenario.name if label == list(patterns)[0] or label == scenario.name else f"{scenario.name}: {label}"
+    own = label in (list(patterns)[0], scenario.name)
+    title = scenario.name if own else f"{scenario.name}: {label}"
     return patterns[label], robot or robot_model, title
 
 
