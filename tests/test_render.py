@@ -8,6 +8,7 @@ what differs is the robot (the footprints, markers and caption are the same in b
 from __future__ import annotations
 
 import sys
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -60,24 +61,36 @@ def invisible_robot(monkeypatch):
 
 
 def test_one_second_render_frames_not_blank_and_robot_moves(walk, tmp_path, monkeypatch):
-    """1 s of the walk at 20 fps from the fixed side camera: 21 frames (t = 3.00, 3.05, ...,
-    4.00 s); every frame has contrast; the robot's pixels (the difference from the same video
+    """1 s of the walk at 10 fps from the fixed side camera: 11 frames (t = 3.0, 3.1, ...,
+    4.0 s); every frame has contrast; the robot's pixels (the difference from the same video
     without the robot) cover a similar area in the first and last frame and their centroid
     moves right, the walking direction (+x) in the side view, by more than 4 px: the waist
     advances about 0.15 m in that second, 8 px at this scale, and a still robot would shift
     less than a pixel (compression noise)."""
     path = tmp_path / "walk.mp4"
-    n = gait.render(walk, path, fps=20, size=(W, H), camera="side", start=3.0, stop=4.0)
-    assert n == 21
+    n = gait.render(walk, path, fps=10, size=(W, H), camera="side", start=3.0, stop=4.0)
+    assert n == 11
     frames = read_video(path)
-    assert frames.shape == (21, H, W, 3)
+    assert frames.shape == (11, H, W, 3)
     for f in frames:
         assert f.std() > 20, "a blank frame"
         assert len(np.unique(f.reshape(-1, 3) // 16, axis=0)) > 20
 
+    cameras = []
     with monkeypatch.context() as mp:
         invisible_robot(mp)
-        gait.render(walk, tmp_path / "empty.mp4", fps=20, size=(W, H), camera="side", start=3.0, stop=4.0)
+        draw = render_mod._Stage.draw
+
+        def keep_camera(self, shot, camera):
+            image, glcam = draw(self, shot, camera)
+            fields = ("pos", "forward", "up", "frustum_near", "frustum_top", "frustum_bottom",
+                      "frustum_center", "frustum_width")  # copied: the scene's camera is reused
+            cameras.append((shot.qpos[0:3].copy(), SimpleNamespace(
+                **{f: np.array(getattr(glcam, f)) for f in fields})))
+            return image, glcam
+
+        mp.setattr(render_mod._Stage, "draw", keep_camera)
+        gait.render(walk, tmp_path / "empty.mp4", fps=10, size=(W, H), camera="side", start=3.0, stop=4.0)
     empty = read_video(tmp_path / "empty.mp4")
     assert empty.shape == frames.shape
     masks = np.abs(frames.astype(int) - empty.astype(int)).max(axis=3) > 40
@@ -90,6 +103,15 @@ def test_one_second_render_frames_not_blank_and_robot_moves(walk, tmp_path, monk
     advance = walk.q[400, 0] - walk.q[300, 0]
     assert advance > 0.1
     assert cx1 - cx0 > 4.0, f"robot centroid moved {cx1 - cx0:.1f} px"
+    # The overlays' projection agrees with MuJoCo's rendering: the waist (the base origin,
+    # inside the pelvis box) projects onto robot pixels in the first and the last frame.
+    for k, mask in ((0, first), (len(cameras) - 1, last)):
+        waist, glcam = cameras[k]
+        (x, y), (xa, ya) = render_mod._project(glcam, np.array([waist, waist + [0.5, 0.0, 0.0]]), (W, H))
+        i, j = int(round(y)), int(round(x))
+        assert mask[i - 1:i + 2, j - 1:j + 2].any(), f"waist at ({x:.1f}, {y:.1f}) px, off the robot"
+        i, j = int(round(ya)), int(round(xa))  # half a metre ahead of the waist: floor
+        assert not mask[i - 1:i + 2, j - 1:j + 2].any()
 
 
 def test_follow_camera_keeps_the_robot_in_frame_and_gif(walk, tmp_path):
