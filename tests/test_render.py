@@ -156,6 +156,26 @@ def test_simulation_video_shows_the_fall(tmp_path):
     assert red(frames[-1]) > 300  # the banner
 
 
+def test_gait_simulate_video_from_a_saved_pattern(tmp_path, capsys):
+    """``gait simulate FILE.npz --video x.gif``: the leaning pattern saved with
+    gait.sim.save_pattern, simulated (exit status 1: it falls) and filmed through the CLI;
+    the GIF ends 1 s after the fall the summary prints (the default ``hold``)."""
+    simtest = pytest.importorskip("gait._sim_testing")
+    pytest.importorskip("pinocchio")
+    from gait import cli
+
+    urdf, desc = gait.sim.resolve_robot(robot="gaitbot")
+    pattern = simtest.standing_sway(urdf, desc, duration=1.6, amplitude=(0.16, 0.0, -0.06))
+    gait.sim.save_pattern(pattern, tmp_path / "lean.npz")
+    video = tmp_path / "lean.gif"
+    assert cli.main(["simulate", str(tmp_path / "lean.npz"), "--video", str(video), "--fps", "10",
+                     "--size", f"{W}x{H}", "--camera", "side"]) == 1
+    frames = read_video(video)
+    out = capsys.readouterr().out
+    fall = float(out.split("fell: yes at t = ")[1].split()[0])
+    assert len(frames) == len(render_mod.frame_times(0.0, fall + 1.0, 10))
+
+
 def test_missing_encoder_names_the_package(walk, tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)  # import raises ImportError
     match = r"imageio-ffmpeg.*pip install 'gait\[render\]'"

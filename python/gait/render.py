@@ -801,14 +801,14 @@ def _film(stage: _Stage, painter: _Painter, camera: _Camera, shots: Iterator[_Sh
     return writer.frames
 
 
-def _setup(pattern, path, fps, size, camera, speed, robot, start, stop, title, mode):
+def _setup(pattern, path, fps, size, camera, speed, where, start, stop, title, mode):
     path, fps, size = _check_options(path, fps, size, camera, speed)
     gl_backend()
     if path.suffix.lower() in FFMPEG_SUFFIXES:
         _import_imageio_ffmpeg()
     _Writer._pillow()
     try:
-        urdf_path, description = _sim.resolve_robot(pattern, robot)
+        urdf_path, description = _sim.resolve_robot(pattern, **where)
     except _sim.SimError as exc:
         raise RenderParameterError(str(exc)) from exc
     story = _Story(title=title or "",
@@ -843,14 +843,15 @@ def _setup(pattern, path, fps, size, camera, speed, robot, start, stop, title, m
 
 
 def render(pattern, path, *, fps: float = 30, size: Tuple[int, int] = (960, 540),
-           camera: str = "follow", robot=None, title: Optional[str] = None,
-           start: Optional[float] = None, stop: Optional[float] = None,
-           speed: float = 1.0) -> int:
+           camera: str = "follow", robot=None, urdf_path=None, description=None,
+           title: Optional[str] = None, start: Optional[float] = None,
+           stop: Optional[float] = None, speed: float = 1.0) -> int:
     """Write a video of ``pattern`` played as planned (base and joints of every sample, no
     physics) to ``path`` (``.mp4``, ``.m4v``, ``.mov``, ``.mkv`` or ``.gif``).
 
     ``pattern`` is a :class:`gait.Pattern` or a pattern read with :func:`gait.sim.load_pattern`;
-    its robot is found as :func:`gait.sim.resolve_robot` does (``robot`` overrides it).
+    its robot is found as :func:`gait.sim.resolve_robot` does (``robot``, or ``urdf_path``
+    with ``description``, override it).
     ``fps`` frames per second of video (a GIF stores delays in 1/100 s, so 10, 20, 25 or 50
     play at their speed), ``size`` (width, height) in pixels, ``camera`` one of
     :data:`CAMERAS`, ``title`` the caption's first word (default the robot's name; the CLI
@@ -862,8 +863,9 @@ def render(pattern, path, *, fps: float = 30, size: Tuple[int, int] = (960, 540)
     working OpenGL back end is missing, :class:`RenderParameterError` for an option out of
     range.
     """
+    where = dict(robot=robot, urdf_path=urdf_path, description=description)
     path, fps, size, stage, plan, story, cam = _setup(
-        pattern, path, fps, size, camera, speed, robot, start, stop, title, "as planned")
+        pattern, path, fps, size, camera, speed, where, start, stop, title, "as planned")
     try:
         painter = _Painter(size, story)
         writer = _Writer(path, fps, size)
@@ -875,8 +877,8 @@ def render(pattern, path, *, fps: float = 30, size: Tuple[int, int] = (960, 540)
 
 def render_simulation(pattern, path, *, mode: str = "ideal", feedforward: bool = True,
                       fps: float = 30, size: Tuple[int, int] = (960, 540), camera: str = "follow",
-                      robot=None, title: Optional[str] = None, speed: float = 1.0,
-                      hold: float = 1.0):
+                      robot=None, urdf_path=None, description=None,
+                      title: Optional[str] = None, speed: float = 1.0, hold: float = 1.0):
     """Simulate ``pattern`` in MuJoCo (:func:`gait.sim.simulate` with ``mode`` and
     ``feedforward``) and write a video of the simulated robot to ``path``, with the measured
     CoP, the ground reaction force under each sole in contact, and a fall as it happens: the
@@ -885,10 +887,11 @@ def render_simulation(pattern, path, *, mode: str = "ideal", feedforward: bool =
     :class:`gait.sim.SimResult`.
     """
     label = f"MuJoCo {mode}" + (f", feed-forward {'on' if feedforward else 'off'}" if mode == "servo" else "")
+    where = dict(robot=robot, urdf_path=urdf_path, description=description)
     path, fps, size, stage, plan, story, cam = _setup(
-        pattern, path, fps, size, camera, speed, robot, None, None, title, label)
+        pattern, path, fps, size, camera, speed, where, None, None, title, label)
     try:
-        run = _simulate_recorded(pattern, robot=robot, mode=mode, feedforward=feedforward)
+        run = _simulate_recorded(pattern, mode=mode, feedforward=feedforward, **where)
         result = run.result
         trace = result.trace
         threshold = _sim.DEFAULT.contact_force_threshold
