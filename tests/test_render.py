@@ -233,3 +233,9 @@ def test_bad_options_are_parameter_errors(walk, tmp_path, kwargs, match):
 def test_unknown_suffix(walk, tmp_path):
     with pytest.raises(gait.RenderParameterError, match=r"suffix '.avi'.*\.mp4.*\.gif"):
         gait.render(walk, tmp_path / "x.avi")
+
+
+def test_unwritable_output_is_an_output_error(walk, tmp_path):
+    with pytest.raises(gait.OutputError, match="does not exist") as err:
+        gait.render(walk, tmp_path / "missing" / "x.mp4")
+    assert isinstance(err.value, OSError)

@@ -37,7 +37,7 @@ from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import sim as _sim
-from ._gait import GaitError, ParameterError
+from ._gait import GaitError, OutputError, ParameterError
 
 __all__ = [
     "RenderError",
@@ -209,18 +209,24 @@ class _Writer:
             # one adaptive palette per frame (the floor, robot and markers need few colours)
             self._gif.append(image.quantize(colors=96, method=2, dither=0))
         else:
-            self._gen.send(np.ascontiguousarray(frame))
+            try:
+                self._gen.send(np.ascontiguousarray(frame))
+            except OSError as exc:  # ffmpeg exited: the file cannot be written
+                raise OutputError(f"cannot write {self.path}: ffmpeg stopped ({exc})") from exc
         self.frames += 1
 
     def close(self) -> None:
-        if self.suffix == ".gif":
-            if self._gif:
-                # GIF delays are in 1/100 s: fps values that divide 100 play at their speed
-                delay = max(2, int(round(100.0 / self.fps))) * 10
-                self._gif[0].save(self.path, save_all=True, append_images=self._gif[1:],
-                                  duration=delay, loop=0, optimize=False, disposal=1)
-        else:
-            self._gen.close()
+        try:
+            if self.suffix == ".gif":
+                if self._gif:
+                    # GIF delays are in 1/100 s: fps values that divide 100 play at their speed
+                    delay = max(2, int(round(100.0 / self.fps))) * 10
+                    self._gif[0].save(self.path, save_all=True, append_images=self._gif[1:],
+                                      duration=delay, loop=0, optimize=False, disposal=1)
+            else:
+                self._gen.close()
+        except OSError as exc:
+            raise OutputError(f"cannot write {self.path}: {exc}") from exc
 
 
 def _import_imageio_ffmpeg():
@@ -767,6 +773,8 @@ def _check_options(path, fps, size, camera, speed) -> Tuple[Path, float, Tuple[i
         raise RenderParameterError(
             f"output {path}: suffix {path.suffix!r} is not a video format written here; "
             f"use one of {', '.join(FFMPEG_SUFFIXES + ('.gif',))}")
+    if not path.parent.is_dir():
+        raise OutputError(f"cannot write {path}: the directory {path.parent} does not exist")
     if camera not in CAMERAS:
         raise RenderParameterError(f"camera = {camera!r}; expected one of {', '.join(CAMERAS)}")
     if not (isinstance(speed, (int, float)) and 0.05 <= speed <= 20):
