@@ -239,3 +239,16 @@ def test_unwritable_output_is_an_output_error(walk, tmp_path):
     with pytest.raises(gait.OutputError, match="does not exist") as err:
         gait.render(walk, tmp_path / "missing" / "x.mp4")
     assert isinstance(err.value, OSError)
+
+
+def test_missing_mujoco_names_the_extra(walk, tmp_path, monkeypatch):
+    import importlib.util
+
+    find_spec = importlib.util.find_spec
+    def no_mujoco(name, *args):
+        return None if name == "mujoco" else find_spec(name, *args)
+
+    monkeypatch.setattr(importlib.util, "find_spec", no_mujoco)
+    monkeypatch.setattr(render_mod, "_backend", None)
+    with pytest.raises(gait.RenderUnavailableError, match=r"needs MuJoCo.*gait\[render\]"):
+        gait.render(walk, tmp_path / "x.mp4")

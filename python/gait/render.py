@@ -122,10 +122,11 @@ def gl_backend() -> str:
     global _backend
     if _backend is not None:
         return _backend
-    try:
-        import mujoco  # noqa: F401  (only to report a missing package clearly)
-    except ImportError as exc:
-        raise RenderUnavailableError(f"rendering needs MuJoCo ({exc}): {INSTALL_HINT}") from exc
+    import importlib.util
+
+    # not imported here: an invalid MUJOCO_GL makes `import mujoco` itself fail
+    if importlib.util.find_spec("mujoco") is None:
+        raise RenderUnavailableError(f"rendering needs MuJoCo (not installed): {INSTALL_HINT}")
     user = os.environ.get("MUJOCO_GL", "").strip().lower()
     candidates = ([user] if user else []) + [b for b in GL_CANDIDATES if b != user]
     failures = []
