@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # System libraries the tests and `gait render` need beyond PyPI: an OpenGL implementation that
-# renders without a display, for MuJoCo's off-screen renderer (python/gait/render.py).
+# renders without a display, for MuJoCo's off-screen renderer (python/gait/video/).
 #   MUJOCO_GL=egl     libegl1 (GLVND's libEGL), libegl-mesa0 (Mesa's EGL), libgl1-mesa-dri
 #                     (the llvmpipe software rasteriser), libopengl0 (GLVND's libOpenGL)
-#   MUJOCO_GL=osmesa  libosmesa6 (the fallback render.py tries when EGL fails)
+#   MUJOCO_GL=osmesa  libosmesa6 (the fallback gait.video tries when EGL fails)
 # Run as root (CI: .ci/run) to install the missing ones with apt-get; otherwise it prints what to
 # install and exits 1 if something is missing.
 set -euo pipefail
@@ -11,7 +11,7 @@ packages=(libegl1 libegl-mesa0 libgl1-mesa-dri libopengl0 libosmesa6)
 if ! command -v dpkg-query >/dev/null 2>&1; then
     echo "system-deps: not a Debian system; install the equivalents of: ${packages[*]}" >&2
     echo "system-deps: (EGL with Mesa's llvmpipe driver, or OSMesa), then check with" >&2
-    echo "system-deps:   python -c 'from gait.render import gl_backend; print(gl_backend())'" >&2
+    echo "system-deps:   python -c 'from gait.video import gl_backend; print(gl_backend())'" >&2
     exit 0
 fi
 missing=()

@@ -1,4 +1,4 @@
-"""Videos of patterns and simulations (gait.render, issue 22).
+"""Videos of patterns and simulations (gait.render, gait.video; issue 22).
 
 The frames are read back from the encoded files (H.264 through imageio-ffmpeg, GIF through
 Pillow), so the encoder is part of what is tested. The robot's pixels are found by rendering
@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 import gait
-
-render_mod = sys.modules["gait.render"]  # `gait.render` is the function
+import gait.video
+from gait.video import backend, scene
 
 imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")
 Image = pytest.importorskip("PIL.Image")
@@ -29,6 +29,16 @@ def walk():
     robot = gait.Robot.load("gaitbot")
     command = gait.WalkCommand.uniform(steps=4, step_length=0.15, step_width=0.19, apex_velocity=0.082)
     return gait.Generator(robot).generate(command)
+
+
+@pytest.fixture(scope="module")
+def leaning():
+    """A 1.6 s standing pattern of gaitbot that leans the waist 16 cm forward over the toes
+    (and 6 cm down): in MuJoCo it tips over."""
+    simtest = pytest.importorskip("gait._sim_testing")
+    pytest.importorskip("pinocchio")
+    urdf, desc = gait.sim.resolve_robot(robot="gaitbot")
+    return simtest.standing_sway(urdf, desc, duration=1.6, amplitude=(0.16, 0.0, -0.06))
 
 
 def read_video(path) -> np.ndarray:
@@ -47,7 +57,7 @@ def read_video(path) -> np.ndarray:
 
 def invisible_robot(monkeypatch):
     """Renders with every geom but the floor at alpha 0 (MuJoCo then draws nothing of it)."""
-    original = render_mod._visual_model
+    original = scene.visual_model
 
     def model(*args, **kwargs):
         m = original(*args, **kwargs)
@@ -57,7 +67,7 @@ def invisible_robot(monkeypatch):
                 m.geom_rgba[i, 3] = 0.0
         return m
 
-    monkeypatch.setattr(render_mod, "_visual_model", model)
+    monkeypatch.setattr(scene, "visual_model", model)
 
 
 def test_one_second_render_frames_not_blank_and_robot_moves(walk, tmp_path, monkeypatch):
@@ -79,7 +89,7 @@ def test_one_second_render_frames_not_blank_and_robot_moves(walk, tmp_path, monk
     cameras = []
     with monkeypatch.context() as mp:
         invisible_robot(mp)
-        draw = render_mod._Stage.draw
+        draw = scene.Stage.draw
 
         def keep_camera(self, shot, camera):
             image, glcam = draw(self, shot, camera)
@@ -89,7 +99,7 @@ def test_one_second_render_frames_not_blank_and_robot_moves(walk, tmp_path, monk
                 **{f: np.array(getattr(glcam, f)) for f in fields})))
             return image, glcam
 
-        mp.setattr(render_mod._Stage, "draw", keep_camera)
+        mp.setattr(scene.Stage, "draw", keep_camera)
         gait.render(walk, tmp_path / "empty.mp4", fps=10, size=(W, H), camera="side", start=3.0, stop=4.0)
     empty = read_video(tmp_path / "empty.mp4")
     assert empty.shape == frames.shape
@@ -107,7 +117,7 @@ def test_one_second_render_frames_not_blank_and_robot_moves(walk, tmp_path, monk
     # inside the pelvis box) projects onto robot pixels in the first and the last frame.
     for k, mask in ((0, first), (len(cameras) - 1, last)):
         waist, glcam = cameras[k]
-        (x, y), (xa, ya) = render_mod._project(glcam, np.array([waist, waist + [0.5, 0.0, 0.0]]), (W, H))
+        (x, y), (xa, ya) = scene.project(glcam, np.array([waist, waist + [0.5, 0.0, 0.0]]), (W, H))
         i, j = int(round(y)), int(round(x))
         assert mask[i - 1:i + 2, j - 1:j + 2].any(), f"waist at ({x:.1f}, {y:.1f}) px, off the robot"
         i, j = int(round(ya)), int(round(xa))  # half a metre ahead of the waist: floor
@@ -132,21 +142,17 @@ def test_follow_camera_keeps_the_robot_in_frame_and_gif(walk, tmp_path):
         assert W * 0.25 < cx < W * 0.75
 
 
-def test_simulation_video_shows_the_fall(tmp_path):
+def test_simulation_video_shows_the_fall(leaning, tmp_path):
     """A standing pattern that leans the waist 16 cm forward over the toes: in MuJoCo (ideal
     mode) the robot tips over and the fall is detected (~1.24 s); the video ends 0.5 s after
     it (``hold``), shows the contact-force arrows while a sole carries load and the red fall
     banner at the end."""
-    simtest = pytest.importorskip("gait._sim_testing")
-    pytest.importorskip("pinocchio")
-    urdf, desc = gait.sim.resolve_robot(robot="gaitbot")
-    pattern = simtest.standing_sway(urdf, desc, duration=1.6, amplitude=(0.16, 0.0, -0.06))
     path = tmp_path / "fall.mp4"
-    result = render_mod.render_simulation(pattern, path, fps=10, size=(W, H), camera="side",
+    result = gait.video.render_simulation(leaning, path, fps=10, size=(W, H), camera="side",
                                           robot="gaitbot", hold=0.5)
     assert result.fell and 0.8 < result.fall_time < 1.6
     frames = read_video(path)
-    expected = render_mod.frame_times(0.0, result.fall_time + 0.5, 10)
+    expected = gait.video.frame_times(0.0, result.fall_time + 0.5, 10)
     assert len(frames) == len(expected)
 
     def red(f):  # the arrows, CoP cross and fall banner colour (225, 30, 30)
@@ -156,24 +162,20 @@ def test_simulation_video_shows_the_fall(tmp_path):
     assert red(frames[-1]) > 300  # the banner
 
 
-def test_gait_simulate_video_from_a_saved_pattern(tmp_path, capsys):
+def test_gait_simulate_video_from_a_saved_pattern(leaning, tmp_path, capsys):
     """``gait simulate FILE.npz --video x.gif``: the leaning pattern saved with
     gait.sim.save_pattern, simulated (exit status 1: it falls) and filmed through the CLI;
     the GIF ends 1 s after the fall the summary prints (the default ``hold``)."""
-    simtest = pytest.importorskip("gait._sim_testing")
-    pytest.importorskip("pinocchio")
     from gait import cli
 
-    urdf, desc = gait.sim.resolve_robot(robot="gaitbot")
-    pattern = simtest.standing_sway(urdf, desc, duration=1.6, amplitude=(0.16, 0.0, -0.06))
-    gait.sim.save_pattern(pattern, tmp_path / "lean.npz")
+    gait.sim.save_pattern(leaning, tmp_path / "lean.npz")
     video = tmp_path / "lean.gif"
     assert cli.main(["simulate", str(tmp_path / "lean.npz"), "--video", str(video), "--fps", "10",
                      "--size", f"{W}x{H}", "--camera", "side"]) == 1
     frames = read_video(video)
     out = capsys.readouterr().out
     fall = float(out.split("fell: yes at t = ")[1].split()[0])
-    assert len(frames) == len(render_mod.frame_times(0.0, fall + 1.0, 10))
+    assert len(frames) == len(gait.video.frame_times(0.0, fall + 1.0, 10))
 
 
 def test_missing_encoder_names_the_package(walk, tmp_path, monkeypatch):
@@ -194,8 +196,8 @@ def test_missing_gl_backend_says_what_was_tried(walk, tmp_path, monkeypatch):
     reasons = {"egl": "OSError: libEGL.so.1: cannot open shared object file",
                "osmesa": "OpenGL.error.NullFunctionError: OSMesaCreateContextExt",
                "glfw": "mujoco.FatalError: gladLoadGL error"}
-    monkeypatch.setattr(render_mod, "_probe", lambda backend: reasons[backend])
-    monkeypatch.setattr(render_mod, "_backend", None)
+    monkeypatch.setattr(backend, "_probe", lambda name: reasons[name])
+    monkeypatch.setattr(backend, "_backend", None)
     monkeypatch.setenv("MUJOCO_GL", "glfw")
     with pytest.raises(gait.RenderUnavailableError) as err:
         gait.render(walk, tmp_path / "x.mp4", size=(W, H))
@@ -210,8 +212,8 @@ def test_missing_gl_backend_says_what_was_tried(walk, tmp_path, monkeypatch):
 def test_probe_reports_a_back_end_that_cannot_work():
     """The probe itself, in a subprocess: a MUJOCO_GL value MuJoCo rejects gives its reason;
     the back end in use passes."""
-    assert "MUJOCO_GL" in render_mod._probe("nonsense")
-    assert render_mod._probe(render_mod.gl_backend()) is None
+    assert "MUJOCO_GL" in backend._probe("nonsense")
+    assert backend._probe(gait.video.gl_backend()) is None
 
 
 @pytest.mark.parametrize(
@@ -249,6 +251,6 @@ def test_missing_mujoco_names_the_extra(walk, tmp_path, monkeypatch):
         return None if name == "mujoco" else find_spec(name, *args)
 
     monkeypatch.setattr(importlib.util, "find_spec", no_mujoco)
-    monkeypatch.setattr(render_mod, "_backend", None)
+    monkeypatch.setattr(backend, "_backend", None)
     with pytest.raises(gait.RenderUnavailableError, match=r"needs MuJoCo.*gait\[render\]"):
         gait.render(walk, tmp_path / "x.mp4")

@@ -44,7 +44,7 @@ from ._gait import (
 )
 from ._models import bundled_models, models_dir
 from ._scenarios import bundled_scenarios, load_scenario, scenarios_dir
-from .render import RenderError, RenderParameterError, RenderUnavailableError, render
+from .video import RenderError, RenderParameterError, RenderUnavailableError, render
 
 __all__ = [
     "__version__",

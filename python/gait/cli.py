@@ -138,7 +138,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         patterns = gait.load_scenario(source).run(generator)
         label, pattern = list(patterns.items())[-1]
         robot = args.robot or robot_model
-    from .render import simulate_command  # gait.sim.simulate, and the video with --video
+    from .video.cli import simulate_command  # gait.sim.simulate, and the video with --video
 
     result = simulate_command(args, pattern, robot, label)
     print(f"{label}:")
@@ -186,7 +186,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                    help="filter passes of a generated pattern (0: stage 1 only, unfiltered)")
     m.add_argument("--plot", help="write the measured CoP against the reference ZMP (PNG, PDF, SVG)")
     m.set_defaults(func=_cmd_simulate)
-    from .render import add_cli  # `gait render` and `gait simulate --video`
+    from .video.cli import add_cli  # `gait render` and `gait simulate --video`
 
     add_cli(sub, m)
     args = parser.parse_args(argv)
