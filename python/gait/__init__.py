@@ -75,4 +75,8 @@ __all__ = [
     "ScenarioError",
     "ScenarioNotFoundError",
     "InvalidScenarioError",
+    "render",
+    "RenderError",
+    "RenderUnavailableError",
+    "RenderParameterError",
 ]
