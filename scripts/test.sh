@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
-# The whole test suite, Rust and Python, from a fresh machine:
-# installs the package with its test extras, then runs cargo test and pytest.
+# The whole test suite, Rust and Python, from a fresh machine: installs gait with its test
+# extras into a virtual environment (the active one, else .venv, made here), then runs cargo
+# test and pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-python3 -m pip install --quiet --disable-pip-version-check ".[test]"
+. scripts/setup-env.sh
+gait_setup test "Pinocchio, MuJoCo, scipy, example-robot-data, mypy...: about 1.2 GB of downloads"
 # TALOS comes from example-robot-data (a test extra): require it rather than skip.
 export GAIT_REQUIRE_TALOS=1
+echo "== cargo test (release; the first build of the tests takes a few minutes)"
 cargo test --workspace --exclude gait-py --release
-python3 -m pytest -q tests
+echo "== pytest"
+PATH="$(dirname "$GAIT_PYTHON"):$PATH" "$GAIT_PYTHON" -m pytest -q tests

@@ -1,9 +1,13 @@
 """Where the robot models bundled with gait live, and how ``Robot.load`` resolves a name."""
 from __future__ import annotations
 
+import atexit
+import json
 import os
+import shutil
+import tempfile
 from pathlib import Path
-from typing import List, Union
+from typing import Dict, List, Optional, Union
 
 from . import _gait
 
@@ -56,6 +60,8 @@ def resolve_description(path: PathLike) -> Path:
     if text is None:
         return Path(os.fsdecode(os.fspath(path)))
     candidate = models_dir() / f"{text}.toml"
+    if text in EXTERNAL_URDFS and candidate.is_file():
+        return external_description(text, candidate)
     if not candidate.is_file():
         known = ", ".join(bundled_models()) or "none found"
         raise _gait.ModelNotFoundError(
@@ -63,3 +69,74 @@ def resolve_description(path: PathLike) -> Path:
             f"to load a file, pass its path, e.g. './{text}.toml'"
         )
     return candidate
+
+
+class ExternalUrdf:
+    """A bundled description whose URDF another package installs: ``package`` (the PyPI
+    name, e.g. ``example-robot-data``) and the tail of the file's path among the package's
+    installed files (``talos_data/robots/talos_reduced.urdf``)."""
+
+    def __init__(self, package: str, tail: str) -> None:
+        self.package = package
+        self.tail = tail
+
+
+#: Bundled descriptions without a URDF of their own, by model name.
+EXTERNAL_URDFS: Dict[str, ExternalUrdf] = {
+    "talos": ExternalUrdf("example-robot-data", "talos_data/robots/talos_reduced.urdf"),
+}
+
+
+def find_installed_file(package: str, tail: str) -> Optional[Path]:
+    """The file of the installed distribution ``package`` whose path ends with ``tail``
+    (looked up in the distribution's record through importlib.metadata, so that the
+    cmeel prefix or wherever the package puts it is not assumed), or ``None``."""
+    from importlib import metadata
+
+    try:
+        dist = metadata.distribution(package)
+    except metadata.PackageNotFoundError:
+        return None
+    for entry in dist.files or []:
+        if entry.as_posix().endswith("/" + tail):
+            path = Path(str(dist.locate_file(entry)))
+            if path.is_file():
+                return path
+    return None
+
+
+_written: Dict[str, Path] = {}
+_scratch: List[Path] = []
+
+
+def _scratch_dir() -> Path:
+    """A directory of this process for the descriptions external_description writes,
+    removed at exit."""
+    if not _scratch:
+        directory = Path(tempfile.mkdtemp(prefix="gait-models-"))
+        atexit.register(shutil.rmtree, directory, True)
+        _scratch.append(directory)
+    return _scratch[0]
+
+
+def external_description(name: str, bundled: Path) -> Path:
+    """The description ``Robot.load(name)`` reads for a model of EXTERNAL_URDFS: the
+    bundled TOML with its ``urdf`` key set to the installed package's file (written once per
+    process into a temporary directory, since the package's location is known only at run
+    time). Raises ModelNotFoundError saying what to install when the package is missing."""
+    spec = EXTERNAL_URDFS[name]
+    urdf = find_installed_file(spec.package, spec.tail)
+    if urdf is None:
+        raise _gait.ModelNotFoundError(
+            f"bundled model '{name}' needs the URDF of the Python package {spec.package} "
+            f"({spec.tail}), which is not installed: pip install {spec.package}"
+        )
+    path = _written.get(name)
+    if path is None or not path.is_file():
+        # A top-level key must precede the first [table]; JSON's string escapes are valid in
+        # a TOML basic string.
+        text = f"urdf = {json.dumps(str(urdf))}\n" + bundled.read_text(encoding="utf-8")
+        path = _scratch_dir() / f"{name}.toml"
+        path.write_text(text, encoding="utf-8")
+        _written[name] = path
+    return path
