@@ -11,7 +11,7 @@ differences): with both soles fixed, ``J_leg qd_leg = -J_base v_base`` and ``J_l
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import List, Optional
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -35,7 +35,7 @@ class SwayPattern:
     joint_names: List[str] = field(default_factory=list)
 
 
-def bump(tau: np.ndarray):
+def bump(tau: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``64 s^3 (1-s)^3`` and its first two derivatives: 0 -> 1 (at s = 1/2) -> 0, C2 at rest."""
     s = np.clip(tau, 0.0, 1.0)
     f = 64 * s**3 * (1 - s) ** 3
@@ -44,7 +44,9 @@ def bump(tau: np.ndarray):
     return f, df, ddf
 
 
-def multibody_zmp(model, data, q, v, a):
+def multibody_zmp(
+    model: Any, data: Any, q: np.ndarray, v: np.ndarray, a: np.ndarray
+) -> Tuple[np.ndarray, np.ndarray]:
     """ZMP on z = 0 of the planned motion (the contact wrench that the motion needs).
 
     With the centroidal momentum rate (dP, dL_g) about the CoM c and total mass m, the
@@ -65,7 +67,7 @@ def multibody_zmp(model, data, q, v, a):
     return np.array([px, py]), c.copy()
 
 
-def smoothstep(tau: np.ndarray):
+def smoothstep(tau: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``10 s^3 - 15 s^4 + 6 s^5`` and its first two derivatives: 0 -> 1, C2 at rest."""
     s = np.clip(tau, 0.0, 1.0)
     inside = (tau > 0) & (tau < 1)
@@ -75,7 +77,11 @@ def smoothstep(tau: np.ndarray):
     return f, df, ddf
 
 
-def _build(urdf_path, description, t, waist, pitch, right_lift, with_phase) -> SwayPattern:
+Curve = Tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
+def _build(urdf_path: Any, description: Dict[str, Any], t: np.ndarray, waist: Curve,
+           pitch: Curve, right_lift: Curve, with_phase: bool) -> SwayPattern:
     """Whole-body pattern: waist offset (x, y, z) and pitch, right sole height over time.
 
     ``waist``: (f, df, ddf) arrays (n, 3) of the waist offset from the nominal pose and its
@@ -164,12 +170,12 @@ def _build(urdf_path, description, t, waist, pitch, right_lift, with_phase) -> S
 
 
 def standing_sway(
-    urdf_path,
-    description: dict,
+    urdf_path: Any,
+    description: Dict[str, Any],
     *,
     duration: float = 2.0,
     dt: float = 0.01,
-    amplitude=(0.02, 0.03, -0.01),
+    amplitude: Sequence[float] = (0.02, 0.03, -0.01),
     pitch: float = 0.0,
     with_phase: bool = False,
 ) -> SwayPattern:
@@ -191,8 +197,8 @@ def standing_sway(
 
 
 def lift_right_foot(
-    urdf_path,
-    description: dict,
+    urdf_path: Any,
+    description: Dict[str, Any],
     *,
     dt: float = 0.01,
     shift: float = 0.10,

@@ -245,6 +245,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     source = str(args.pattern)
     robot: Any
+    pattern: Any
     if source.endswith(".npz"):
         pattern = sim.load_pattern(source)
         robot = args.robot or getattr(pattern, "robot_name", None) or "gaitbot"

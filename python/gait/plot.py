@@ -6,7 +6,7 @@ Every function takes a :class:`gait.Pattern` (or several), returns the matplotli
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -14,6 +14,9 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
     from . import Pattern
+
+#: One pattern, a sequence of them, or a scenario's patterns by label.
+Patterns = Union["Pattern", Sequence["Pattern"], Mapping[str, "Pattern"]]
 
 __all__ = [
     "overview",
@@ -27,7 +30,7 @@ __all__ = [
 ]
 
 
-def _pyplot():
+def _pyplot() -> Any:
     try:
         import matplotlib
 
@@ -65,8 +68,8 @@ def top_view(
     with its own colour; footprints are the soles at their touchdown positions.
     """
     plt = _pyplot()
-    if not isinstance(patterns, (list, tuple)):
-        patterns = [patterns]
+    pats: List["Pattern"] = list(patterns) if isinstance(patterns, (list, tuple)) else [patterns]  # type: ignore[list-item]
+    patterns = pats
     labels = list(labels) if labels is not None else [f"pattern {i}" for i in range(len(patterns))]
     fig, ax = plt.subplots(figsize=(10, 4.2))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -107,7 +110,7 @@ def zmp_passes(
     t = np.asarray(pattern.t)
     ref = np.asarray(pattern.zmp_reference)[:, i]
     per_pass = np.asarray(pattern.zmp_passes)  # (passes, N, 2)
-    sel = slice(None)
+    sel: Any = slice(None)
     if window is not None:
         sel = (t >= window[0]) & (t <= window[1])
     fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
@@ -149,7 +152,7 @@ def time_plot(pattern: "Pattern", *, path: Optional[str] = None) -> "Figure":
 _SIDE_COLOURS = {"left": "#3b6fd4", "right": "#d4533b"}
 
 
-def _draw_top(ax, pat, colour: str, prefix: str, first: bool) -> None:
+def _draw_top(ax: Any, pat: "Pattern", colour: str, prefix: str, first: bool) -> None:
     from matplotlib.patches import Rectangle
 
     length, width = pat.sole_size
@@ -185,8 +188,8 @@ def overview(
     and multibody ZMP), the lateral CoM and ZMP against time, the multibody ZMP error of the
     unfiltered and the final pattern against time, and every filter pass's error."""
     plt = _pyplot()
-    if not isinstance(patterns, (list, tuple)):
-        patterns = [patterns]
+    pats: List["Pattern"] = list(patterns) if isinstance(patterns, (list, tuple)) else [patterns]  # type: ignore[list-item]
+    patterns = pats
     labels = list(labels) if labels is not None else [f"pattern {i}" for i in range(len(patterns))]
     fig = plt.figure(figsize=(12, 8.2), constrained_layout=True)
     grid = fig.add_gridspec(3, 3, height_ratios=[1.25, 1, 1])
@@ -275,8 +278,8 @@ def _com_label(com: str) -> str:
     return "CoM (LIPM, stage 1)" if com == "lipm" else "CoM (multibody)"
 
 
-def _footprint(ax, step, length: float, width: float, *, colour: str, fill: bool, label=None,
-               ls: str = "-") -> None:
+def _footprint(ax: Any, step: Any, length: float, width: float, *, colour: str, fill: bool,
+               label: Optional[str] = None, ls: str = "-") -> None:
     from matplotlib.patches import Rectangle
 
     x, y = float(step.position[0]), float(step.position[1])
@@ -312,12 +315,12 @@ def walk_top_view(
     span = float(xs.max() - xs.min()) + length
     fig, ax = plt.subplots(figsize=(min(16.0, 3.0 + 5.0 * span), 4.0), constrained_layout=True)
     for i, step in enumerate(fs):
-        c = _SIDE_COLOURS[step.side]
-        _footprint(ax, step, length, width, colour=c, fill=True,
+        side_c = _SIDE_COLOURS[step.side]
+        _footprint(ax, step, length, width, colour=side_c, fill=True,
                    label=f"{step.side} footprint" if i < 2 else None)
         y = float(step.position[1])
         ax.text(float(step.position[0]), y + np.sign(y) * (width / 2 + 0.008), str(i),
-                ha="center", va="bottom" if y > 0 else "top", fontsize=7, color=c)
+                ha="center", va="bottom" if y > 0 else "top", fontsize=7, color=side_c)
     if zmp:
         ref = np.asarray(pattern.zmp_reference)
         ax.plot(ref[:, 0], ref[:, 1], color="k", lw=0.8, ls="--", alpha=0.7, label="ZMP reference")
@@ -334,7 +337,7 @@ def walk_top_view(
     return _finish(fig, path)
 
 
-def _split(patterns, labels):
+def _split(patterns: Any, labels: Optional[Sequence[str]]) -> Tuple[List["Pattern"], List[str]]:
     if isinstance(patterns, dict):
         labels = list(patterns.keys()) if labels is None else list(labels)
         patterns = list(patterns.values())
@@ -346,7 +349,7 @@ def _split(patterns, labels):
     return patterns, labels
 
 
-def _number(ax, step, index: int, width: float, colour: str, inner: bool = False) -> None:
+def _number(ax: Any, step: Any, index: int, width: float, colour: str, inner: bool = False) -> None:
     y = float(step.position[1])
     side = -np.sign(y) if inner else np.sign(y)
     offset = (width / 2 - 0.022) if inner else (width / 2 + 0.008)
@@ -354,7 +357,7 @@ def _number(ax, step, index: int, width: float, colour: str, inner: bool = False
             va="bottom" if side > 0 else "top", fontsize=6.5, color=colour, clip_on=True)
 
 
-def _draw_walk(ax, pat, label: str, colour: str, com: str) -> None:
+def _draw_walk(ax: Any, pat: "Pattern", label: str, colour: str, com: str) -> None:
     """A pattern from standing: filled, numbered footprints and its CoM."""
     length, width = pat.sole_size
     for i, step in enumerate(pat.footsteps):
@@ -366,13 +369,15 @@ def _draw_walk(ax, pat, label: str, colour: str, com: str) -> None:
     ax.plot(c[:, 0], c[:, 1], color=colour, lw=1.8, label=f"{label}: {_com_label(com)}")
 
 
-def _draw_regenerated(ax, pat, label: str, colour: str, com: str, reference,
-                      reference_label: str) -> None:
+def _draw_regenerated(ax: Any, pat: "Pattern", label: str, colour: str, com: str,
+                      reference: "Optional[Pattern]", reference_label: str) -> None:
     """A regenerated pattern: the footprints before the connection filled, the new ones
     outlined in its colour (numbers inside), its CoM from the connection, and the pattern
     ``reference`` it departs from (thin grey, its footprints still to come dashed)."""
     length, width = pat.sole_size
     cp = pat.connection
+    if cp is None:
+        raise ValueError(f"{label}: not a regenerated pattern (it has no connection)")
     c = _com_of(pat, com)
     if reference is not None:
         rc = _com_of(reference, com)
@@ -399,7 +404,7 @@ def _draw_regenerated(ax, pat, label: str, colour: str, com: str, reference,
             zorder=5, label=f"connection, t = {cp.time:.2f} s ({cp.swing} foot in the air)")
 
 
-def _draw_scenario_top(ax, patterns, labels, com: str) -> None:
+def _draw_scenario_top(ax: Any, patterns: Sequence["Pattern"], labels: Sequence[str], com: str) -> None:
     """All patterns on one axis (for :func:`scenario_figure`): the patterns from standing,
     and each regenerated one departing from the pattern before it."""
     for k, (pat, label) in enumerate(zip(patterns, labels)):
@@ -421,7 +426,7 @@ def _draw_scenario_top(ax, patterns, labels, com: str) -> None:
 
 
 def scenario_top_view(
-    patterns,
+    patterns: "Patterns",
     *,
     labels: Optional[Sequence[str]] = None,
     com: str = "lipm",
@@ -476,7 +481,7 @@ def _window_of(pattern: "Pattern", window: Optional[Tuple[float, float]]) -> np.
     return (t >= window[0]) & (t <= window[1])
 
 
-def _draw_passes(axes, pattern: "Pattern", sel: np.ndarray, *, legend: bool) -> None:
+def _draw_passes(axes: Any, pattern: "Pattern", sel: np.ndarray, *, legend: bool) -> None:
     """ZMP x, y and the error norm of every pass over the samples ``sel`` on three axes."""
     t = np.asarray(pattern.t)
     ref = np.asarray(pattern.zmp_reference)
@@ -549,7 +554,7 @@ def zmp_passes_xy(
 
 
 def scenario_figure(
-    patterns,
+    patterns: "Patterns",
     *,
     labels: Optional[Sequence[str]] = None,
     path: Optional[str] = None,
