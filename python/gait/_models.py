@@ -59,10 +59,12 @@ def resolve_description(path: PathLike) -> Path:
     )
     if text is None:
         return Path(os.fsdecode(os.fspath(path)))
+    # Looked up among the bundled names rather than as a path: a name the file system
+    # refuses (too long, say) is simply not bundled.
     candidate = models_dir() / f"{text}.toml"
-    if text in EXTERNAL_URDFS and candidate.is_file():
+    if text in EXTERNAL_URDFS and text in bundled_models():
         return external_description(text, candidate)
-    if not candidate.is_file():
+    if text not in bundled_models():
         known = ", ".join(bundled_models()) or "none found"
         raise _gait.ModelNotFoundError(
             f"no bundled model named '{text}' (bundled: {known}); "

@@ -42,8 +42,9 @@ def resolve_scenario(path: PathLike) -> Path:
     )
     if text is None:
         return Path(os.fsdecode(os.fspath(path)))
+    # Looked up among the bundled names (a name the file system refuses is not bundled).
     candidate = scenarios_dir() / f"{text}.toml"
-    if not candidate.is_file():
+    if text not in bundled_scenarios():
         known = ", ".join(bundled_scenarios()) or "none found"
         raise _gait.ParameterError(
             f"Scenario.load: unknown scenario '{text}'; bundled scenarios: {known} "
