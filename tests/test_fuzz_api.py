@@ -25,6 +25,8 @@ import json
 import math
 import os
 import re
+import subprocess
+import sys
 import tomllib
 from collections import Counter, defaultdict
 from pathlib import Path
@@ -582,3 +584,17 @@ def test_tiny_sole_length_is_an_error_not_a_panic() -> None:
         return
     except BaseException as exc:  # pyo3's PanicException
         pytest.fail(f"{type(exc).__name__}: {exc}")
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs (POSIX)")
+@pytest.mark.xfail(strict=True, reason="robot loading (file reading): a FIFO given as a description blocks "
+                   "Robot.load forever instead of being refused as not a regular file (issue 18)")
+def test_fifo_does_not_hang(tmp_path: Path) -> None:
+    fifo = tmp_path / "robot.toml"
+    os.mkfifo(fifo)
+    code = f"import gait\ntry:\n    gait.Robot.load({str(fifo)!r})\nexcept gait.GaitError as e:\n    print('refused', e)"
+    try:
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=15)
+    except subprocess.TimeoutExpired:
+        pytest.fail("Robot.load on a FIFO still blocked after 15 s")
+    assert done.stdout.startswith("refused"), done.stdout + done.stderr
