@@ -19,7 +19,12 @@ What runs:
 - a numpy/scipy preview controller (Kajita 2003: gains from scipy's solve_discrete_are, then
   the loop) on our stage-1 ZMP reference.
 - Drake's `ZmpPlanner` on the same reference (optional: `pip install drake`).
-- Pinocchio's multibody ZMP (`computeCentroidalMomentumTimeVariation`) on our final states.
+- Pinocchio's multibody ZMP (`computeCentroidalMomentumTimeVariation`) on our final states,
+  in C++ (`benches/pinocchio_zmp.cpp`, built here with g++ into a temporary directory against
+  the `pin` wheel's headers and library, with Eigen and urdfdom's headers from the cmeel
+  packages: `pip install 'gait[bench]'`) and from a Python loop, beside ours on the full
+  model (every joint, as Pinocchio's) and on the reduced one (arms locked: what the filter
+  evaluates).
 - PlaCo's walk pattern generator on TALOS for our footsteps (`benches/placo_walk.py`, run
   by the Python of a venv of its own, since PlaCo pins its own pinocchio: `--placo-python`
   or `$GAIT_PLACO_PYTHON`; `python3 -m venv /tmp/pv && /tmp/pv/bin/pip install placo`).
@@ -185,6 +190,66 @@ def pinocchio_zmp(urdf: Path, export: Path, reps: int):
     return seconds / len(q), zmps(), pin.__version__
 
 
+def cmeel_prefix(distribution: str) -> Path | None:
+    """The ``cmeel.prefix`` directory an installed cmeel distribution (``pin``,
+    ``cmeel-eigen``...) put its files under, found through its record."""
+    from importlib import metadata
+
+    try:
+        dist = metadata.distribution(distribution)
+    except metadata.PackageNotFoundError:
+        return None
+    for entry in dist.files or []:
+        parts = entry.parts
+        if parts and parts[0] == "cmeel.prefix":
+            return Path(str(dist.locate_file("cmeel.prefix")))
+    return None
+
+
+CPP_DEFINES = [
+    # The definitions the pin wheel's CMake targets export (cmeel.prefix/lib/cmake/pinocchio):
+    # the headers must see the library's configuration.
+    "PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", "PINOCCHIO_WITH_URDFDOM",
+    "PINOCCHIO_URDFDOM_HEADERS_MAJOR_VERSION=3", "PINOCCHIO_URDFDOM_HEADERS_MINOR_VERSION=0",
+    "PINOCCHIO_URDFDOM_HEADERS_PATCH_VERSION=0", "BOOST_MPL_LIMIT_LIST_SIZE=30",
+    "BOOST_MPL_LIMIT_VECTOR_SIZE=30", "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
+    "BOOST_FUSION_INVOKE_MAX_ARITY=12",
+]
+
+
+def build_pinocchio_timer(build_dir: Path) -> Path:
+    """Compiles benches/pinocchio_zmp.cpp with g++ (-O3, the default x86-64 target as our
+    release build) against the pin wheel; returns the executable."""
+    compiler = shutil.which("g++")
+    if compiler is None:
+        raise RuntimeError("g++ not found (apt-get install g++)")
+    prefixes = {name: cmeel_prefix(name) for name in ("pin", "cmeel-eigen", "cmeel-urdfdom-headers")}
+    missing = [name for name, prefix in prefixes.items() if prefix is None]
+    if missing:
+        raise RuntimeError(f"not installed: {', '.join(missing)} (pip install 'gait[bench]')")
+    pin_prefix = prefixes["pin"]
+    includes = [pin_prefix / "include", prefixes["cmeel-eigen"] / "include" / "eigen3",
+                prefixes["cmeel-urdfdom-headers"] / "include" / "urdfdom_headers"]
+    exe = build_dir / "pinocchio_zmp"
+    cmd = [compiler, "-std=c++17", "-O3", "-DNDEBUG", *[f"-D{d}" for d in CPP_DEFINES],
+           *[f"-I{i}" for i in includes], str(ROOT / "benches" / "pinocchio_zmp.cpp"), "-o", str(exe),
+           f"-L{pin_prefix / 'lib'}", "-lpinocchio_parsers", "-lpinocchio_default",
+           f"-Wl,-rpath,{pin_prefix / 'lib'}"]
+    print("building the Pinocchio C++ timer (g++, about 40 s)...", flush=True)
+    subprocess.run(cmd, check=True, capture_output=True, text=True)
+    return exe
+
+
+def pinocchio_cpp_zmp(exe: Path, urdf: Path, export: Path, reps: int, core: int | None):
+    """Pinocchio's ZMP per state in C++ on the exported states: (median us, ZMPs)."""
+    out_csv = export / "pinocchio_cpp_zmp.csv"
+    cmd = [str(exe), str(urdf), *(str(export / f"{x}.csv") for x in "qva"), str(reps), str(out_csv)]
+    if core is not None and shutil.which("taskset"):
+        cmd = ["taskset", "-c", str(core)] + cmd
+    result = json.loads(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
+    return result["median_us"], np.loadtxt(out_csv, delimiter=",")
+
+
 # --- Python gait ------------------------------------------------------------------------------
 def python_gait(reps):
     import gait
@@ -332,23 +397,34 @@ def main():
         print(f"{name:52s} {ms:10.3f} {ms / ref:8.2f}  {what}")
 
     print()
-    print(f"{'multibody ZMP per state (same states)':52s} {'us':>10s} {'x ours':>8s}")
+    try:
+        cpp_timer = build_pinocchio_timer(tmp)
+    except Exception as e:  # noqa: BLE001
+        cpp_timer = None
+        notes.append(f"Pinocchio C++: skipped ({type(e).__name__}: {str(e)[-300:]})")
+    print(f"{'multibody ZMP per state (the same final states)':58s} {'us':>8s} {'x ours full':>11s}")
     for name, urdf in [("gaitbot", ROOT / "models" / "gaitbot.urdf"), ("talos", talos_urdf())]:
         if name not in ours or urdf is None:
             continue
         r = ours[name]
+        full = r["zmp_full_us"]
+        _, _, _, mb = load_reference(tmp / name)
+        print(f"{'ours (Rust), full model, ' + name:58s} {full:8.3f} {1.0:11.2f}")
+        if cpp_timer is not None:
+            try:
+                us, zc = pinocchio_cpp_zmp(cpp_timer, urdf, tmp / name, args.reps, core)
+                print(f"{'Pinocchio (C++), full model, ' + name:58s} {us:8.3f} {us / full:11.2f}"
+                      f"  (max |ZMP diff| {np.abs(zc - mb).max() * 1e3:.1e} mm)")
+            except Exception as e:  # noqa: BLE001
+                notes.append(f"Pinocchio C++ on {name}: skipped ({type(e).__name__}: {e})")
         try:
             per_state, zp, version = pinocchio_zmp(urdf, tmp / name, args.reps)
-            _, _, _, mb = load_reference(tmp / name)
-            diff = np.abs(zp - mb).max()
-            print(f"{'ours, reduced model (as in the filter), ' + name:52s} {r['zmp_reduced_us']:10.3f} {1.0:8.2f}")
-            print(f"{'ours, full model, ' + name:52s} {r['zmp_full_us']:10.3f} {r['zmp_full_us'] / r['zmp_reduced_us']:8.2f}")
-            print(
-                f"{'Pinocchio ' + version + ' from Python, ' + name:52s} {per_state * 1e6:10.3f} "
-                f"{per_state * 1e6 / r['zmp_reduced_us']:8.2f}  (max |ZMP diff| {diff * 1e3:.2e} mm)"
-            )
+            print(f"{'Pinocchio ' + version + ' from a Python loop, full model, ' + name:58s} "
+                  f"{per_state * 1e6:8.3f} {per_state * 1e6 / full:11.2f}")
         except Exception as e:  # noqa: BLE001
-            notes.append(f"Pinocchio on {name}: skipped ({type(e).__name__}: {e})")
+            notes.append(f"Pinocchio from Python on {name}: skipped ({type(e).__name__}: {e})")
+        print(f"{'ours (Rust), reduced model (arms locked, as in the filter), ' + name:58s} "
+              f"{r['zmp_reduced_us']:8.3f} {r['zmp_reduced_us'] / full:11.2f}")
     print()
     try:
         for passes, stream in [(2, 0), (2, 10), (3, 10)]:
