@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/setup-env.sh
-gait_setup plot "numpy and matplotlib, about 40 MB of downloads"
+gait_setup plot "numpy and matplotlib: about 50 MB of downloads"
 mkdir -p out
 echo "== gait generate regular -o out/regular.mcap --plot out/regular.png"
 "$(dirname "$GAIT_PYTHON")/gait" generate regular -o out/regular.mcap --plot out/regular.png

@@ -52,8 +52,8 @@ gait_setup() {
     # hide it. The wheel then goes in with the extras' dependencies.
     local wheels="target/setup-wheel"
     rm -rf "$wheels"
-    echo "== building the Rust extension (cargo, release): 3 to 5 minutes on 2 cores the first time," \
-         "seconds once target/ holds the build"
+    echo "== building the Rust extension (cargo, release): about 5 minutes on 2 idle cores the first" \
+         "time (15 on a busy machine), seconds once target/ holds the build"
     VIRTUAL_ENV="$GAIT_VENV" "$GAIT_VENV/bin/maturin" build --release --interpreter "$GAIT_PYTHON" \
         --out "$wheels" \
         || gait_fail "the Rust build failed (see above)"

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/setup-env.sh
-gait_setup test "Pinocchio, MuJoCo, scipy, example-robot-data, mypy...: about 1.2 GB of downloads"
+gait_setup test "Pinocchio, MuJoCo, scipy, example-robot-data, mypy...: about 350 MB of downloads, 1.2 GB installed"
 # TALOS comes from example-robot-data (a test extra): require it rather than skip.
 export GAIT_REQUIRE_TALOS=1
 echo "== cargo test (release; the first build of the tests takes a few minutes)"

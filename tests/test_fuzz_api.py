@@ -411,6 +411,7 @@ def walk(fast_generator: gait.Generator) -> gait.Pattern:
 
 connections = st.one_of(
     st.floats(-1.0, 12.0),
+    st.floats(1.7, 9.0),  # the walking part of the 6-step walk (1.6 s of standing first)
     hostile_float,
     st.builds(lambda s, x: ("before_touchdown", s, x),
               st.one_of(st.integers(-2, 10), st.sampled_from([2**40])),
@@ -420,7 +421,7 @@ connections = st.one_of(
 
 @settings(FUZZ, max_examples=400)
 @given(at=connections, steps=st.integers(0, 4), length=st.floats(0.0, 0.3),
-       swing=st.sampled_from(["same", "other"]))
+       swing=st.sampled_from(["same", "same", "same", "other"]))
 def test_connection_points(robot: gait.Robot, fast_generator: gait.Generator, walk: gait.Pattern,
                            at: Any, steps: int, length: float, swing: str) -> None:
     if isinstance(at, tuple):
@@ -466,7 +467,7 @@ def _path_cases(tmp: Path) -> Dict[str, Path]:
 
 
 path_names = st.one_of(
-    st.sampled_from(["dir.toml", "empty.toml", "binary.toml", "latin1.toml", "text.toml", "urdf.toml",
+    st.sampled_from(["gaitbot", "regular", "sudden_stop", "dir.toml", "empty.toml", "binary.toml", "latin1.toml", "text.toml", "urdf.toml",
                      "regular", "regular/x.toml", "missing.toml", "", ".", "..", "/", "a" * 300,
                      "x" * 5000 + ".toml", "nul\x00.toml", "sub/dir/none.toml", "~nobody/x.toml"]),
     st.text(min_size=0, max_size=40),
@@ -594,7 +595,7 @@ def test_fifo_does_not_hang(tmp_path: Path) -> None:
     os.mkfifo(fifo)
     code = f"import gait\ntry:\n    gait.Robot.load({str(fifo)!r})\nexcept gait.GaitError as e:\n    print('refused', e)"
     try:
-        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=15)
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=8)
     except subprocess.TimeoutExpired:
-        pytest.fail("Robot.load on a FIFO still blocked after 15 s")
+        pytest.fail("Robot.load on a FIFO still blocked after 8 s")
     assert done.stdout.startswith("refused"), done.stdout + done.stderr

@@ -70,7 +70,8 @@ def test_wheel_is_abi3_and_carries_the_bundled_files(wheel: Path) -> None:
     for required in ("gait/models/gaitbot.toml", "gait/models/gaitbot.urdf",
                      "gait/models/talos.toml", "gait/scenarios/regular.toml",
                      "gait/scenarios/sudden_stop.toml", "gait/scenarios/step_change.toml",
-                     "gait/py.typed", "gait/_gait.pyi", "gait/cli.py"):
+                     "gait/py.typed", "gait/_gait.pyi", "gait/cli.py",
+                     "gait/sim/__init__.py", "gait/sim/model.py", "gait/sim/playback.py"):
         assert required in names, required
     assert any(n.startswith("gait/_gait") and n.endswith(".so") for n in names)
 
