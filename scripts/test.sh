@@ -6,9 +6,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 . scripts/setup-env.sh
 gait_setup test "Pinocchio, MuJoCo, scipy, example-robot-data, mypy...: about 350 MB of downloads, 1.2 GB installed"
+# The environment's python3, gait and maturin first on PATH: the Rust tests find TALOS
+# through python3's sys.path, the Python tests run the gait command.
+export PATH="$(dirname "$GAIT_PYTHON"):$PATH"
 # TALOS comes from example-robot-data (a test extra): require it rather than skip.
 export GAIT_REQUIRE_TALOS=1
 echo "== cargo test (release; the first build of the tests takes a few minutes)"
 cargo test --workspace --exclude gait-py --release
 echo "== pytest"
-PATH="$(dirname "$GAIT_PYTHON"):$PATH" "$GAIT_PYTHON" -m pytest -q tests
+"$GAIT_PYTHON" -m pytest -q tests
