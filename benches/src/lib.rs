@@ -10,13 +10,7 @@ use gait_core::stage1::{Side, StepCommand, WalkCommand};
 /// steps).
 pub fn sudden_stop_command(side: Side) -> WalkCommand {
     let mut steps = vec![StepCommand::new(0.15, 0.19, -0.082); 4];
-    steps[0] = StepCommand {
-        length: 0.20,
-        apex_velocity: 0.0,
-        apex_offset: -0.02,
-        width: 0.19,
-        lateral_target: None,
-    };
+    steps[0] = StepCommand::new(0.20, 0.19, 0.0).with_apex_offset(-0.02);
     WalkCommand {
         first_swing: side,
         steps,

@@ -34,13 +34,7 @@ fn check(config: GeneratorConfig, label: &str) {
         first_swing: Side::Right,
         steps: vec![StepCommand::new(0.15, 0.19, -0.082); 4],
     };
-    stop.steps[0] = StepCommand {
-        length: 0.20,
-        apex_velocity: 0.0,
-        apex_offset: -0.02,
-        width: 0.19,
-        lateral_target: None,
-    };
+    stop.steps[0] = StepCommand::new(0.20, 0.19, 0.0).with_apex_offset(-0.02);
     let mut change = WalkCommand::uniform(8, 0.15, 0.19, 0.082);
     change.steps[0].length = 0.22;
     let at = Connection::BeforeTouchdown {

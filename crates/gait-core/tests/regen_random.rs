@@ -38,12 +38,12 @@ fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
         let n = rng.random_range(1..4);
         let forward = rng.random_bool(0.85);
         let mut steps: Vec<StepCommand> = (0..n)
-            .map(|_| StepCommand {
-                length: rng.random_range(0.05..0.25),
-                apex_velocity: rng.random_range(0.03..0.15) * if forward { 1.0 } else { -1.0 },
-                apex_offset: rng.random_range(-0.02..0.02),
-                width: rng.random_range(0.16..0.24),
-                lateral_target: None,
+            .map(|_| {
+                let length = rng.random_range(0.05..0.25);
+                let apex_velocity = rng.random_range(0.03..0.15) * if forward { 1.0 } else { -1.0 };
+                let apex_offset = rng.random_range(-0.02..0.02);
+                let width = rng.random_range(0.16..0.24);
+                StepCommand::new(length, width, apex_velocity).with_apex_offset(apex_offset)
             })
             .collect();
         if !forward {

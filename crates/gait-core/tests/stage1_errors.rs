@@ -233,12 +233,10 @@ fn hostile_step() -> impl Strategy<Value = StepCommand> {
         proptest::option::of(hostile_f64()),
     )
         .prop_map(
-            |(length, apex_velocity, apex_offset, width, lateral_target)| StepCommand {
-                length,
-                apex_velocity,
-                apex_offset,
-                width,
-                lateral_target,
+            |(length, apex_velocity, apex_offset, width, lateral_target)| {
+                StepCommand::new(length, width, apex_velocity)
+                    .with_apex_offset(apex_offset)
+                    .with_lateral_target(lateral_target)
             },
         )
 }
@@ -251,15 +249,11 @@ fn feasible_step() -> impl Strategy<Value = StepCommand> {
         0.16..0.24f64,
         -0.03..0.03f64,
     )
-        .prop_map(
-            |(length, apex_velocity, apex_offset, width, y)| StepCommand {
-                length,
-                apex_velocity,
-                apex_offset,
-                width,
-                lateral_target: Some(y),
-            },
-        )
+        .prop_map(|(length, apex_velocity, apex_offset, width, y)| {
+            StepCommand::new(length, width, apex_velocity)
+                .with_apex_offset(apex_offset)
+                .with_lateral_target(y)
+        })
 }
 
 proptest! {

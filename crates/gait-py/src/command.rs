@@ -1,6 +1,6 @@
 //! `gait.Step` and `gait.WalkCommand`: frozen wrappers of the core walking command.
 
-use gait_core::stage1::{Side, StepCommand, WalkCommand as CoreWalkCommand};
+use gait_core::command::{Side, StepCommand, WalkCommand as CoreWalkCommand, MAX_STEPS};
 use pyo3::prelude::*;
 
 use crate::convert::{count, describe, real, real_or, side_name, side_or};
@@ -20,6 +20,7 @@ impl Step {
         signature = (*, length, width, apex_velocity, apex_offset = None, lateral_target = None),
         text_signature = "(*, length, width, apex_velocity, apex_offset=0.0, lateral_target=None)"
     )]
+    // The defaults shown in the signature are `StepCommand::default()`'s; the values used are.
     fn new(
         length: &Bound<'_, PyAny>,
         width: &Bound<'_, PyAny>,
@@ -32,15 +33,18 @@ impl Step {
             Some(o) if !o.is_none() => Some(real(C, "lateral_target", o, "m")?),
             _ => None,
         };
-        Ok(Step {
-            inner: StepCommand {
-                length: real(C, "length", length, "m")?,
-                width: real(C, "width", width, "m")?,
-                apex_velocity: real(C, "apex_velocity", apex_velocity, "m/s")?,
-                apex_offset: real_or(C, "apex_offset", apex_offset, "m", 0.0)?,
-                lateral_target,
-            },
-        })
+        let d = StepCommand::default();
+        let inner = StepCommand::new(
+            real(C, "length", length, "m")?,
+            real(C, "width", width, "m")?,
+            real(C, "apex_velocity", apex_velocity, "m/s")?,
+        )
+        .with_apex_offset(real_or(C, "apex_offset", apex_offset, "m", d.apex_offset)?)
+        .with_lateral_target(lateral_target.or(d.lateral_target));
+        inner
+            .validate(0)
+            .map_err(|e| parameter_error(format!("{C}: {e}")))?;
+        Ok(Step { inner })
     }
 
     /// Distance along `x` from the previous foot (m).
@@ -149,17 +153,18 @@ impl WalkCommand {
     ) -> PyResult<Self> {
         const C: &str = "WalkCommand.uniform";
         let n = count(C, "steps", steps)?;
+        // Refuse an absurd count before allocating (the core's one limit).
+        if n > MAX_STEPS {
+            return Err(parameter_error(format!(
+                "{C}: steps = {n} is unreasonably large; expected at most {MAX_STEPS} \
+                 (gait_core::command::MAX_STEPS)"
+            )));
+        }
         let step = StepCommand::new(
             real(C, "step_length", step_length, "m")?,
             real(C, "step_width", step_width, "m")?,
             real(C, "apex_velocity", apex_velocity, "m/s")?,
         );
-        // The core caps a command far below this; refuse before allocating.
-        if n > 100_000 {
-            return Err(parameter_error(format!(
-                "{C}: steps = {n} is unreasonably large"
-            )));
-        }
         Ok(WalkCommand {
             inner: CoreWalkCommand {
                 first_swing: side_or(C, "first_swing", first_swing, Side::Right)?,

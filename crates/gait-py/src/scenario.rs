@@ -3,9 +3,8 @@
 
 use std::path::PathBuf;
 
-use gait_core::regen::Connection as CoreConnection;
-use gait_core::scenario::{Scenario as CoreScenario, ScenarioError};
-use gait_core::stage1::{Side, WalkCommand as CoreWalkCommand};
+use gait_core::command::WalkCommand as CoreWalkCommand;
+use gait_core::scenario::Scenario as CoreScenario;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -29,39 +28,14 @@ pub struct Scenario {
     path: Option<PathBuf>,
 }
 
-/// The foot in the air at a `before_touchdown` connection: the foot that lands at that step
-/// (steps alternate from the base walk's `first_swing`, also across regenerations, whose first
-/// step swings the foot in the air). An `at` connection's foot is known only on the pattern.
-fn expected_swing(first: Side, at: CoreConnection) -> Side {
-    match at {
-        CoreConnection::BeforeTouchdown { step, .. } if step % 2 == 1 => first.other(),
-        _ => first,
-    }
-}
-
 impl Scenario {
-    /// Validates `inner`: its walks are complete, its labels unique.
+    /// Wraps `inner`, validated by the core when it was parsed; resolves the commands.
     fn new(inner: CoreScenario, path: Option<PathBuf>, context: &str) -> PyResult<Self> {
         let invalid = |e: gait_core::Error| core_error(context, e);
         let command = inner.base_command().map_err(invalid)?;
-        let mut regenerations = Vec::with_capacity(inner.regenerate.len());
-        for (i, r) in inner.regenerate.iter().enumerate() {
-            let swing = expected_swing(command.first_swing, r.connection);
-            regenerations.push(r.walk.command(swing, &r.label).map_err(invalid)?);
-            let reserved = r.label == "base";
-            let repeated = inner.regenerate[..i].iter().any(|o| o.label == r.label);
-            if reserved || repeated {
-                return Err(invalid(
-                    ScenarioError::Parse(format!(
-                        "the regeneration label '{}' is {}; labels name the patterns and must \
-                         be unique (the base walk is 'base')",
-                        r.label,
-                        if reserved { "reserved" } else { "repeated" }
-                    ))
-                    .into(),
-                ));
-            }
-        }
+        let regenerations = (0..inner.regenerate.len())
+            .map(|i| inner.regeneration_command(i).map_err(invalid))
+            .collect::<PyResult<Vec<_>>>()?;
         Ok(Scenario {
             inner,
             command,

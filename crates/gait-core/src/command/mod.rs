@@ -4,13 +4,101 @@
 //! has one kind, a [`WalkCommand`] (a list of per-step values); later kinds (a velocity, a goal
 //! pose) join the enum and are expanded into steps by [`Command::walk`], the one place that
 //! turns a command into the step list stage 1 plans.
+//!
+//! [`StepCommand`] is the one definition of a step: the scenario loader deserializes it, the
+//! binding converts to and from it, and [`StepCommand::validate`] is the one check of its
+//! values that needs no robot (finite numbers, a non-negative length). The planner adds the
+//! checks that depend on the robot's step limits ([`crate::stage1::Planner`]).
 
 use serde::{Deserialize, Serialize};
+use std::fmt;
+use thiserror::Error;
 
 pub use crate::side::Side;
 
+/// Most steps a walking command may have (command steps, without the capture and closing
+/// steps the planner appends). At about 1 s a step this is almost three hours of walking; the
+/// bound is checked before anything is allocated for the steps (scenario files, the binding's
+/// `WalkCommand.uniform`), so that an absurd count is an error and never an allocation failure.
+pub const MAX_STEPS: usize = 10_000;
+
+/// An interval of admissible values, shown in messages as `a number in [min, max]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    /// Smallest admissible value (`-inf` for none).
+    pub min: f64,
+    /// Largest admissible value (`inf` for none).
+    pub max: f64,
+}
+
+impl Interval {
+    /// Any finite number.
+    pub const FINITE: Interval = Interval {
+        min: f64::NEG_INFINITY,
+        max: f64::INFINITY,
+    };
+
+    /// `[min, max]`.
+    pub const fn new(min: f64, max: f64) -> Self {
+        Self { min, max }
+    }
+
+    /// Whether `value` is finite and inside the interval (a NaN never is).
+    pub fn contains(&self, value: f64) -> bool {
+        value.is_finite() && value >= self.min && value <= self.max
+    }
+}
+
+impl fmt::Display for Interval {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.min.is_finite(), self.max.is_finite()) {
+            (false, false) => write!(f, "a finite number"),
+            (true, false) => write!(f, "a number in [{}, inf)", self.min),
+            (false, true) => write!(f, "a number in (-inf, {}]", self.max),
+            (true, true) => write!(f, "a number in [{}, {}]", self.min, self.max),
+        }
+    }
+}
+
+/// A command's values are invalid whatever the robot. `Copy`: no allocation.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum CommandError {
+    /// The command has no steps.
+    #[error("the walking command has no steps")]
+    NoSteps,
+    /// The command has more steps than [`MAX_STEPS`].
+    #[error("the walking command has {steps} steps, outside the admissible range [1, {max}]")]
+    TooManySteps {
+        /// The steps asked for.
+        steps: usize,
+        /// [`MAX_STEPS`].
+        max: usize,
+    },
+    /// A field of a step is not finite or out of its range.
+    #[error("step {step}: {name} = {value} is invalid: expected {range}")]
+    Step {
+        /// The step index.
+        step: usize,
+        /// The field (the keyword of [`StepCommand`]).
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is admissible.
+        range: Interval,
+    },
+}
+
 /// One step: the swing that places a foot, and the CoM apex over that foot.
+///
+/// Construct with [`StepCommand::new`] and the `with_` methods (or `Default`, the paper's
+/// regular step); the fields stay public for reading and changing, and new fields (a yaw)
+/// join with a default, so code outside this module does not change when they do. In a
+/// scenario file a step is a table with these keys; `length`, `width` and `apex_velocity` are
+/// required, unknown keys are refused.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub struct StepCommand {
     /// Distance along `x` from the previous foot to this one (m, `>= 0`). The foot is placed in
     /// the direction the CoM travels (forward for positive apex velocities).
@@ -21,23 +109,109 @@ pub struct StepCommand {
     /// World-`x` position of the apex relative to the foot (m). With a non-zero apex velocity
     /// the ZMP (the pendulum's support point) is moved by this offset inside the sole; with a
     /// zero apex velocity the ZMP stays at the sole centre and the CoM turns around here.
+    /// Default 0.
+    #[serde(default = "default_apex_offset")]
     pub apex_offset: f64,
     /// Lateral distance from the previous foot (m).
     pub width: f64,
-    /// World `y` of the CoM at the exchange onto this foot; `None` is the walking line `y = 0`.
+    /// World `y` of the CoM at the exchange onto this foot (m); `None` (the default) is the
+    /// walking line `y = 0`. The lateral placement reaches a target two steps after it is
+    /// decided, so the targets of the first two steps of a walk from standing cannot be
+    /// honoured and are refused unless `None` ([`crate::stage1::PlanError::StepParameter`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lateral_target: Option<f64>,
 }
 
+fn default_apex_offset() -> f64 {
+    StepCommand::default().apex_offset
+}
+
+impl Default for StepCommand {
+    /// The paper's regular step: 0.15 m long, 0.19 m wide, apex at 0.082 m/s over the foot,
+    /// on the walking line.
+    fn default() -> Self {
+        Self {
+            length: 0.15,
+            apex_velocity: 0.082,
+            apex_offset: 0.0,
+            width: 0.19,
+            lateral_target: None,
+        }
+    }
+}
+
 impl StepCommand {
-    /// A step with no apex offset on the walking line.
+    /// The keys a step table of a scenario file must give (the others have defaults).
+    pub const REQUIRED: [&'static str; 3] = ["length", "width", "apex_velocity"];
+
+    /// A step of `length` (m) and `width` (m) with the apex over the foot at `apex_velocity`
+    /// (m/s); the other fields take their defaults.
     pub fn new(length: f64, width: f64, apex_velocity: f64) -> Self {
         Self {
             length,
             apex_velocity,
-            apex_offset: 0.0,
             width,
-            lateral_target: None,
+            ..Self::default()
         }
+    }
+
+    /// The same step with its apex `apex_offset` (m) from the foot.
+    #[must_use]
+    pub fn with_apex_offset(self, apex_offset: f64) -> Self {
+        Self {
+            apex_offset,
+            ..self
+        }
+    }
+
+    /// The same step with a lateral target (world `y` of the CoM at the exchange, m; `None`
+    /// for the walking line).
+    #[must_use]
+    pub fn with_lateral_target(self, lateral_target: impl Into<Option<f64>>) -> Self {
+        Self {
+            lateral_target: lateral_target.into(),
+            ..self
+        }
+    }
+
+    /// Checks the values that are wrong whatever the robot: every field finite, the length
+    /// not negative. `step` is the step's index, for the error.
+    pub fn validate(&self, step: usize) -> Result<(), CommandError> {
+        let fields = [
+            ("length", self.length, Interval::new(0.0, f64::INFINITY)),
+            ("apex_velocity", self.apex_velocity, Interval::FINITE),
+            ("apex_offset", self.apex_offset, Interval::FINITE),
+            ("width", self.width, Interval::FINITE),
+            (
+                "lateral_target",
+                self.lateral_target.unwrap_or(0.0),
+                Interval::FINITE,
+            ),
+        ];
+        for (name, value, range) in fields {
+            if !range.contains(value) {
+                return Err(CommandError::Step {
+                    step,
+                    name,
+                    value,
+                    range,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Checks a step count against [`MAX_STEPS`] (at least one step, at most `MAX_STEPS`), before
+/// anything is allocated for it.
+pub fn check_step_count(steps: usize) -> Result<(), CommandError> {
+    match steps {
+        0 => Err(CommandError::NoSteps),
+        n if n > MAX_STEPS => Err(CommandError::TooManySteps {
+            steps: n,
+            max: MAX_STEPS,
+        }),
+        _ => Ok(()),
     }
 }
 
@@ -51,12 +225,22 @@ pub struct WalkCommand {
 }
 
 impl WalkCommand {
-    /// `steps` identical steps on the walking line, right foot first.
+    /// `steps` identical steps on the walking line, right foot first. Allocates `steps` steps:
+    /// check a count that comes from a user with [`check_step_count`] first.
     pub fn uniform(steps: usize, step_length: f64, step_width: f64, apex_velocity: f64) -> Self {
         Self {
             first_swing: Side::Right,
             steps: vec![StepCommand::new(step_length, step_width, apex_velocity); steps],
         }
+    }
+
+    /// Checks the step count ([`check_step_count`]) and every step ([`StepCommand::validate`]).
+    pub fn validate(&self) -> Result<(), CommandError> {
+        check_step_count(self.steps.len())?;
+        for (j, s) in self.steps.iter().enumerate() {
+            s.validate(j)?;
+        }
+        Ok(())
     }
 }
 
@@ -77,10 +261,57 @@ impl Command {
             Command::Walk(walk) => walk,
         }
     }
+
+    /// Checks the command's values that are wrong whatever the robot
+    /// ([`WalkCommand::validate`]).
+    pub fn validate(&self) -> Result<(), CommandError> {
+        self.walk().validate()
+    }
 }
 
 impl From<WalkCommand> for Command {
     fn from(walk: WalkCommand) -> Self {
         Command::Walk(walk)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builders_keep_the_other_fields() {
+        let s = StepCommand::new(0.2, 0.18, -0.05)
+            .with_apex_offset(0.01)
+            .with_lateral_target(0.02);
+        assert_eq!(
+            (s.length, s.width, s.apex_velocity, s.apex_offset),
+            (0.2, 0.18, -0.05, 0.01)
+        );
+        assert_eq!(s.lateral_target, Some(0.02));
+        assert_eq!(s.with_lateral_target(None).lateral_target, None);
+    }
+
+    #[test]
+    fn validation_names_the_field_value_and_range() {
+        let e = StepCommand::new(-0.15, 0.19, 0.1).validate(3).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "step 3: length = -0.15 is invalid: expected a number in [0, inf)"
+        );
+        let e = StepCommand::default()
+            .with_lateral_target(f64::NAN)
+            .validate(0)
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "step 0: lateral_target = NaN is invalid: expected a finite number"
+        );
+        assert_eq!(check_step_count(0), Err(CommandError::NoSteps));
+        assert!(check_step_count(MAX_STEPS).is_ok());
+        assert_eq!(
+            check_step_count(MAX_STEPS + 1).unwrap_err().to_string(),
+            "the walking command has 10001 steps, outside the admissible range [1, 10000]"
+        );
     }
 }

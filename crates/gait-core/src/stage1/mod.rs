@@ -52,7 +52,8 @@ pub mod restart;
 pub mod sagittal;
 pub mod start_stop;
 
-pub use crate::command::{Side, StepCommand, WalkCommand};
+use crate::command::CommandError;
+pub use crate::command::{Interval, Side, StepCommand, WalkCommand};
 pub use config::{Stage1Config, StepLimits};
 pub use lipm::Lipm;
 pub use plan::{
@@ -88,17 +89,27 @@ pub enum PlanError {
     /// The command has no steps.
     #[error("the walking command has no steps")]
     NoSteps,
+    /// The command has more steps than [`crate::command::MAX_STEPS`].
+    #[error("the walking command has {steps} steps, outside the admissible range [1, {max}]")]
+    TooManySteps {
+        /// The steps given.
+        steps: usize,
+        /// [`crate::command::MAX_STEPS`].
+        max: usize,
+    },
     /// A field of a step command is out of its range (or not finite).
-    #[error("step {step}: {name} = {value} is invalid: expected {expected}")]
+    #[error("step {step}: {name} = {value} is invalid: expected {range}{note}")]
     StepParameter {
         /// The step index.
         step: usize,
-        /// The field.
+        /// The field (the keyword of [`StepCommand`]).
         name: &'static str,
         /// Its value.
         value: f64,
-        /// What was expected.
-        expected: &'static str,
+        /// The admissible range, in numbers.
+        range: Interval,
+        /// Where the range comes from, or what else to change (empty or starting with `" "`).
+        note: &'static str,
     },
     /// An apex with zero velocity exactly over the support point is reached only after an
     /// infinite time.
@@ -183,4 +194,25 @@ pub enum PlanError {
         /// The limit.
         max: usize,
     },
+}
+
+impl From<CommandError> for PlanError {
+    fn from(e: CommandError) -> Self {
+        match e {
+            CommandError::NoSteps => PlanError::NoSteps,
+            CommandError::TooManySteps { steps, max } => PlanError::TooManySteps { steps, max },
+            CommandError::Step {
+                step,
+                name,
+                value,
+                range,
+            } => PlanError::StepParameter {
+                step,
+                name,
+                value,
+                range,
+                note: "",
+            },
+        }
+    }
 }

@@ -8,7 +8,7 @@ use super::restart::{Stage1State, SwingPolynomial};
 use super::sagittal::{self, ApexSpec, Transition};
 use super::start_stop;
 use super::PlanError;
-use crate::command::{Side, WalkCommand};
+use crate::command::{Interval, Side, WalkCommand};
 use crate::math::Vec3;
 use crate::regen::RegenError;
 
@@ -418,17 +418,18 @@ fn step_check(
     step: usize,
     name: &'static str,
     value: f64,
-    ok: bool,
-    expected: &'static str,
+    range: Interval,
+    note: &'static str,
 ) -> Result<(), PlanError> {
-    if value.is_finite() && ok {
+    if range.contains(value) {
         Ok(())
     } else {
         Err(PlanError::StepParameter {
             step,
             name,
             value,
-            expected,
+            range,
+            note,
         })
     }
 }
@@ -576,31 +577,25 @@ impl Planner {
         Ok(self.sample(plan, k0, Some(&polynomial))?)
     }
 
+    /// The checks of [`WalkCommand::validate`], then the step limits of the robot.
     fn check_command(&self, command: &WalkCommand) -> Result<(), PlanError> {
-        if command.steps.is_empty() {
-            return Err(PlanError::NoSteps);
-        }
+        command.validate()?;
         let lim = &self.config.limits;
         for (j, s) in command.steps.iter().enumerate() {
             step_check(
                 j,
                 "length",
                 s.length,
-                s.length >= 0.0 && s.length <= lim.max_stride,
-                "in [0, max_stride]",
+                Interval::new(0.0, lim.max_stride),
+                " (0 to the robot's max_stride)",
             )?;
-            step_check(j, "apex_velocity", s.apex_velocity, true, "finite")?;
-            step_check(j, "apex_offset", s.apex_offset, true, "finite")?;
             step_check(
                 j,
                 "width",
                 s.width,
-                s.width >= lim.min_step_width && s.width <= lim.max_step_width,
-                "in [min_step_width, max_step_width]",
+                Interval::new(lim.min_step_width, lim.max_step_width),
+                " (the robot's min_step_width to max_step_width)",
             )?;
-            if let Some(y) = s.lateral_target {
-                step_check(j, "lateral_target", y, true, "finite")?;
-            }
         }
         Ok(())
     }

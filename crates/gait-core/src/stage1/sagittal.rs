@@ -55,7 +55,8 @@ impl ApexSpec {
                     step,
                     name: "apex_offset",
                     value: offset,
-                    expected: "within half the sole length when the apex velocity is not zero",
+                    range: crate::command::Interval::new(-max_shift, max_shift),
+                    note: " (half the sole length, when the apex velocity is not zero)",
                 });
             }
             let dir = velocity.signum();
