@@ -1,6 +1,5 @@
 //! Parameters of the stage-1 planner, independent of any robot model.
 
-use super::restart::SwingLimits;
 use super::PlanError;
 use crate::math::GRAVITY;
 use serde::{Deserialize, Serialize};
@@ -25,6 +24,66 @@ impl Default for StepLimits {
             min_step_width: 0.14,
             max_step_width: 0.35,
         }
+    }
+}
+
+/// What a regenerated swing may ask of the swing foot.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SwingLimits {
+    /// Shortest time from the connection to the new touchdown (s). Default 0.1.
+    pub min_remaining: f64,
+    /// Largest speed of the swing foot (m/s). Default 1.5 (the paper's foot moved 0.11 m in
+    /// 230 ms: a rest-to-rest quintic peaks at 0.9 m/s for that).
+    pub max_speed: f64,
+    /// Largest acceleration of the swing foot (m/s^2). Default 25 (the same move peaks at
+    /// 12 m/s^2).
+    pub max_acceleration: f64,
+    /// Horizontal distance still to travel beyond which the foot rises again (m). Default 0.02.
+    pub relift_distance: f64,
+    /// Height the foot rises to at mid-swing when it must travel farther than
+    /// `relift_distance` (m). Default 0.02.
+    pub relift_height: f64,
+}
+
+impl Default for SwingLimits {
+    fn default() -> Self {
+        Self {
+            min_remaining: 0.1,
+            max_speed: 1.5,
+            max_acceleration: 25.0,
+            relift_distance: 0.02,
+            relift_height: 0.02,
+        }
+    }
+}
+
+impl SwingLimits {
+    /// Checks that every limit is finite and positive (the relift values may be zero).
+    pub fn validate(&self) -> Result<(), PlanError> {
+        let items = [
+            ("swing_limits.min_remaining", self.min_remaining, false),
+            ("swing_limits.max_speed", self.max_speed, false),
+            (
+                "swing_limits.max_acceleration",
+                self.max_acceleration,
+                false,
+            ),
+            ("swing_limits.relift_distance", self.relift_distance, true),
+            ("swing_limits.relift_height", self.relift_height, true),
+        ];
+        for (name, value, zero_ok) in items {
+            if !value.is_finite() {
+                return Err(PlanError::NotFinite { name });
+            }
+            if value < 0.0 || (!zero_ok && value == 0.0) {
+                return Err(PlanError::Parameter {
+                    name,
+                    value,
+                    expected: if zero_ok { ">= 0" } else { "> 0" },
+                });
+            }
+        }
+        Ok(())
     }
 }
 
@@ -60,7 +119,7 @@ pub struct Stage1Config {
     /// Step limits.
     pub limits: StepLimits,
     /// What a regenerated swing may ask of the swing foot
-    /// ([`super::Planner::plan_from_state_into`]).
+    /// ([`crate::regen::SwingPolynomial`]).
     #[serde(default)]
     pub swing_limits: SwingLimits,
 }

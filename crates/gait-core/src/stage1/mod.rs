@@ -30,36 +30,41 @@
 //! Straight walking on flat ground: feet orientations are the identity, the ground is `z = 0`,
 //! the CoM height is constant. Hands and waist are not planned here.
 //!
+//! # Files
+//! [`plan`] is the driver ([`Planner`]); [`sagittal`], [`timing`], [`lateral`] and [`feet`]
+//! are its steps in that order, [`references`] samples the result into a [`Stage1Plan`]
+//! ([`output`]). [`lipm`], [`coronal`] and [`start_stop`] are the closed forms they use.
+//!
 //! # Regeneration
-//! [`Planner::plan_from_state_into`] plans from a single support in progress ([`restart`],
-//! paper 5.1): eq. (15) from the CoM state on the support, the lateral placements from the
-//! expected exchange state, and a [`SwingPolynomial`] from the swing foot's state to its new
-//! landing. A CoM that would come to rest over its support point, or leaves it in the
-//! direction opposite to the first step's apex, is refused
-//! ([`PlanError::ApexUnreachable`], [`PlanError::DirectionReversal`]); during the capture
-//! step the CoM is already falling back towards its rest point, so only a walk backward
-//! can continue from there.
+//! A plan can also start from a single support in progress ([`Stage1State`]); the restart
+//! itself (checks, the regenerated swing, its errors) is [`crate::regen`]'s
+//! ([`Planner::plan_from_state_into`]). Stage 1 knows nothing of regeneration beyond that
+//! state and returns only [`PlanError`]s.
 
 // The checks are written `!(x > limit)` on purpose: a NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod config;
 pub mod coronal;
+pub mod feet;
+pub mod lateral;
 pub mod lipm;
+pub mod origin;
+pub mod output;
 pub mod plan;
 pub mod references;
-pub mod restart;
 pub mod sagittal;
 pub mod start_stop;
+pub mod timing;
 
 use crate::command::CommandError;
 pub use crate::command::{Interval, Side, StepCommand, WalkCommand};
-pub use config::{Stage1Config, StepLimits};
+pub use config::{Stage1Config, StepLimits, SwingLimits};
 pub use lipm::Lipm;
-pub use plan::{
-    Clamp, ClampKind, Footstep, Phase, PivotSegment, Planner, Stage1Plan, StepInfo, StepKind,
-};
-pub use restart::{Stage1State, SwingLimits, SwingPolynomial};
+pub(crate) use origin::Origin;
+pub use origin::Stage1State;
+pub use output::{Clamp, ClampKind, Footstep, Phase, PivotSegment, Stage1Plan, StepInfo, StepKind};
+pub use plan::{Planner, MAX_SAMPLES};
 
 use thiserror::Error;
 

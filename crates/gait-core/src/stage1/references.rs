@@ -1,4 +1,5 @@
-//! Preliminary references (paper 3.4 and 4.1): swing-foot polynomials and the ZMP filter.
+//! Preliminary references (paper 3.4 and 4.1): swing-foot polynomials, the ZMP filter, and
+//! the sampling of a plan at `dt` (`Planner::sample`).
 //!
 //! # Feet
 //! A swing goes from lift-off to touchdown with one fifth-order polynomial in `x` and `y`
@@ -21,6 +22,11 @@
 //! a filtered sample is on the ground at that sample, and a convex combination of points of
 //! soles on the ground lies in their convex hull.
 
+use super::feet::{foot_at, FootState};
+use super::output::{Phase, Stage1Plan};
+use super::plan::Planner;
+use super::PlanError;
+use crate::command::Side;
 use crate::math::Vec3;
 
 /// `s(σ) = 10σ³ - 15σ⁴ + 6σ⁵` and its first two derivatives, for `σ` in `[0, 1]`.
@@ -116,6 +122,73 @@ pub fn filter_zmp(raw: &[[f64; 2]], h: usize, out: &mut [[f64; 2]]) {
         total = [total[0] + lead[0] - lag[0], total[1] + lead[1] - lag[1]];
         lag = slide(lag, i - h - 1);
         out[i as usize] = [total[0] / norm, total[1] / norm];
+    }
+}
+
+impl Planner {
+    /// Samples CoM, feet, phase and ZMP at `dt`, from sample `k0` (time `k0 dt`) to the end.
+    /// `first_swing` replaces the rest-to-rest swing from `footsteps[0]` to `footsteps[2]`
+    /// (a regenerated swing, [`crate::regen::SwingPolynomial`]).
+    pub(crate) fn sample<F>(
+        &self,
+        plan: &mut Stage1Plan,
+        k0: usize,
+        first_swing: Option<&F>,
+    ) -> Result<(), PlanError>
+    where
+        F: Fn(f64) -> FootState,
+    {
+        let cfg = self.config();
+        let lipm = self.lipm();
+        let k2 = lipm.time_constant().powi(2);
+        let count = (plan.duration / cfg.dt).round() as usize + 1;
+        let (mut ix, mut iy) = (0usize, 0usize);
+        // Per side: index of the footstep the foot stands on (same side = same parity).
+        let mut foot_idx = [0usize, 1usize];
+        for i in k0..count {
+            let t = i as f64 * cfg.dt;
+            while ix + 1 < plan.pivots_x.len() && plan.pivots_x[ix + 1].start <= t {
+                ix += 1;
+            }
+            while iy + 1 < plan.pivots_y.len() && plan.pivots_y[iy + 1].start <= t {
+                iy += 1;
+            }
+            let sx = plan.pivots_x[ix];
+            let sy = plan.pivots_y[iy];
+            let (x, vx, ax) = lipm.sample_about(sx.zmp, sx.position, sx.velocity, t - sx.start);
+            let (y, vy, ay) = lipm.sample_about(sy.zmp, sy.position, sy.velocity, t - sy.start);
+            plan.t.push(t);
+            plan.com.push(Vec3::new(x, y, cfg.com_height));
+            plan.com_vel.push(Vec3::new(vx, vy, 0.0));
+            plan.com_acc.push(Vec3::new(ax, ay, 0.0));
+            // Eq. (12).
+            plan.zmp_raw.push([x - k2 * ax, y - k2 * ay]);
+
+            // foot_idx[0] follows the first swing foot.
+            let h = cfg.swing_height;
+            let (first, first_down) = foot_at(&plan.footsteps, &mut foot_idx[0], t, h, first_swing);
+            let (second, second_down) =
+                foot_at(&plan.footsteps, &mut foot_idx[1], t, h, first_swing);
+            let (left, right, left_down, right_down) = match plan.footsteps[0].side {
+                Side::Left => (first, second, first_down, second_down),
+                Side::Right => (second, first, second_down, first_down),
+            };
+            plan.left_foot.push(left.0);
+            plan.left_foot_vel.push(left.1);
+            plan.left_foot_acc.push(left.2);
+            plan.right_foot.push(right.0);
+            plan.right_foot_vel.push(right.1);
+            plan.right_foot_acc.push(right.2);
+            plan.phase.push(match (left_down, right_down) {
+                (true, false) => Phase::LeftSupport,
+                (false, true) => Phase::RightSupport,
+                _ => Phase::DoubleSupport,
+            });
+        }
+        let h = filter_half_width(cfg.zmp_filter_window, cfg.dt);
+        plan.zmp_ref.resize(plan.zmp_raw.len(), [0.0; 2]);
+        filter_zmp(&plan.zmp_raw, h, &mut plan.zmp_ref);
+        Ok(())
     }
 }
 

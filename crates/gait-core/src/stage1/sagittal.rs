@@ -1,4 +1,6 @@
-//! Sagittal plane: from one apex to the next with the orbital energy (paper 3.2 A, 5.1 A).
+//! Sagittal plane: from one apex to the next with the orbital energy (paper 3.2 A, 5.1 A),
+//! and the sagittal chain of a plan: feet along `x`, support points, the start and stop ZMP
+//! shifts (paper 3.3 A, [`super::start_stop`]) and one transition per exchange.
 //!
 //! # Derivation (eqs. 5-7 and 15, corrected)
 //! Let the CoM be at `(x0, v0)` relative to the current support point `p_i` and let the next
@@ -22,7 +24,14 @@
 //! would take an infinite time and is rejected.
 
 use super::lipm::Lipm;
+use super::origin::Origin;
+use super::output::{PivotSegment, Stage1Plan};
+use super::plan::{
+    finite_or, Planner, SupportScratch, MAX_SHIFT_FRACTION, MIN_SHIFT_PER_TIME_CONSTANT,
+};
+use super::start_stop;
 use super::PlanError;
+use crate::command::WalkCommand;
 
 /// The apex of one step, relative to the step's foot.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -181,4 +190,197 @@ pub fn transition(
 pub fn nominal_single_support(lipm: &Lipm, length: f64, velocity: f64) -> f64 {
     let k = lipm.time_constant();
     2.0 * k * (length.abs() / (2.0 * k * velocity.abs())).asinh()
+}
+
+/// Where the sagittal feet loop ends: the direction of the first step, the direction the CoM
+/// leaves the last command foot in, and that foot's `x`.
+struct ChainEnd {
+    first_dir: f64,
+    exit_dir: f64,
+    x: f64,
+}
+
+impl Planner {
+    /// Sagittal chain: foot `x`, support points, transitions and single-support times.
+    pub(super) fn plan_sagittal(
+        &self,
+        command: &WalkCommand,
+        origin: Origin<'_>,
+        plan: &mut Stage1Plan,
+    ) -> Result<(), PlanError> {
+        let end = self.place_feet_x(command, origin, plan)?;
+        self.place_start_and_capture(command, origin, &end, plan);
+        self.plan_transitions(command.steps.len(), origin, end.first_dir, plan)?;
+        self.single_support_times(command.steps.len(), origin, plan)
+    }
+
+    /// Apexes of the command steps (supports `1..=n`) and the feet along `x`; support 0 is a
+    /// placeholder filled by [`Planner::place_start_and_capture`].
+    fn place_feet_x(
+        &self,
+        command: &WalkCommand,
+        origin: Origin<'_>,
+        plan: &mut Stage1Plan,
+    ) -> Result<ChainEnd, PlanError> {
+        let max_shift = 0.5 * self.config().sole_length;
+        let mut first_dir = 0.0;
+        let mut x_prev = match origin {
+            Origin::Standing => 0.0,
+            Origin::Moving { state, .. } => state.support.position.x,
+        };
+        let mut exit_prev = 0.0;
+        plan.supports.push(SupportScratch::default());
+        plan.apexes.push(ApexSpec::turn_around(0.0, 0.0));
+        for (j, s) in command.steps.iter().enumerate() {
+            let apex = ApexSpec::from_command(j, s.apex_velocity, s.apex_offset, max_shift)?;
+            if j == 0 {
+                first_dir = apex.entry_dir;
+            } else if apex.entry_dir != exit_prev {
+                return Err(PlanError::DirectionReversal { step: j });
+            }
+            let x = x_prev + apex.entry_dir * s.length;
+            plan.supports.push(SupportScratch {
+                x,
+                pivot: x + apex.pivot_shift,
+                ..SupportScratch::default()
+            });
+            plan.apexes.push(apex);
+            x_prev = x;
+            exit_prev = apex.exit_dir;
+        }
+        Ok(ChainEnd {
+            first_dir,
+            exit_dir: exit_prev,
+            x: x_prev,
+        })
+    }
+
+    /// The start or stop ZMP shift `b` (paper 3.3 A): the one that makes the single support
+    /// from rest as long as the limit cycle of the neighbouring step ([`start_stop::start_shift`]),
+    /// kept within `[1e-3 k, 0.4 sole_length]` (a range [`Planner::new`] checks is not
+    /// empty); a quarter of the sole where there is no such step.
+    fn zmp_shift(&self, l_eff: f64, apex: &ApexSpec) -> f64 {
+        let cfg = self.config();
+        let lipm = self.lipm();
+        let default_shift = 0.25 * cfg.sole_length;
+        if apex.velocity == 0.0 || !(l_eff > 0.0) {
+            return default_shift;
+        }
+        let (lo, hi) = (
+            MIN_SHIFT_PER_TIME_CONSTANT * lipm.time_constant(),
+            MAX_SHIFT_FRACTION * cfg.sole_length,
+        );
+        let t_nom = nominal_single_support(lipm, l_eff, apex.velocity);
+        // max/min rather than clamp: equal for lo <= hi, and never a panic.
+        start_stop::start_shift(lipm, l_eff, apex.energy(lipm), t_nom)
+            .map_or(default_shift, |b| b.max(lo).min(hi))
+    }
+
+    /// Support 0 (the standing foot with its ZMP shifted back by `b0`, or the support in
+    /// progress), the capture support `n + 1` (one more step ahead, ZMP shifted forward by
+    /// `b1`) and the closing support `n + 2` beside it.
+    fn place_start_and_capture(
+        &self,
+        command: &WalkCommand,
+        origin: Origin<'_>,
+        end: &ChainEnd,
+        plan: &mut Stage1Plan,
+    ) {
+        let n = command.steps.len();
+        let last = command.steps[n - 1];
+        match origin {
+            Origin::Standing => {
+                let a1 = plan.apexes[1];
+                let b0 = self.zmp_shift(end.first_dir * plan.supports[1].pivot, &a1);
+                plan.supports[0].pivot = -end.first_dir * b0;
+                plan.start_zmp_shift = b0;
+            }
+            Origin::Moving { state, .. } => {
+                plan.supports[0].x = state.support.position.x;
+                plan.supports[0].pivot = state.pivot[0];
+            }
+        }
+        let dir_c = end.exit_dir;
+        let xc = end.x + dir_c * last.length;
+        let an = plan.apexes[n];
+        let b1 = self.zmp_shift(dir_c * (xc - plan.supports[n].pivot), &an);
+        plan.apexes
+            .push(ApexSpec::turn_around(dir_c * b1, -dir_c * b1));
+        plan.supports.push(SupportScratch {
+            x: xc,
+            pivot: xc + dir_c * b1,
+            ..SupportScratch::default()
+        });
+        plan.stop_zmp_shift = b1;
+        plan.supports.push(SupportScratch {
+            x: xc,
+            pivot: xc,
+            ..SupportScratch::default()
+        });
+    }
+
+    /// Transitions `s -> s + 1` for `s = 0..=n` (eq. 15); transition `s` targets step `s`.
+    fn plan_transitions(
+        &self,
+        n: usize,
+        origin: Origin<'_>,
+        first_dir: f64,
+        plan: &mut Stage1Plan,
+    ) -> Result<(), PlanError> {
+        let (sup, apexes) = (&plan.supports, &plan.apexes);
+        for s in 0..=n {
+            let (x0, v0, exit) = if s == 0 {
+                match origin {
+                    Origin::Standing => (first_dir * plan.start_zmp_shift, 0.0, first_dir),
+                    Origin::Moving { state, exit_dir } => (
+                        state.com[0] - state.pivot[0],
+                        state.com_velocity[0],
+                        exit_dir,
+                    ),
+                }
+            } else {
+                let a = apexes[s];
+                (a.position, a.velocity, a.exit_dir)
+            };
+            let l = sup[s + 1].pivot - sup[s].pivot;
+            let tr = transition(self.lipm(), x0, v0, exit, l, &apexes[s + 1], s)?;
+            finite_or(tr.time_to_exchange + tr.time_to_apex, s, "exchange time")?;
+            plan.transitions.push(tr);
+        }
+        Ok(())
+    }
+
+    /// The sagittal constant-ZMP pieces of the plan: rest, then one per support from its
+    /// exchange, and rest over the capture foot from the final exchange `e_f`.
+    pub(super) fn sagittal_pivots(&self, n: usize, origin: Origin<'_>, plan: &mut Stage1Plan) {
+        let sup = &plan.supports;
+        let trs = &plan.transitions;
+        let e_f = sup[n + 2].exchange;
+        match origin {
+            Origin::Standing => {
+                plan.pivots_x.push(PivotSegment::rest(0.0, 0.0));
+                plan.pivots_x.push(PivotSegment {
+                    start: sup[0].exchange,
+                    zmp: sup[0].pivot,
+                    position: 0.0,
+                    velocity: 0.0,
+                });
+            }
+            Origin::Moving { state, .. } => plan.pivots_x.push(PivotSegment {
+                start: state.time,
+                zmp: sup[0].pivot,
+                position: state.com[0],
+                velocity: state.com_velocity[0],
+            }),
+        }
+        for s in 1..=n + 1 {
+            plan.pivots_x.push(PivotSegment {
+                start: sup[s].exchange,
+                zmp: sup[s].pivot,
+                position: sup[s - 1].pivot + trs[s - 1].x_acc,
+                velocity: trs[s - 1].exchange_velocity,
+            });
+        }
+        plan.pivots_x.push(PivotSegment::rest(e_f, sup[n + 1].x));
+    }
 }

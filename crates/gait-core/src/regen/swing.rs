@@ -1,5 +1,5 @@
-//! Restarting stage 1 from a moving state (paper 5.1): the state, the swing limits, and the
-//! regenerated swing-foot polynomial.
+//! The regenerated swing foot (paper 5.1 C): a polynomial from the swing foot's state at the
+//! connection to its new landing, checked against [`SwingLimits`].
 //!
 //! # Swing foot (paper 5.1 C)
 //! At the connection time `t0` the swing foot is at `p0` with velocity `v0` and acceleration
@@ -27,97 +27,12 @@
 //! until the new touchdown, or when its peak speed or acceleration (checked on a grid of the
 //! remaining swing) exceeds [`SwingLimits::max_speed`] or [`SwingLimits::max_acceleration`].
 
-use super::plan::Footstep;
+// The checks are written `!(x <= limit)` on purpose: a NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use super::RegenError;
 use crate::math::Vec3;
-use crate::regen::RegenError;
-use serde::{Deserialize, Serialize};
-
-/// What a regenerated swing may ask of the swing foot.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SwingLimits {
-    /// Shortest time from the connection to the new touchdown (s). Default 0.1.
-    pub min_remaining: f64,
-    /// Largest speed of the swing foot (m/s). Default 1.5 (the paper's foot moved 0.11 m in
-    /// 230 ms: a rest-to-rest quintic peaks at 0.9 m/s for that).
-    pub max_speed: f64,
-    /// Largest acceleration of the swing foot (m/s^2). Default 25 (the same move peaks at
-    /// 12 m/s^2).
-    pub max_acceleration: f64,
-    /// Horizontal distance still to travel beyond which the foot rises again (m). Default 0.02.
-    pub relift_distance: f64,
-    /// Height the foot rises to at mid-swing when it must travel farther than
-    /// `relift_distance` (m). Default 0.02.
-    pub relift_height: f64,
-}
-
-impl Default for SwingLimits {
-    fn default() -> Self {
-        Self {
-            min_remaining: 0.1,
-            max_speed: 1.5,
-            max_acceleration: 25.0,
-            relift_distance: 0.02,
-            relift_height: 0.02,
-        }
-    }
-}
-
-impl SwingLimits {
-    /// Checks that every limit is finite and positive (the relift values may be zero).
-    pub fn validate(&self) -> Result<(), super::PlanError> {
-        let items = [
-            ("swing_limits.min_remaining", self.min_remaining, false),
-            ("swing_limits.max_speed", self.max_speed, false),
-            (
-                "swing_limits.max_acceleration",
-                self.max_acceleration,
-                false,
-            ),
-            ("swing_limits.relift_distance", self.relift_distance, true),
-            ("swing_limits.relift_height", self.relift_height, true),
-        ];
-        for (name, value, zero_ok) in items {
-            if !value.is_finite() {
-                return Err(super::PlanError::NotFinite { name });
-            }
-            if value < 0.0 || (!zero_ok && value == 0.0) {
-                return Err(super::PlanError::Parameter {
-                    name,
-                    value,
-                    expected: if zero_ok { ">= 0" } else { "> 0" },
-                });
-            }
-        }
-        Ok(())
-    }
-}
-
-/// The state stage 1 restarts from (paper 5.1): a single support in progress.
-///
-/// Times are absolute (s), positions world (m). For a seamless join `time` should be a sample
-/// time of the plan being continued and the values those of its references there.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Stage1State {
-    /// Time of the state (s).
-    pub time: f64,
-    /// The support foot's footstep: side, sole centre, touchdown (its lift-off is replanned).
-    pub support: Footstep,
-    /// The swing foot's footstep before lift-off: where and when it lifted off.
-    pub swing_origin: Footstep,
-    /// The pendulum's support point (its ZMP) now, `[x, y]` (m): the sole centre, moved by the
-    /// apex offset of the step being walked along `x`.
-    pub pivot: [f64; 2],
-    /// CoM of the pendulum `[x, y]` (m).
-    pub com: [f64; 2],
-    /// Its velocity (m/s).
-    pub com_velocity: [f64; 2],
-    /// Swing sole centre now (m).
-    pub swing_position: Vec3,
-    /// Its velocity (m/s).
-    pub swing_velocity: Vec3,
-    /// Its acceleration (m/s^2).
-    pub swing_acceleration: Vec3,
-}
+use crate::stage1::SwingLimits;
 
 /// Points of the grid on which a swing is checked (ground clearance, speed, acceleration).
 const GRID: usize = 64;

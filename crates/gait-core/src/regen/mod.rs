@@ -1,5 +1,10 @@
-//! Pattern regeneration (paper section 5): where a new pattern joins an old one, and why a
-//! regeneration can be refused.
+//! Pattern regeneration (paper section 5): where a new pattern joins an old one, stage 1
+//! restarted from the state there, and why a regeneration can be refused.
+//!
+//! * [`Connection`], [`ConnectionPoint`], [`RegenError`]: this module.
+//! * [`restart`]: stage 1 planned from a single support in progress
+//!   ([`crate::stage1::Planner::plan_from_state_into`], paper 5.1 A and B).
+//! * [`swing`]: the regenerated swing foot ([`SwingPolynomial`], paper 5.1 C).
 //!
 //! [`crate::generator::Generator::regenerate_into`] keeps an old pattern up to a *connection
 //! sample* `k_c` and plans the rest anew from the state there:
@@ -17,7 +22,7 @@
 //!   step in progress (it places the swinging foot), the sagittal exchange comes from eq. (15),
 //!   the lateral placements from the expected exchange state (eqs. 2, 3, 5.1 B), and the swing
 //!   foot gets a fifth-order polynomial from its state at `t_c` to the new landing
-//!   ([`crate::stage1::restart::SwingPolynomial`]).
+//!   ([`SwingPolynomial`]).
 //! * **Stage 2** filters the regenerated samples only (paper 5.2: "the initial value of the
 //!   state vector ... at the connection point, obtained from the Preview Controller when
 //!   generating the original pattern"). Every pass continues the old pass of the same rank:
@@ -32,19 +37,22 @@
 //!   Why not pass 1 from the old *final* waist with the pass-1 integral and the corrections
 //!   from zero: the pass-1 law then sees a state its integral was not built for (the old
 //!   corrections) and answers with a jerk transient right after `k_c`. On the sudden stop
-//!   that left 303 mm of pass-1 error at `k_c + 1` and 39 mm after five passes, against
-//!   104 mm and 41 mm (mostly the swing's new motion, see below) when every pass continues.
+//!   left a pass-1 error right after `k_c` several times larger than when every pass
+//!   continues (figures in `docs/method.md`, "Regeneration").
 //!
 //! # Limitations
 //! * The largest multibody ZMP error of a regenerated pattern sits in the first samples
 //!   after `k_c`: the waist before `k_c` is fixed, so the filter can only start compensating
-//!   the new swing's disturbance at `k_c`. The preview servo alone leaves ~30 to 55 mm there
-//!   on the bundled robot; the filter's join fix (`FilterConfig::join_fix`, see
-//!   `docs/method.md`) brings the paper's scenarios to 2.6 and 2.8 mm after 5 passes, and
-//!   200 random regenerations to a median of 1.9 mm, worst 6.9 mm.
+//!   the new swing's disturbance at `k_c`; the filter's join fix (`FilterConfig::join_fix`)
+//!   reduces it. The measured errors are in `docs/method.md` ("Regeneration").
 //! * Only the LIPM state, the feet and the filter states are continued: the command of the
 //!   old pattern is not needed, but a regeneration cannot change the past (a connection in a
 //!   double support, when the pendulum changes support, is refused).
+
+pub mod restart;
+pub mod swing;
+
+pub use swing::SwingPolynomial;
 
 use crate::stage1::{PlanError, Side};
 use thiserror::Error;

@@ -1,0 +1,151 @@
+//! The feet of a plan: footsteps with their touchdown and lift-off times (paper 3.4: land
+//! `double_support / 2` before the exchange, lift off `double_support / 2` after it), the
+//! per-step results, and the feet at a sample time (on the ground, or in a swing of
+//! [`super::references::swing`]).
+
+use super::origin::Origin;
+use super::output::{Footstep, Stage1Plan, StepInfo, StepKind};
+use super::plan::Planner;
+use super::references;
+use crate::command::WalkCommand;
+use crate::math::Vec3;
+
+/// Position, velocity and acceleration of a foot (m, m/s, m/s^2).
+pub(super) type FootState = (Vec3, Vec3, Vec3);
+
+impl Planner {
+    /// Footsteps (the two standing feet, or the swing origin and the support in progress,
+    /// then one per support) and the step infos.
+    pub(super) fn footsteps(
+        &self,
+        command: &WalkCommand,
+        origin: Origin<'_>,
+        plan: &mut Stage1Plan,
+    ) {
+        let n = command.steps.len();
+        let half_ds = 0.5 * self.config().double_support;
+        let swing_first = command.first_swing;
+        let first_support = swing_first.other();
+        let sup = &plan.supports;
+        match origin {
+            Origin::Standing => {
+                let c = 0.5 * self.config().foot_separation;
+                plan.footsteps.push(Footstep {
+                    side: swing_first,
+                    position: Vec3::new(0.0, -first_support.sign() * c, 0.0),
+                    touchdown: 0.0,
+                    liftoff: sup[0].exchange + half_ds,
+                });
+                plan.footsteps.push(Footstep {
+                    side: first_support,
+                    position: Vec3::new(0.0, sup[0].y, 0.0),
+                    touchdown: 0.0,
+                    liftoff: sup[1].exchange + half_ds,
+                });
+            }
+            Origin::Moving { state, .. } => {
+                plan.footsteps.push(state.swing_origin);
+                plan.footsteps.push(Footstep {
+                    liftoff: sup[1].exchange + half_ds,
+                    ..state.support
+                });
+            }
+        }
+        for s in 1..=n + 2 {
+            let side = if s % 2 == 1 {
+                swing_first
+            } else {
+                first_support
+            };
+            let liftoff = if s <= n {
+                sup[s + 1].exchange + half_ds
+            } else {
+                plan.duration
+            };
+            plan.footsteps.push(Footstep {
+                side,
+                position: Vec3::new(sup[s].x, sup[s].y, 0.0),
+                touchdown: sup[s].exchange - half_ds,
+                liftoff,
+            });
+            let info = step_info(n, s, plan);
+            plan.steps.push(info);
+        }
+    }
+}
+
+/// The results of step `j = s - 1` (placing support `s`).
+fn step_info(n: usize, s: usize, plan: &Stage1Plan) -> StepInfo {
+    let j = s - 1;
+    let sp = &plan.supports[s];
+    let kind = if j < n {
+        StepKind::Command
+    } else if j == n {
+        StepKind::Capture
+    } else {
+        StepKind::Closing
+    };
+    let clamp = plan.clamps.iter().find(|c| c.step == j).map(|c| c.kind);
+    if j <= n {
+        let tr = &plan.transitions[j];
+        StepInfo {
+            kind,
+            t_ss: sp.t_ss,
+            exchange_time: sp.exchange,
+            apex_time: Some(sp.exchange + tr.time_to_apex),
+            x_acc: tr.x_acc,
+            x_dec: tr.x_dec,
+            r: tr.r,
+            clamp,
+        }
+    } else {
+        StepInfo {
+            kind,
+            t_ss: 0.0,
+            exchange_time: sp.exchange,
+            apex_time: None,
+            x_acc: 0.0,
+            x_dec: 0.0,
+            r: 0.0,
+            clamp,
+        }
+    }
+}
+
+/// The foot that stands on footstep `*idx` (same side = same parity) at time `t`: on the
+/// ground, or swinging to footstep `*idx + 2`; `*idx` advances past the footsteps it has left.
+/// `first_swing` replaces the swing from footstep 0 to footstep 2. Returns the foot state and
+/// whether it is on the ground.
+pub(super) fn foot_at<F>(
+    footsteps: &[Footstep],
+    idx: &mut usize,
+    t: f64,
+    swing_height: f64,
+    first_swing: Option<&F>,
+) -> (FootState, bool)
+where
+    F: Fn(f64) -> FootState,
+{
+    loop {
+        let cur = footsteps[*idx];
+        if t <= cur.liftoff || *idx + 2 >= footsteps.len() {
+            return ((cur.position, Vec3::zeros(), Vec3::zeros()), true);
+        }
+        let next = footsteps[*idx + 2];
+        if t < next.touchdown {
+            let state = match first_swing {
+                Some(swing) if *idx == 0 => swing(t),
+                _ => references::swing(
+                    &cur.position,
+                    &next.position,
+                    swing_height,
+                    cur.liftoff,
+                    next.touchdown,
+                    t,
+                ),
+            };
+            return (state, false);
+        }
+        *idx += 2;
+    }
+}
