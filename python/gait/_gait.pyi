@@ -196,10 +196,13 @@ class Step:
         distance from the previous foot (m); ``apex_velocity``: CoM velocity at the apex over
         this foot (m/s, signed; 0 makes a turn-around step, which needs an ``apex_offset``);
         ``apex_offset``: x of the apex relative to the foot (m); ``lateral_target``: world y
-        of the CoM at the exchange onto this foot (m), None for the walking line.
+        of the CoM at the exchange onto this foot (m), None for the walking line; it is
+        reached when the next step keeps it, and refused on the first two steps of a walk
+        (the lateral placement decides two steps ahead).
 
-        Raises ParameterError for a value that is not a finite real number. Ranges are
-        checked when the command is generated (they depend on the robot).
+        Raises ParameterError for a value that is not a finite real number or a negative
+        length (the core's ``StepCommand::validate``). Ranges that depend on the robot are
+        checked when the command is generated.
         """
     @property
     def length(self) -> float: ...
@@ -230,7 +233,8 @@ class WalkCommand:
         first_swing: _Side = "right",
     ) -> "WalkCommand":
         """``steps`` identical steps on the walking line (the paper's regular walk:
-        ``steps=14, step_length=0.15, step_width=0.19, apex_velocity=0.082``)."""
+        ``steps=14, step_length=0.15, step_width=0.19, apex_velocity=0.082``). ``steps``
+        is at most 10000 (``gait_core::command::MAX_STEPS``), checked before allocating."""
     @property
     def steps(self) -> List[Step]: ...
     @property

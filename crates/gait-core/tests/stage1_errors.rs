@@ -211,6 +211,138 @@ fn stage1_lateral_crossing_is_reported() {
     ));
 }
 
+/// Issue 18: a 1e-6 m sole panicked in stage 1 (`f64::clamp` with min > max); it is refused
+/// when the planner is made, naming `sole_length`, the value and the minimum in numbers.
+#[test]
+fn stage1_tiny_sole_is_refused_with_its_minimum() {
+    let cfg = Stage1Config {
+        sole_length: 1e-6,
+        ..Stage1Config::default()
+    };
+    let e = Planner::new(cfg).expect_err("a 1 µm sole");
+    assert!(matches!(
+        e,
+        PlanError::ParameterRange {
+            name: "sole_length",
+            ..
+        }
+    ));
+    // 1e-3 sqrt(0.8 / 9.81) / 0.4 = 0.000714 m.
+    let text = e.to_string();
+    assert!(
+        text.starts_with("sole_length = 0.000001 is invalid: expected a number in [0.000713"),
+        "{text}"
+    );
+    // Just above the minimum the plan is made.
+    let cfg = Stage1Config {
+        sole_length: 7.2e-4,
+        ..Stage1Config::default()
+    };
+    let planner = Planner::new(cfg).expect("at the minimum");
+    let _ = planner.plan(&regular());
+}
+
+/// Issue 18: a lateral target on the first two steps was ignored (1e6 m gave the same
+/// pattern); it is refused, and a target out of reach later on is refused with its range.
+#[test]
+fn stage1_lateral_targets_that_cannot_be_honoured_are_refused() {
+    for j in 0..2 {
+        let mut cmd = regular();
+        cmd.steps[j].lateral_target = Some(1e6);
+        let e = err(Stage1Config::default(), &cmd);
+        assert_eq!(
+            e,
+            PlanError::LateralTargetTooEarly {
+                step: j,
+                value: 1e6
+            }
+        );
+        assert!(e
+            .to_string()
+            .contains("leave lateral_target unset on steps 0 and 1"));
+    }
+    let mut cmd = regular();
+    cmd.steps[3].lateral_target = Some(1e300);
+    let e = err(Stage1Config::default(), &cmd);
+    assert!(
+        matches!(
+            e,
+            PlanError::StepParameter {
+                step: 3,
+                name: "lateral_target",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // 0.095 m + 4 steps of 0.35 m.
+    assert!(e.to_string().contains("expected a number in [-1.49"), "{e}");
+    // A target from step 2 on is honoured: each placement aims two steps ahead and is
+    // re-planned at the next exchange, so a target held from step 2 on is reached exactly at
+    // the exchange onto foot 2 (an isolated one only in part, see `lateral.rs`).
+    let mut cmd = regular();
+    for s in cmd.steps.iter_mut().skip(2) {
+        s.lateral_target = Some(0.02);
+    }
+    let plan = Planner::new(Stage1Config::default())
+        .and_then(|p| p.plan(&cmd))
+        .expect("a target on step 2");
+    // The lateral piece that starts at the exchange onto foot 2 starts from the CoM there.
+    let exchange = plan.steps[2].exchange_time;
+    let piece = plan
+        .pivots_y
+        .iter()
+        .find(|p| p.start == exchange)
+        .expect("a lateral piece from the exchange");
+    assert!(plan.clamps.is_empty(), "{:?}", plan.clamps);
+    assert!((piece.position - 0.02).abs() < 1e-9, "{}", piece.position);
+}
+
+/// Issue 18: `step_length = 0` gave `acceleration ratio r = 1.0888 outside its admissible
+/// range [1, 1]`; the message now says which keyword of which step to change, and to what.
+#[test]
+fn stage1_ratio_message_names_the_keywords_and_their_ranges() {
+    let e = err(
+        Stage1Config::default(),
+        &WalkCommand::uniform(4, 0.0, 0.19, 0.082),
+    );
+    let text = e.to_string();
+    assert!(
+        text.contains("step 0 needs a length in about [0.00")
+            && text.contains("(it is 0 m); no apex_velocity reaches it with this length"),
+        "{text}"
+    );
+    // From 0.082 to 1 m/s over 5 cm: L >= k sqrt(v1^2 - v0^2) = 0.2846 m, and with 5 cm
+    // |v1| <= sqrt(v0^2 + L^2 / k^2) = 0.1933 m/s.
+    let mut cmd = regular();
+    cmd.steps[2] = StepCommand::new(0.05, 0.19, 1.0);
+    let text = err(Stage1Config::default(), &cmd).to_string();
+    assert!(
+        text.contains("step 2 needs a length in about [0.2846, 0.4000] m (it is 0.05 m) or |apex_velocity| in about [0.0000, 0.1933] m/s (it is 1 m/s)"),
+        "{text}"
+    );
+}
+
+/// A near-zero apex velocity made a single support of hours (and a numerical failure in the
+/// lateral placement): it is refused with the slowest admissible speed.
+#[test]
+fn stage1_endless_single_support_is_refused() {
+    let mut cmd = regular();
+    cmd.steps[3].apex_velocity = 1e-9;
+    match err(Stage1Config::default(), &cmd) {
+        PlanError::SingleSupportTooLong {
+            step,
+            max,
+            min_speed,
+            ..
+        } => {
+            assert_eq!((step, max), (3, 10.0));
+            assert!(min_speed > 1e-9 && min_speed < 1e-6, "{min_speed}");
+        }
+        e => panic!("{e}"),
+    }
+}
+
 fn hostile_f64() -> impl Strategy<Value = f64> {
     prop_oneof![
         -2.0..2.0f64,
@@ -291,6 +423,10 @@ proptest! {
     ) {
         let cfg = Stage1Config::default();
         let mut steps = steps;
+        // The first two steps cannot have a lateral target.
+        for s in steps.iter_mut().take(2) {
+            s.lateral_target = None;
+        }
         if backward {
             for s in &mut steps { s.apex_velocity = -s.apex_velocity; }
         }

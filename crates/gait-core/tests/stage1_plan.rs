@@ -215,7 +215,8 @@ fn stage1_lateral_limit_cycle_regular_and_varied() {
             s.width = 0.17 + 0.01 * i as f64;
         }
         s.width = if i < 4 { 0.17 + 0.01 * i as f64 } else { 0.2 };
-        s.lateral_target = Some(if i < 4 { 0.01 * i as f64 } else { 0.03 });
+        // The first two steps cannot have a target (the placement decides two steps ahead).
+        s.lateral_target = (i >= 2).then_some(if i < 4 { 0.01 * i as f64 } else { 0.03 });
     }
     // The last two steps already steer towards the feet-together stance (width 0.19).
     check_lateral(cfg, &varied, 4 + 2, varied.steps.len() - 2);

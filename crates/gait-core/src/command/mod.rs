@@ -49,6 +49,13 @@ impl Interval {
     }
 }
 
+impl Default for Interval {
+    /// [`Interval::FINITE`].
+    fn default() -> Self {
+        Interval::FINITE
+    }
+}
+
 impl fmt::Display for Interval {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match (self.min.is_finite(), self.max.is_finite()) {
@@ -115,9 +122,11 @@ pub struct StepCommand {
     /// Lateral distance from the previous foot (m).
     pub width: f64,
     /// World `y` of the CoM at the exchange onto this foot (m); `None` (the default) is the
-    /// walking line `y = 0`. The lateral placement reaches a target two steps after it is
-    /// decided, so the targets of the first two steps of a walk from standing cannot be
-    /// honoured and are refused unless `None` ([`crate::stage1::PlanError::StepParameter`]).
+    /// walking line `y = 0`. Each lateral placement aims two steps ahead and is re-planned at
+    /// the next exchange, so a target is reached exactly when the next step keeps it (a
+    /// change is best ramped over steps), and the targets of the first two steps of a walk
+    /// cannot be honoured: they are refused unless `None`
+    /// ([`crate::stage1::PlanError::LateralTargetTooEarly`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lateral_target: Option<f64>,
 }

@@ -1,6 +1,8 @@
 //! Parameters of the stage-1 planner, independent of any robot model.
 
+use super::plan::{MAX_SHIFT_FRACTION, MIN_SHIFT_PER_TIME_CONSTANT};
 use super::PlanError;
+use crate::command::Interval;
 use crate::math::GRAVITY;
 use serde::{Deserialize, Serialize};
 
@@ -177,6 +179,18 @@ impl Stage1Config {
         check("dt", c.dt, c.dt > 0.0, "> 0")?;
         check("gravity", c.gravity, c.gravity > 0.0, "> 0")?;
         check("sole_length", c.sole_length, c.sole_length > 0.0, "> 0")?;
+        // The start and stop shift the ZMP by b in [1e-3 k, 0.4 sole_length] (see
+        // `Planner::zmp_shift`): the range must not be empty.
+        let k = (c.com_height / c.gravity).sqrt();
+        let min_sole = MIN_SHIFT_PER_TIME_CONSTANT * k / MAX_SHIFT_FRACTION;
+        if !(c.sole_length >= min_sole) {
+            return Err(PlanError::ParameterRange {
+                name: "sole_length",
+                value: c.sole_length,
+                range: Interval::new(min_sole, f64::INFINITY),
+                note: " (the start and stop move the ZMP by up to 0.4 sole_length, which must reach 1e-3 sqrt(com_height / gravity))",
+            });
+        }
         check("sole_width", c.sole_width, c.sole_width > 0.0, "> 0")?;
         check(
             "swing_height",

@@ -138,6 +138,25 @@ impl Planner {
                 Interval::new(lim.min_step_width, lim.max_step_width),
                 " (the robot's min_step_width to max_step_width)",
             )?;
+            match s.lateral_target {
+                Some(value) if j < 2 => {
+                    return Err(PlanError::LateralTargetTooEarly { step: j, value })
+                }
+                Some(y) => {
+                    // The CoM stays between the feet, and the feet move at most
+                    // max_step_width a step from the standing feet.
+                    let reach =
+                        0.5 * self.config.foot_separation + (j + 1) as f64 * lim.max_step_width;
+                    step_check(
+                        j,
+                        "lateral_target",
+                        y,
+                        Interval::new(-reach, reach),
+                        " (half the foot separation plus max_step_width per step so far)",
+                    )?;
+                }
+                None => {}
+            }
         }
         Ok(())
     }

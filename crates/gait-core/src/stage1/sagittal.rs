@@ -30,8 +30,8 @@ use super::plan::{
     finite_or, Planner, SupportScratch, MAX_SHIFT_FRACTION, MIN_SHIFT_PER_TIME_CONSTANT,
 };
 use super::start_stop;
-use super::PlanError;
-use crate::command::WalkCommand;
+use super::{PlanError, RatioHint};
+use crate::command::{Interval, WalkCommand};
 
 /// The apex of one step, relative to the step's foot.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -149,7 +149,7 @@ pub fn transition(
     let e1 = to.energy(lipm);
     let x_acc = (2.0 * k * k * (e1 - e0) + l * l) / (2.0 * l);
     let r = x_acc / l;
-    let lower = x0 / l;
+    let lower = x0 / l + 0.0; // + 0.0: no "-0" in messages
     let upper = (l + to.position) / l;
     let ordered = exit_dir * l > 0.0;
     if !(ordered && r >= lower - TOL && r <= upper + TOL) {
@@ -158,6 +158,7 @@ pub fn transition(
             r,
             lower,
             upper,
+            hint: RatioHint::default(),
         });
     }
     let u2 = v0 * v0 + (x_acc * x_acc - x0 * x0) / (k * k);
@@ -210,8 +211,8 @@ impl Planner {
     ) -> Result<(), PlanError> {
         let end = self.place_feet_x(command, origin, plan)?;
         self.place_start_and_capture(command, origin, &end, plan);
-        self.plan_transitions(command.steps.len(), origin, end.first_dir, plan)?;
-        self.single_support_times(command.steps.len(), origin, plan)
+        self.plan_transitions(command, origin, end.first_dir, plan)?;
+        self.single_support_times(command, origin, plan)
     }
 
     /// Apexes of the command steps (supports `1..=n`) and the feet along `x`; support 0 is a
@@ -322,11 +323,12 @@ impl Planner {
     /// Transitions `s -> s + 1` for `s = 0..=n` (eq. 15); transition `s` targets step `s`.
     fn plan_transitions(
         &self,
-        n: usize,
+        command: &WalkCommand,
         origin: Origin<'_>,
         first_dir: f64,
         plan: &mut Stage1Plan,
     ) -> Result<(), PlanError> {
+        let n = command.steps.len();
         let (sup, apexes) = (&plan.supports, &plan.apexes);
         for s in 0..=n {
             let (x0, v0, exit) = if s == 0 {
@@ -343,11 +345,84 @@ impl Planner {
                 (a.position, a.velocity, a.exit_dir)
             };
             let l = sup[s + 1].pivot - sup[s].pivot;
-            let tr = transition(self.lipm(), x0, v0, exit, l, &apexes[s + 1], s)?;
+            let to = &apexes[s + 1];
+            let tr = transition(self.lipm(), x0, v0, exit, l, to, s).map_err(|e| match e {
+                PlanError::RatioOutOfRange {
+                    step,
+                    r,
+                    lower,
+                    upper,
+                    ..
+                } => PlanError::RatioOutOfRange {
+                    step,
+                    r,
+                    lower,
+                    upper,
+                    hint: self.ratio_hint(command, s, (x0, v0), (exit, l), to),
+                },
+                e => e,
+            })?;
             finite_or(tr.time_to_exchange + tr.time_to_apex, s, "exchange time")?;
             plan.transitions.push(tr);
         }
         Ok(())
+    }
+
+    /// The ranges of the keywords behind transition `s` that bring eq. (15)'s exchange `x_acc`
+    /// into `[x0, L + p1]` (along the direction of travel `dir`, `L = dir l > 0` the pivot
+    /// distance, `p1` the
+    /// next apex's position): with `x_acc = k^2 dE / L + L / 2`, `dE = E1 - E0`,
+    /// * `x_acc >= x0` holds for `L >= x0 + sqrt(x0^2 - 2 k^2 dE)` (always if the root is
+    ///   imaginary), `x_acc <= L + p1` for `L >= -p1 + sqrt(p1^2 + 2 k^2 dE)`;
+    /// * for a fixed `L`, `dE` in `[L (x0 - L/2), L (p1 + L/2)] / k^2`, whence the apex speed
+    ///   of the step's apex (or, for the capture transition, of the last step's apex).
+    ///
+    /// The step's `length` moves `L` one for one (the start and stop shifts aside).
+    fn ratio_hint(
+        &self,
+        command: &WalkCommand,
+        s: usize,
+        (x0, v0): (f64, f64),
+        (dir, l): (f64, f64),
+        to: &ApexSpec,
+    ) -> RatioHint {
+        let lipm = self.lipm();
+        let k2 = lipm.time_constant().powi(2);
+        let n = command.steps.len();
+        let j = s.min(n - 1);
+        let step = &command.steps[j];
+        let lp = dir * l;
+        let (x0p, p1p) = (dir * x0, dir * to.position);
+        let (e0, e1) = (lipm.orbital_energy(x0, v0), to.energy(lipm));
+        let de = e1 - e0;
+        let root = |a: f64, disc: f64| if disc >= 0.0 { a + disc.sqrt() } else { 0.0 };
+        let l_min = root(x0p, x0p * x0p - 2.0 * k2 * de)
+            .max(root(-p1p, p1p * p1p + 2.0 * k2 * de))
+            .max(0.0);
+        let length_min = (l_min - (lp - step.length)).max(0.0);
+        let (lo, hi) = (lp * (x0p - 0.5 * lp) / k2, lp * (p1p + 0.5 * lp) / k2);
+        // v^2 = 2 E + x^2 / k^2 at the apex position x.
+        let speeds = |e_min: f64, e_max: f64, x: f64| {
+            let (a, b) = (2.0 * e_min + x * x / k2, 2.0 * e_max + x * x / k2);
+            if b > 1e-12 && step.apex_velocity != 0.0 {
+                Interval::new(a.max(0.0).sqrt(), b.sqrt())
+            } else {
+                Interval::new(1.0, 0.0)
+            }
+        };
+        let speed_range = if s < n {
+            speeds(e0 + lo, e0 + hi, to.position)
+        } else {
+            speeds(e1 - hi, e1 - lo, x0)
+        };
+        RatioHint {
+            known: lp > 0.0 && de.is_finite(),
+            step: j,
+            length: step.length,
+            length_range: Interval::new(length_min, self.config().limits.max_stride),
+            speed: step.apex_velocity.abs(),
+            speed_range,
+        }
     }
 
     /// The sagittal constant-ZMP pieces of the plan: rest, then one per support from its

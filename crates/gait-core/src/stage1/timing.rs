@@ -15,15 +15,23 @@ use super::origin::Origin;
 use super::output::Stage1Plan;
 use super::plan::{finite_or, Planner, MAX_SAMPLES};
 use super::PlanError;
+use crate::command::WalkCommand;
+
+/// Longest single support (s). A step that takes longer is not walking, and the bound keeps
+/// `cosh(T / k)` of the lateral placement ([`super::coronal`]) far from overflowing for any
+/// pendulum with `k >= 0.015 s` (`T / k <= 700`).
+pub const MAX_SINGLE_SUPPORT: f64 = 10.0;
 
 impl Planner {
-    /// Single-support times of supports `0..=n + 1` from the transitions.
+    /// Single-support times of supports `0..=n + 1` from the transitions, each longer than
+    /// `double_support` and at most [`MAX_SINGLE_SUPPORT`].
     pub(super) fn single_support_times(
         &self,
-        n: usize,
+        command: &WalkCommand,
         origin: Origin<'_>,
         plan: &mut Stage1Plan,
     ) -> Result<(), PlanError> {
+        let n = command.steps.len();
         let double_support = self.config().double_support;
         let trs = &plan.transitions;
         for (s, sp) in plan.supports.iter_mut().enumerate().take(n + 2) {
@@ -39,6 +47,21 @@ impl Planner {
                     step: s,
                     t_ss: t,
                     double_support,
+                });
+            }
+            if !(t <= MAX_SINGLE_SUPPORT) {
+                // Support s is step s - 1's foot; support 0's time follows from step 0.
+                let step = s.saturating_sub(1).min(n - 1);
+                let c = &command.steps[step];
+                let k = self.lipm().time_constant();
+                let min_speed = c.length / (2.0 * k * (MAX_SINGLE_SUPPORT / (2.0 * k)).sinh());
+                return Err(PlanError::SingleSupportTooLong {
+                    step,
+                    t_ss: t,
+                    max: MAX_SINGLE_SUPPORT,
+                    apex_velocity: c.apex_velocity,
+                    length: c.length,
+                    min_speed,
                 });
             }
             sp.t_ss = t;
