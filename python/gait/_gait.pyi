@@ -197,8 +197,9 @@ class Step:
         this foot (m/s, signed; 0 makes a turn-around step, which needs an ``apex_offset``);
         ``apex_offset``: x of the apex relative to the foot (m); ``lateral_target``: world y
         of the CoM at the exchange onto this foot (m), None for the walking line; it is
-        reached when the next step keeps it, and refused on the first two steps of a walk
-        (the lateral placement decides two steps ahead).
+        reached when the next step keeps it; the first two steps of a walk follow the walking
+        line (a target other than None or 0 there is refused: the lateral placement decides
+        two steps ahead).
 
         Raises ParameterError for a value that is not a finite real number or a negative
         length (the core's ``StepCommand::validate``). Ranges that depend on the robot are

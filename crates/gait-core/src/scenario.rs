@@ -128,10 +128,21 @@ fn key_list(keys: &[&str]) -> String {
 }
 
 fn parse_step(value: Value, key: &str) -> Result<StepCommand, String> {
+    // Every field of a step is a number: for a type error, name the key of the value that is
+    // not one (serde's message does not).
+    let not_a_number = match &value {
+        Value::Table(t) => t
+            .iter()
+            .find(|(_, v)| !(v.is_float() || v.is_integer()))
+            .map(|(k, v)| format!("{key}: {k} = {v} is invalid: expected a number")),
+        _ => None,
+    };
     value.try_into().map_err(|e: toml::de::Error| {
         let e = e.message().trim().to_string();
         if e.starts_with("missing field") {
             format!("{key} needs {} ({e})", key_list(&StepCommand::REQUIRED))
+        } else if e.starts_with("invalid type") {
+            not_a_number.unwrap_or_else(|| format!("{key}: {e}"))
         } else {
             format!("{key}: {e}")
         }
@@ -449,6 +460,13 @@ mod tests {
         );
         let e = invalid("name = \"t\"\n[walk]\n");
         assert!(e.contains("no steps"), "{e}");
+        let e = invalid(
+            "name = \"t\"\n[walk]\nsteps = 2\nlength = 'abc'\nwidth = 0.19\napex_velocity = 0.1\n",
+        );
+        assert!(
+            e.contains("length = \"abc\" is invalid: expected a number"),
+            "{e}"
+        );
     }
 
     /// Issue 18: `steps = 1000000000` aborted with a 48 GB allocation and

@@ -257,9 +257,7 @@ fn stage1_lateral_targets_that_cannot_be_honoured_are_refused() {
                 value: 1e6
             }
         );
-        assert!(e
-            .to_string()
-            .contains("leave lateral_target unset on steps 0 and 1"));
+        assert!(e.to_string().contains("leave lateral_target unset (or 0"));
     }
     let mut cmd = regular();
     cmd.steps[3].lateral_target = Some(1e300);
@@ -275,6 +273,16 @@ fn stage1_lateral_targets_that_cannot_be_honoured_are_refused() {
         ),
         "{e}"
     );
+    // 0 on the first two steps is the walking line they follow: accepted, the same plan.
+    let mut zero = regular();
+    zero.steps[0].lateral_target = Some(0.0);
+    zero.steps[1].lateral_target = Some(0.0);
+    let planner = Planner::new(Stage1Config::default()).expect("config");
+    let (a, b) = (
+        planner.plan(&zero).expect("0"),
+        planner.plan(&regular()).expect("None"),
+    );
+    assert_eq!(a.com, b.com);
     // 0.095 m + 4 steps of 0.35 m.
     assert!(e.to_string().contains("expected a number in [-1.49"), "{e}");
     // A target from step 2 on is honoured: each placement aims two steps ahead and is

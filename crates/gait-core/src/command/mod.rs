@@ -124,8 +124,8 @@ pub struct StepCommand {
     /// World `y` of the CoM at the exchange onto this foot (m); `None` (the default) is the
     /// walking line `y = 0`. Each lateral placement aims two steps ahead and is re-planned at
     /// the next exchange, so a target is reached exactly when the next step keeps it (a
-    /// change is best ramped over steps), and the targets of the first two steps of a walk
-    /// cannot be honoured: they are refused unless `None`
+    /// change is best ramped over steps), and the first two steps of a walk follow the walking
+    /// line: a target there other than `None` or 0 is refused
     /// ([`crate::stage1::PlanError::LateralTargetTooEarly`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lateral_target: Option<f64>,

@@ -57,7 +57,7 @@ pub enum PlanError {
     },
     /// An apex with zero velocity exactly over the support point is reached only after an
     /// infinite time.
-    #[error("step {step}: zero apex velocity needs a non-zero apex offset (turn-around point)")]
+    #[error("step {step}: apex_velocity = 0 needs a non-zero apex_offset (the turn-around point, m from the foot): give an apex_offset or a non-zero apex_velocity")]
     ZeroApex {
         /// The step index.
         step: usize,
@@ -70,7 +70,7 @@ pub enum PlanError {
         step: usize,
     },
     /// The pivot of the next step coincides with the current one.
-    #[error("step {step}: the distance between consecutive support points is zero")]
+    #[error("step {step}: the distance between consecutive support points is zero: change this step's length (or its apex_offset) so that its support point differs from the previous one")]
     ZeroStepLength {
         /// The step index.
         step: usize,
@@ -94,13 +94,13 @@ pub enum PlanError {
     },
     /// The apex cannot be reached: the orbital energy has the wrong sign and the CoM falls back
     /// before it.
-    #[error("step {step}: the apex cannot be reached (the CoM falls back before it)")]
+    #[error("step {step}: the apex cannot be reached (the CoM falls back before it): raise the apex_velocity before this step or shorten this step's length")]
     ApexUnreachable {
         /// The step index.
         step: usize,
     },
     /// The single support is not longer than the double support, leaving no time to swing.
-    #[error("step {step}: single support of {t_ss} s is not longer than the double support of {double_support} s")]
+    #[error("step {step}: single support of {t_ss} s is not longer than the double support of {double_support} s : this step's swing has no time; lower the apex_velocity or lengthen the steps around it, or shorten the robot's double_support")]
     SingleSupportTooShort {
         /// The step index of the swing.
         step: usize,
@@ -110,7 +110,7 @@ pub enum PlanError {
         double_support: f64,
     },
     /// The lateral CoM would cross the support foot.
-    #[error("step {step}: the lateral CoM crosses the support foot")]
+    #[error("step {step}: the lateral CoM crosses the support foot: ramp lateral_target changes over several steps (a few cm a step) or change the step widths")]
     CoMCrossesFoot {
         /// The step index of the support foot.
         step: usize,
@@ -138,7 +138,7 @@ pub enum PlanError {
     },
     /// A lateral target on one of the first two steps, which the lateral placement cannot
     /// reach (it decides two steps ahead, see [`super::lateral`]).
-    #[error("step {step}: lateral_target = {value} cannot be honoured on the first two steps of a walk: the lateral placement reaches a target two steps after it decides, so the CoM at these exchanges follows from the start (or the connection state); leave lateral_target unset on steps 0 and 1")]
+    #[error("step {step}: lateral_target = {value} cannot be honoured on the first two steps of a walk: the lateral placement reaches a target two steps after it decides, so the CoM at these exchanges follows from the start (or the connection state); leave lateral_target unset (or 0, the walking line) on steps 0 and 1")]
     LateralTargetTooEarly {
         /// The step index (0 or 1).
         step: usize,
@@ -163,7 +163,7 @@ pub enum PlanError {
         min_speed: f64,
     },
     /// An intermediate result is not finite (extreme inputs).
-    #[error("step {step}: numerical failure in {what}")]
+    #[error("step {step}: numerical failure in {what} (an intermediate result is not finite): reduce extreme length, apex_velocity or lateral_target values of the steps near step {step}")]
     Numerical {
         /// The step index.
         step: usize,
@@ -171,7 +171,7 @@ pub enum PlanError {
         what: &'static str,
     },
     /// The pattern would have more samples than the planner accepts.
-    #[error("the pattern needs {samples} samples, more than the limit of {max}")]
+    #[error("the pattern needs {samples} samples (duration / dt), more than the limit of {max}: fewer or faster steps, or a larger dt")]
     TooManySamples {
         /// The samples needed.
         samples: f64,

@@ -9,8 +9,9 @@
 //! ([`super::coronal::place_one_step`]). So the target of step `j` (support `j + 1`) is first
 //! used at the exchange onto support `j - 2`, and the committed placement is re-planned at
 //! the next exchange towards step `j + 1`'s target: a target is reached exactly when the next
-//! step keeps it. The targets of the first two steps cannot be honoured and are refused
-//! ([`PlanError::LateralTargetTooEarly`], in [`super::Planner`]'s command check).
+//! step keeps it. The first two steps follow the walking line from the start: a target there
+//! other than 0 is refused ([`PlanError::LateralTargetTooEarly`], in [`super::Planner`]'s
+//! command check).
 
 // The checks are written `!(x > limit)` on purpose: a NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

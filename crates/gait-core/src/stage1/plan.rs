@@ -139,7 +139,8 @@ impl Planner {
                 " (the robot's min_step_width to max_step_width)",
             )?;
             match s.lateral_target {
-                Some(value) if j < 2 => {
+                // 0 is the walking line, which the start aims at (the same as `None`).
+                Some(value) if j < 2 && value != 0.0 => {
                     return Err(PlanError::LateralTargetTooEarly { step: j, value })
                 }
                 Some(y) => {
