@@ -1,6 +1,8 @@
 //! `gait.Step` and `gait.WalkCommand`: frozen wrappers of the core walking command.
 
-use gait_core::command::{Side, StepCommand, WalkCommand as CoreWalkCommand, MAX_STEPS};
+use gait_core::command::{
+    CommandError, Side, StepCommand, WalkCommand as CoreWalkCommand, MAX_STEPS,
+};
 use pyo3::prelude::*;
 
 use crate::convert::{count, describe, real, real_or, side_name, side_or};
@@ -41,9 +43,14 @@ impl Step {
         )
         .with_apex_offset(real_or(C, "apex_offset", apex_offset, "m", d.apex_offset)?)
         .with_lateral_target(lateral_target.or(d.lateral_target));
-        inner
-            .validate(0)
-            .map_err(|e| parameter_error(format!("{C}: {e}")))?;
+        inner.validate(0).map_err(|e| match e {
+            CommandError::Step {
+                name, value, range, ..
+            } => parameter_error(format!(
+                "{C}: {name} = {value} is invalid: expected {range}"
+            )),
+            e => parameter_error(format!("{C}: {e}")),
+        })?;
         Ok(Step { inner })
     }
 

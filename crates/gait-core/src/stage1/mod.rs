@@ -13,7 +13,7 @@
 //!
 //! * **Sagittal** ([`sagittal`]): apex to apex with the orbital energy (eqs. 4-7, 15). The
 //!   exchange times are closed forms ([`Lipm::time_between`]).
-//! * **Coronal** ([`coronal`]): at every exchange the next two lateral placements are solved so
+//! * **Coronal** ([`coronal`], [`lateral`]): at every exchange the next two lateral placements are solved so
 //!   that two steps later the CoM is on the limit cycle (eqs. 8-10, re-derived), then clamped
 //!   to the step limits.
 //! * **Start and stop** ([`start_stop`]): the ZMP moves inside the standing support polygon
@@ -23,7 +23,9 @@
 //! # Limitations
 //! * The lateral dead-beat placement reaches a target two steps ahead; a lateral target that
 //!   jumps by more than about 5 cm at once can make the CoM cross a (clamped) support foot, which
-//!   is reported as [`PlanError::CoMCrossesFoot`]: ramp such changes over several steps.
+//!   is reported as [`PlanError::CoMCrossesFoot`]: ramp such changes over several steps. The
+//!   first two steps follow the walking line; a lateral target there other than 0 is refused
+//!   ([`PlanError::LateralTargetTooEarly`]).
 //! * The lateral stop uses two ZMP phases on the final feet centres; in rare walks whose last
 //!   steps differ much from the standing width it has no solution ([`PlanError::StartStop`]).
 //!
