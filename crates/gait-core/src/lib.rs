@@ -28,6 +28,7 @@ pub mod command;
 pub mod error;
 pub mod filter;
 pub mod generator;
+pub mod io;
 pub mod math;
 pub mod multibody;
 pub mod preview;

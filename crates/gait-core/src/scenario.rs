@@ -193,9 +193,11 @@ impl Scenario {
     /// Reads and parses a scenario file.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, Error> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
-            path: path.display().to_string(),
-            reason: e.to_string(),
+        let text = crate::io::read_text(path, crate::io::MAX_TOML_BYTES).map_err(|e| {
+            ScenarioError::Io {
+                path: e.path().to_owned(),
+                reason: e.reason(),
+            }
         })?;
         Self::from_toml_str(&text)
     }

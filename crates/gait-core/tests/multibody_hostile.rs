@@ -105,6 +105,47 @@ fn typed_errors_for_bad_states() {
     let _ = legs;
 }
 
+/// Huge but finite rates (issue 18): the momentum rate overflowed to NaN and `multibody_zmp`
+/// returned `[nan, nan]`; now a typed error naming the largest input.
+#[test]
+fn huge_finite_rates_are_a_typed_error_not_nan() {
+    let (model, _) = humanoid();
+    let mut d = model.create_data();
+    let (nq, nv) = (model.nq(), model.nv());
+    let q = valid_q(nq);
+    let mut v = vec![0.0; nv];
+    let mut a = vec![0.0; nv];
+    v[8] = 1.1e263;
+    a[8] = 1.1e263;
+    for result in [
+        multibody_zmp(&model, &mut d, &q, &v, &a).map(|z| z.point.x),
+        centroidal_momentum_rate(&model, &mut d, &q, &v, &a).map(|c| c.rate.linear.x),
+    ] {
+        match result {
+            Err(MultibodyError::Overflow {
+                name, index, value, ..
+            }) => {
+                assert_eq!((name, value), ("v", 1.1e263));
+                assert_eq!(index, 8);
+            }
+            other => panic!("expected an overflow error, got {other:?}"),
+        }
+    }
+    let v = vec![1e200; nv];
+    let a = vec![0.0; nv];
+    let err = multibody_zmp(&model, &mut d, &q, &v, &a).expect_err("overflow");
+    assert!(
+        matches!(err, MultibodyError::Overflow { name: "v", .. }),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("1e200"), "{err}");
+    let err = forward_kinematics_motion(&model, &mut d, &q, &v, &a).expect_err("overflow");
+    assert!(
+        matches!(err, MultibodyError::Overflow { name: "v", .. }),
+        "{err:?}"
+    );
+}
+
 fn any_f64() -> impl Strategy<Value = f64> {
     prop_oneof![
         4 => -10.0..10.0f64,
@@ -152,8 +193,15 @@ proptest! {
         let q = &seed[..nq];
         let v = &seed[..nv];
         let a = &seed[seed.len() - nv..];
+        // An accepted state has a finite ZMP of a positive vertical force, and the point is
+        // the one of the moment equation (`x = -M_y / f_z`, `y = M_x / f_z`) to round-off.
         if let Ok(z) = multibody_zmp(&model, &mut d, q, v, a) {
-            prop_assert!(z.point.x.is_finite() || z.force.z > 0.0);
+            prop_assert!(z.point.x.is_finite() && z.point.y.is_finite(), "{z:?}");
+            prop_assert!(z.force.z > 0.0, "{z:?}");
+            prop_assert!(z.point.z == 0.0);
+            let scale = 1e-12 * (1.0 + z.point.x.abs() + z.point.y.abs());
+            prop_assert!((z.point.x + z.moment.y / z.force.z).abs() <= scale, "{z:?}");
+            prop_assert!((z.point.y - z.moment.x / z.force.z).abs() <= scale, "{z:?}");
         }
     }
 

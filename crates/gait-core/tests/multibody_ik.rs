@@ -105,16 +105,27 @@ fn unreachable_target_is_a_typed_error() {
     let q = [1.0, 0.0, -0.4, 0.8, -0.4, 0.0];
     let target: Iso3 = nalgebra::convert(chain.base_from_sole(&q));
     match chain.solve(&model, &base, &target, &[0.0; 6]) {
-        Err(IkError::JointLimit {
-            leg,
-            joint,
-            value,
-            lower,
-            upper,
-        }) => {
+        Err(
+            e @ IkError::JointLimit {
+                leg,
+                joint,
+                name,
+                value,
+                lower,
+                upper,
+            },
+        ) => {
             assert_eq!(leg, Side::Left);
             assert!(value < lower || value > upper);
             assert!(legs.left.contains(&joint));
+            // Named by its URDF name, not its index (issue 18).
+            assert_eq!(name.as_str(), model.joint_names[joint]);
+            let message = e.to_string();
+            assert!(
+                message.contains(&format!("joint '{}'", model.joint_names[joint])),
+                "{message}"
+            );
+            assert!(!message.contains(&format!("joint {joint} ")), "{message}");
         }
         other => panic!("expected JointLimit, got {other:?}"),
     }

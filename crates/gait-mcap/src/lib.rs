@@ -128,7 +128,11 @@ pub fn write_pattern(
     };
     let file = File::create(path).map_err(io_error)?;
     let mut out = BufWriter::new(file);
-    write_pattern_to(&mut out, pattern, robot, urdf)?;
+    // A write that fails inside the MCAP writer (a full device) names the file too.
+    write_pattern_to(&mut out, pattern, robot, urdf).map_err(|e| match e {
+        Error::Mcap(mcap::McapError::Io(source)) => io_error(source),
+        other => other,
+    })?;
     out.flush().map_err(io_error)?;
     Ok(())
 }

@@ -12,7 +12,7 @@ use gait_core::robot::{Robot as CoreRobot, RobotDescription};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::{parameter_error, GaitPyError};
+use crate::errors::{error, parameter_error, GaitPyError};
 use crate::multibody;
 use numpy::{PyArray1, PyArrayDyn};
 
@@ -47,14 +47,64 @@ pub struct Robot {
     pub urdf: Arc<str>,
 }
 
-/// Reads the URDF text at `path` (already parsed once by the loader).
+/// Reads the URDF text at `path` (already parsed once by the loader), with the loader's
+/// bounds (a regular file, at most `gait_core::io::MAX_URDF_BYTES`, UTF-8).
 fn read_urdf(path: &Path) -> Result<Arc<str>, GaitPyError> {
-    std::fs::read_to_string(path).map(Arc::from).map_err(|e| {
-        GaitPyError::from(gait_core::robot::ModelError::Io {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })
-    })
+    gait_core::io::read_text(path, gait_core::io::MAX_URDF_BYTES)
+        .map(Arc::from)
+        .map_err(|e| GaitPyError::from(gait_core::robot::ModelError::from(e)))
+}
+
+/// The description path `Robot.load(path)` reads: `gait._models.resolve_description(path)`,
+/// with an empty path refused by name (Python's `Path("")` is `.`, which read as "cannot read
+/// .") and an operating-system error of the name lookup (a name too long for the file
+/// system) mapped to `ModelNotFoundError` with the name's length.
+fn resolve_description(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<PathBuf> {
+    let text: Option<String> = py
+        .import("os")?
+        .getattr("fsdecode")?
+        .call1((path,))
+        .and_then(|t| t.extract())
+        .ok();
+    if text.as_deref() == Some("") {
+        return Err(error(
+            "ModelNotFoundError",
+            "Robot.load: the path is empty; give the path of a robot description (TOML) or \
+             the name of a bundled model such as 'gaitbot'",
+        ));
+    }
+    let resolved = py
+        .import("gait._models")?
+        .getattr("resolve_description")?
+        .call1((path,));
+    match resolved {
+        Ok(p) => p.extract(),
+        Err(e) if is_plain_os_error(py, &e) => {
+            let length = text.as_deref().map_or(0, str::len);
+            let reason = e
+                .value(py)
+                .getattr("strerror")
+                .and_then(|r| r.extract::<String>())
+                .unwrap_or_else(|_| "operating system error".to_owned());
+            Err(error(
+                "ModelNotFoundError",
+                format!(
+                    "Robot.load: cannot look up a model of that name: {reason} (the name has \
+                     {length} bytes; file systems allow 255 bytes per name and 4096 per path)"
+                ),
+            ))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// Whether `e` is an `OSError` that is not one of ours (`gait.GaitError`).
+fn is_plain_os_error(py: Python<'_>, e: &PyErr) -> bool {
+    let ours = py
+        .import("gait._gait")
+        .and_then(|m| m.getattr("GaitError"))
+        .is_ok_and(|cls| e.value(py).is_instance(&cls).unwrap_or(false));
+    !ours && e.is_instance_of::<pyo3::exceptions::PyOSError>(py)
 }
 
 #[pymethods]
@@ -63,11 +113,7 @@ impl Robot {
     /// `"gaitbot"` loads a model bundled with gait.
     #[staticmethod]
     fn load(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<Robot> {
-        let resolved: PathBuf = py
-            .import("gait._models")?
-            .getattr("resolve_description")?
-            .call1((path,))?
-            .extract()?;
+        let resolved = resolve_description(py, path)?;
         let (robot, urdf) = py.detach(|| -> Result<_, GaitPyError> {
             let robot = CoreRobot::load(&resolved)?;
             let relative = robot.description().urdf.clone().unwrap_or_default();

@@ -142,6 +142,24 @@ fn totals<const MOMENTUM: bool>(
             t.angular_momentum += r * h_ang + p.cross(&h_world);
         }
     }
+    let finite = [
+        t.mass_com,
+        t.momentum,
+        t.angular_momentum,
+        t.momentum_rate,
+        t.angular_momentum_rate,
+    ]
+    .iter()
+    .flat_map(|x| x.iter())
+    .fold(true, |ok, x| ok & x.is_finite());
+    if !finite {
+        let quantity = if MOMENTUM {
+            "momentum"
+        } else {
+            "momentum rate"
+        };
+        return Err(super::overflow(quantity, &[("q", q), ("v", v), ("a", a)]));
+    }
     Ok(t)
 }
 
@@ -227,13 +245,17 @@ pub fn multibody_zmp<'d>(
     let t = totals::<false>(model, data, q, v, a)?;
     let com = t.mass_com / data.mass;
     data.com.position = com;
-    data.zmp = zmp_from_momentum_rate(
+    let zmp = zmp_from_momentum_rate(
         data.mass,
         &model.gravity,
         &com,
         &t.momentum_rate,
         &t.angular_momentum_rate,
     )?;
+    if !(zmp.point.x.is_finite() && zmp.point.y.is_finite()) {
+        return Err(super::overflow("ZMP", &[("q", q), ("v", v), ("a", a)]));
+    }
+    data.zmp = zmp;
     Ok(&data.zmp)
 }
 

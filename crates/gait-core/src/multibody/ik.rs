@@ -70,13 +70,16 @@ pub enum IkError {
     },
     /// Every solution puts a joint beyond its limits.
     #[error(
-        "{leg} leg: the target needs joint {joint} at {value} rad, outside [{lower}, {upper}]"
+        "{leg} leg: the target needs joint '{name}' at {value} rad, outside its limits \
+         [{lower}, {upper}]"
     )]
     JointLimit {
         /// The leg.
         leg: Side,
         /// The joint's index in [`Model::joint_names`].
         joint: usize,
+        /// The joint's URDF name.
+        name: JointName,
         /// The angle the target needs (rad).
         value: f64,
         /// Its lower limit (rad).
@@ -106,6 +109,58 @@ pub enum IkError {
         /// What is wrong.
         reason: &'static str,
     },
+}
+
+/// A joint's URDF name held inline, so that the errors raised on the hot path stay `Copy`:
+/// up to [`JointName::CAPACITY`] bytes; a longer name is cut at a character boundary and
+/// shown with a trailing `...`.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub struct JointName {
+    bytes: [u8; JointName::CAPACITY],
+    len: u8,
+    cut: bool,
+}
+
+impl JointName {
+    /// The longest name held whole (bytes).
+    pub const CAPACITY: usize = 22;
+
+    /// `name`, cut to [`JointName::CAPACITY`] bytes if longer.
+    pub fn new(name: &str) -> JointName {
+        let mut len = name.len().min(Self::CAPACITY);
+        while !name.is_char_boundary(len) {
+            len -= 1;
+        }
+        let mut bytes = [0; Self::CAPACITY];
+        bytes[..len].copy_from_slice(&name.as_bytes()[..len]);
+        JointName {
+            bytes,
+            len: len as u8,
+            cut: len < name.len(),
+        }
+    }
+
+    /// The name (its first [`JointName::CAPACITY`] bytes).
+    pub fn as_str(&self) -> &str {
+        // Cut at a character boundary of a `&str` in `new`.
+        std::str::from_utf8(&self.bytes[..self.len as usize]).unwrap_or("?")
+    }
+}
+
+impl std::fmt::Display for JointName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())?;
+        if self.cut {
+            f.write_str("...")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::fmt::Debug for JointName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "\"{self}\"")
+    }
 }
 
 /// The intersection points that make the closed form possible.
@@ -158,6 +213,8 @@ struct ClosedFormConstants {
 pub struct LegChain {
     side: Side,
     joints: [usize; 6],
+    /// The joints' URDF names, for errors.
+    names: [JointName; 6],
     sole_frame: usize,
     /// `parent_from_joint` of the six bodies; the first parent is the base.
     placements: [Pose3; 6],
@@ -399,6 +456,7 @@ impl LegChain {
         let mut chain = LegChain {
             side,
             joints,
+            names: joints.map(|j| JointName::new(&model.joint_names[j])),
             sole_frame,
             placements,
             axes,
@@ -714,6 +772,7 @@ impl LegChain {
                 return Err(IkError::JointLimit {
                     leg: self.side,
                     joint: self.joints[k],
+                    name: self.names[k],
                     value: q[k],
                     lower: self.lower[k],
                     upper: self.upper[k],
@@ -995,6 +1054,7 @@ impl LegChain {
             return Err(IkError::JointLimit {
                 leg: side,
                 joint: self.joints[worst],
+                name: self.names[worst],
                 value: q[worst],
                 lower: self.lower[worst],
                 upper: self.upper[worst],

@@ -235,7 +235,24 @@ pub fn forward_kinematics<'d>(
     debug_assert!(data.fits(model), "Data was made for another model");
     let world_from_base = check_configuration(model, q)?;
     placements(model, data, &world_from_base, q);
+    check_placements(data, q)?;
     Ok(&data.world_from_body)
+}
+
+/// [`MultibodyError::Overflow`] when a placement is not finite (the rotations of finite
+/// angles always are; a translation overflows for positions near `f64::MAX`).
+#[inline]
+fn check_placements(data: &Data, q: &[f64]) -> Result<(), MultibodyError> {
+    let finite = data
+        .world_from_body
+        .iter()
+        .flat_map(|x| x.translation.vector.iter())
+        .fold(true, |ok, x| ok & x.is_finite());
+    if finite {
+        Ok(())
+    } else {
+        Err(super::overflow("placements", &[("q", q)]))
+    }
 }
 
 /// The placement recursion, inputs checked.
@@ -267,6 +284,19 @@ pub fn forward_kinematics_motion<'d>(
     check_vector("v", v, model.nv())?;
     check_vector("a", a, model.nv())?;
     motions(model, data, &world_from_base, q, v, a);
+    check_placements(data, q)?;
+    let finite = data
+        .velocity
+        .iter()
+        .chain(&data.acceleration)
+        .flat_map(|m| m.linear.iter().chain(m.angular.iter()))
+        .fold(true, |ok, x| ok & x.is_finite());
+    if !finite {
+        return Err(super::overflow(
+            "body motions",
+            &[("q", q), ("v", v), ("a", a)],
+        ));
+    }
     Ok(BodyMotions {
         world_from_body: &data.world_from_body,
         velocity: &data.velocity,
@@ -391,6 +421,14 @@ pub fn frame_placements<'d>(
     {
         *out = data.world_from_body[frame.body] * body_from_frame;
     }
+    let finite = data
+        .world_from_frame
+        .iter()
+        .flat_map(|x| x.translation.vector.iter())
+        .fold(true, |ok, x| ok & x.is_finite());
+    if !finite {
+        return Err(super::overflow("frame placements", &[("q", q)]));
+    }
     Ok(&data.world_from_frame)
 }
 
@@ -407,5 +445,9 @@ pub fn frame_placement(
         count: model.frames.len(),
     })?;
     forward_kinematics(model, data, q)?;
-    Ok(data.world_from_body[f.body] * data.body_from_frame[frame])
+    let placement = data.world_from_body[f.body] * data.body_from_frame[frame];
+    if !placement.translation.vector.iter().all(|x| x.is_finite()) {
+        return Err(super::overflow("frame placement", &[("q", q)]));
+    }
+    Ok(placement)
 }

@@ -45,7 +45,7 @@ pub use centroidal::{
     zmp_from_momentum_rate, Centroidal, Com, Momentum, Zmp,
 };
 pub use data::Data;
-pub use ik::{IkError, LegChain, Side};
+pub use ik::{IkError, JointName, LegChain, Side};
 pub use kinematics::{
     forward_kinematics, forward_kinematics_motion, frame_placement, frame_placements, BodyMotions,
     Motion,
@@ -84,6 +84,24 @@ pub enum MultibodyError {
         /// The offending entry.
         index: usize,
     },
+    /// Finite inputs so large that the result overflows `f64` (a NaN or infinite result); the
+    /// error names the input entry of largest magnitude. Physical states are many orders of
+    /// magnitude below: positions of kilometres, rates of thousands of rad/s.
+    #[error(
+        "{quantity} is not finite: the inputs are too large for f64 (the largest is \
+         {name}[{index}] = {value:e}); positions, rates and accelerations of a physical state are \
+         below about 1e6"
+    )]
+    Overflow {
+        /// What overflowed (`"placements"`, `"momentum rate"`, `"ZMP"`, ...).
+        quantity: &'static str,
+        /// The input vector with the largest entry (`"q"`, `"v"`, `"a"`).
+        name: &'static str,
+        /// Its index.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
     /// The base quaternion `q[3..7]` is too far from unit norm.
     #[error("base quaternion q[3..7] has norm {norm}, expected 1 within 1e-6")]
     QuaternionNorm {
@@ -105,4 +123,30 @@ pub enum MultibodyError {
         /// Number of frames.
         count: usize,
     },
+}
+
+/// [`MultibodyError::Overflow`] for `quantity`, naming the input entry of largest magnitude
+/// (the quaternion `q[3..7]`, of norm one, is skipped).
+#[cold]
+pub(crate) fn overflow(
+    quantity: &'static str,
+    inputs: &[(&'static str, &[f64])],
+) -> MultibodyError {
+    let mut largest = ("q", 0, 0.0f64);
+    for &(name, values) in inputs {
+        for (index, &value) in values.iter().enumerate() {
+            if name == "q" && (3..7).contains(&index) {
+                continue;
+            }
+            if value.abs() > largest.2.abs() {
+                largest = (name, index, value);
+            }
+        }
+    }
+    MultibodyError::Overflow {
+        quantity,
+        name: largest.0,
+        index: largest.1,
+        value: largest.2,
+    }
 }

@@ -123,6 +123,17 @@ pub enum StateError {
         /// `"waist"`, `"left sole"` or `"right sole"`.
         what: &'static str,
     },
+    /// Finite references so large that the state or its ZMP overflows `f64`.
+    #[error(
+        "the ZMP is not finite: the {what} reference is too large for f64 (largest entry \
+         {value:e}); a physical reference stays below about 1e6"
+    )]
+    Overflow {
+        /// The reference with the largest entry (`"waist"`, `"left sole"`, `"right sole"`).
+        what: &'static str,
+        /// That entry.
+        value: f64,
+    },
     /// The leg Jacobian is singular (a stretched knee): no joint rates for the sole velocity.
     #[error("{leg} leg Jacobian is singular (stretched knee?): joint rates undefined")]
     Singular {
@@ -628,12 +639,43 @@ pub fn whole_body_state<'d>(
             &wd.a_reduced,
         )?
     };
+    if !(zmp.point.x.is_finite() && zmp.point.y.is_finite()) {
+        return Err(overflow(refs));
+    }
     Ok(WholeBodyState {
         q: &wd.q,
         v: &wd.v,
         a: &wd.a,
         zmp,
     })
+}
+
+/// [`StateError::Overflow`] naming the reference with the entry of largest magnitude.
+#[cold]
+fn overflow(refs: &WholeBodyReference) -> StateError {
+    let mut largest = ("waist", 0.0f64);
+    for (r, what) in [
+        (&refs.waist, "waist"),
+        (&refs.left_sole, "left sole"),
+        (&refs.right_sole, "right sole"),
+    ] {
+        let t = &r.pose.translation.vector;
+        for x in t
+            .iter()
+            .chain(r.linear_velocity.iter())
+            .chain(r.angular_velocity.iter())
+            .chain(r.linear_acceleration.iter())
+            .chain(r.angular_acceleration.iter())
+        {
+            if x.abs() > largest.1.abs() {
+                largest = (what, *x);
+            }
+        }
+    }
+    StateError::Overflow {
+        what: largest.0,
+        value: largest.1,
+    }
 }
 
 /// [`whole_body_state`] for `refs.len()` samples `dt` seconds apart, into caller buffers:

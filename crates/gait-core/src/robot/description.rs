@@ -152,10 +152,7 @@ impl RobotDescription {
     /// Reads a description file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ModelError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
+        let text = crate::io::read_text(path, crate::io::MAX_TOML_BYTES)?;
         Self::from_toml_str(&text, &path.display().to_string())
     }
 

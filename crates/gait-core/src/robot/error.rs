@@ -15,6 +15,10 @@ pub enum ModelError {
         /// The operating system's reason.
         reason: String,
     },
+    /// A file that is not a regular file (a directory, FIFO or device), too large, or not
+    /// UTF-8 text (see [`crate::io::read_text`]).
+    #[error("{0}")]
+    File(crate::io::ReadError),
     /// The URDF is not well-formed XML or does not follow the URDF schema.
     #[error("malformed URDF ({source_name}): {reason}")]
     Xml {
@@ -111,6 +115,20 @@ pub enum ModelError {
         /// The field (e.g. "origin xyz").
         field: String,
     },
+    /// A revolute or prismatic joint without a `<limit>` element (the URDF requires one; a
+    /// parser would read its limits as `[0, 0]`).
+    #[error(
+        "joint '{joint}' is {kind} but has no <limit> element: add <limit lower=\"...\" \
+         upper=\"...\" effort=\"...\" velocity=\"...\"/> ({unit}), or make it continuous"
+    )]
+    MissingLimit {
+        /// The joint name.
+        joint: String,
+        /// `"revolute"` or `"prismatic"`.
+        kind: &'static str,
+        /// The unit of its position limits (`"rad"` or `"m"`).
+        unit: &'static str,
+    },
     /// A revolute or prismatic joint axis of zero length.
     #[error("joint '{joint}' has a zero axis")]
     ZeroAxis {
@@ -141,4 +159,15 @@ pub enum ModelError {
         /// What is wrong and what is expected.
         reason: String,
     },
+}
+
+impl From<crate::io::ReadError> for ModelError {
+    /// The operating system's refusals stay [`ModelError::Io`] (a file not found); the file
+    /// type, size and encoding become [`ModelError::File`].
+    fn from(e: crate::io::ReadError) -> Self {
+        match e {
+            crate::io::ReadError::Io { path, reason } => ModelError::Io { path, reason },
+            other => ModelError::File(other),
+        }
+    }
 }

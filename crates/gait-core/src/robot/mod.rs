@@ -17,12 +17,16 @@
 //!   the body of joint `k + 1` is a child of the body of joint `k` (fixed links in between
 //!   are merged, so they do not break the chain). The sole frame is fixed to the body of
 //!   the sixth joint. The two legs share no joint.
-//! - Arm joints and hand frames exist; arm and leg joints do not overlap.
+//! - Arm joints and hand frames exist; arm and leg joints do not overlap; no hand frame is
+//!   fixed to a body a leg joint moves (such as a sole).
 //! - Every joint of `nominal.joints` exists and its angle lies within its limits.
 
 pub mod description;
 mod error;
 pub mod urdf;
+mod xml_scan;
+
+pub use xml_scan::MAX_XML_DEPTH;
 
 use std::path::Path;
 
@@ -114,8 +118,8 @@ impl Robot {
         let hands = match &d.hands {
             None => None,
             Some(h) => Some([
-                frame(&model, &h.left, "hands.left")?,
-                frame(&model, &h.right, "hands.right")?,
+                hand(&model, &h.left, "hands.left", [&left_leg, &right_leg])?,
+                hand(&model, &h.right, "hands.right", [&left_leg, &right_leg])?,
             ]),
         };
         let mut nominal = vec![0.0; model.njoints()];
@@ -241,6 +245,31 @@ fn frame(model: &Model, name: &str, context: &str) -> Result<usize, ModelError> 
             name: name.to_owned(),
             context: context.to_owned(),
         })
+}
+
+/// Index of hand frame `name` (description field `context`): a frame that does not move with
+/// a leg (a sole frame given as a hand would make the hands follow the feet).
+fn hand(
+    model: &Model,
+    name: &str,
+    context: &str,
+    legs: [&[usize; 6]; 2],
+) -> Result<usize, ModelError> {
+    let f = frame(model, name, context)?;
+    let body = model.frames[f].body;
+    for (leg, side) in legs.iter().zip(["left", "right"]) {
+        if let Some(k) = leg.iter().position(|&j| j + 2 == body) {
+            return Err(ModelError::InvalidDescription {
+                field: context.to_owned(),
+                reason: format!(
+                    "frame '{name}' is fixed to body '{}', which the {side} leg joint '{}' \
+                     moves; a hand frame must be on the trunk or an arm (e.g. a hand link)",
+                    model.body_names[body], model.joint_names[leg[k]]
+                ),
+            });
+        }
+    }
+    Ok(f)
 }
 
 /// Resolves and checks one leg (see the module docs).

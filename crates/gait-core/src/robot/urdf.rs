@@ -26,7 +26,10 @@
 //!   trace `t`, must satisfy `li >= -eps t` and `li + lj >= lk - eps t`, with
 //!   `eps = INERTIA_TOLERANCE` (1e-6): positive semi-definite and obeying the triangle
 //!   inequality, up to the rounding of printed values. A point mass (zero inertia) passes.
-//! - Revolute and prismatic joints need a non-zero axis (normalised here), finite position
+//! - The XML nests at most [`MAX_XML_DEPTH`](super::xml_scan::MAX_XML_DEPTH) (64) elements
+//!   deep and has at most [`MAX_URDF_BYTES`](crate::io::MAX_URDF_BYTES) (32 MiB); the root is
+//!   `<robot>`; a truncated text is named as such (`robot/xml_scan.rs`, before parsing).
+//! - Revolute and prismatic joints need a `<limit>` element, a non-zero axis (normalised here), finite position
 //!   limits with `lower <= upper`, and non-negative velocity and effort limits.
 //! - Link and joint names are unique, each joint's parent and child exist, each link has at
 //!   most one parent joint, there is one root and every link is reachable from it.
@@ -63,10 +66,7 @@ impl Model {
         base_link: Option<&str>,
     ) -> Result<Model, ModelError> {
         let path = path.as_ref();
-        let xml = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
+        let xml = crate::io::read_text(path, crate::io::MAX_URDF_BYTES)?;
         build(&xml, base_link, &path.display().to_string())
     }
 }
@@ -277,6 +277,8 @@ fn moving_joint(joint: &urdf_rs::Joint) -> Result<Option<(JointKind, JointLimits
 }
 
 fn build(xml: &str, base_link: Option<&str>, source_name: &str) -> Result<Model, ModelError> {
+    // Bounds the depth and size before the recursive parser sees the text (xml_scan.rs).
+    let scan = super::xml_scan::scan(xml, source_name)?;
     let urdf = urdf_rs::read_from_string(xml).map_err(|e| ModelError::Xml {
         source_name: source_name.to_owned(),
         reason: e.to_string(),
@@ -336,6 +338,19 @@ fn build(xml: &str, base_link: Option<&str>, source_name: &str) -> Result<Model,
         child_joints[parent].push(j);
         check_pose(&joint.origin, &format!("joint '{}'", joint.name), "origin")?;
         joint_ends.push((parent, child));
+        if let Some((kind, unit)) = match joint.joint_type {
+            urdf_rs::JointType::Revolute => Some(("revolute", "rad")),
+            urdf_rs::JointType::Prismatic => Some(("prismatic", "m")),
+            _ => None,
+        } {
+            if scan.joints_without_limit.contains(&joint.name) {
+                return Err(ModelError::MissingLimit {
+                    joint: joint.name.clone(),
+                    kind,
+                    unit,
+                });
+            }
+        }
         joint_moving.push(moving_joint(joint)?);
     }
 
