@@ -178,6 +178,19 @@ class Robot:
         batch the message names the sample.
         """
 
+    def sole_corners(self, x: float, y: float, yaw: float = 0.0) -> NDArray[np.float64]:
+        """The four corners ``(4, 2)`` (world x, y; m) of a sole centred at ``(x, y)`` with
+        heading ``yaw`` (rad about world z), counter-clockwise seen from above, starting at the
+        back right. Raises ParameterError for a non-finite number."""
+
+    def support_polygon(
+        self, phase: str, left: Sequence[float], right: Sequence[float]
+    ) -> NDArray[np.float64]:
+        """The support polygon ``(n, 2)`` (world x, y; m; counter-clockwise) for contact
+        ``phase`` (``"left"``, ``"right"`` or ``"double"``, as in ``Pattern.phase``) with the
+        soles at ``left`` and ``right``, each ``(x, y)`` or ``(x, y, yaw)``: the supporting
+        sole, or the convex hull of both. Raises ParameterError for a bad phase or pose."""
+
 @final
 class Step:
     """One step of a walking command: the swing that places a foot and the CoM apex over it.

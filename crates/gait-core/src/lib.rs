@@ -27,6 +27,7 @@
 pub mod command;
 pub mod error;
 pub mod filter;
+pub mod footprint;
 pub mod generator;
 pub mod io;
 pub mod math;

@@ -14,7 +14,9 @@ use pyo3::types::PyDict;
 
 use crate::errors::{error, parameter_error, GaitPyError};
 use crate::multibody;
-use numpy::{PyArray1, PyArrayDyn};
+use gait_core::footprint::{support_polygon, Sole, SolePose};
+use gait_core::stage1::Phase;
+use numpy::{PyArray1, PyArray2, PyArrayDyn};
 
 /// The keyword arguments of `Robot.from_urdf`: (name, required).
 const DESCRIPTION_KEYWORDS: &[(&str, bool)] = &[
@@ -328,6 +330,62 @@ impl Robot {
         multibody::qva_state(py, &self.inner, q, v, a, multibody::StateOutput::Zmp)
     }
 
+    /// The four corners `(4, 2)` (world x, y; m) of a sole centred at `(x, y)` with heading
+    /// `yaw` (rad about world z), counter-clockwise seen from above from the back right
+    /// (`gait_core::footprint`).
+    #[pyo3(signature = (x, y, yaw = 0.0))]
+    fn sole_corners<'py>(
+        &self,
+        py: Python<'py>,
+        x: f64,
+        y: f64,
+        yaw: f64,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let pose = sole_pose("Robot.sole_corners", (x, y, yaw))?;
+        let corners = Sole::of(self.inner.description()).corners(&pose);
+        Ok(PyArray2::from_vec2(py, &corners.map(|c| c.to_vec()))?)
+    }
+
+    /// The support polygon `(n, 2)` (world x, y; m; counter-clockwise) of contact `phase`
+    /// (`"left"`, `"right"` or `"double"`, as in `Pattern.phase`) with the left and right
+    /// soles at `left` and `right`, each `(x, y)` or `(x, y, yaw)`: the supporting sole, or
+    /// the convex hull of both.
+    fn support_polygon<'py>(
+        &self,
+        py: Python<'py>,
+        phase: &str,
+        left: Vec<f64>,
+        right: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let context = "Robot.support_polygon";
+        let phase = match phase {
+            "left" => Phase::LeftSupport,
+            "right" => Phase::RightSupport,
+            "double" => Phase::DoubleSupport,
+            other => {
+                return Err(parameter_error(format!(
+                    "{context}: phase '{other}' is not 'left', 'right' or 'double'"
+                )))
+            }
+        };
+        let pose = |name: &str, v: &[f64]| match v {
+            [x, y] => sole_pose(context, (*x, *y, 0.0)),
+            [x, y, yaw] => sole_pose(context, (*x, *y, *yaw)),
+            _ => Err(parameter_error(format!(
+                "{context}: {name} has {} numbers, expected (x, y) or (x, y, yaw)",
+                v.len()
+            ))),
+        };
+        let polygon = support_polygon(
+            &Sole::of(self.inner.description()),
+            phase,
+            &pose("left", &left)?,
+            &pose("right", &right)?,
+        );
+        let rows: Vec<Vec<f64>> = polygon.vertices().iter().map(|v| v.to_vec()).collect();
+        Ok(PyArray2::from_vec2(py, &rows)?)
+    }
+
     fn __repr__(&self) -> String {
         let model = self.inner.model();
         format!(
@@ -340,6 +398,18 @@ impl Robot {
             self.inner.com_height()
         )
     }
+}
+
+/// A sole pose from `(x, y, yaw)`, each finite.
+fn sole_pose(context: &str, (x, y, yaw): (f64, f64, f64)) -> PyResult<SolePose> {
+    for (name, value) in [("x", x), ("y", y), ("yaw", yaw)] {
+        if !value.is_finite() {
+            return Err(parameter_error(format!(
+                "{context}: {name} = {value} is not a finite number"
+            )));
+        }
+    }
+    Ok(SolePose { x, y, yaw })
 }
 
 /// The keyword arguments of `Robot.from_urdf`, checked against [`DESCRIPTION_KEYWORDS`].

@@ -71,6 +71,13 @@ impl Model {
     }
 }
 
+/// Checks URDF text the way the loader does before parsing it (depth, size, a `<robot>` root,
+/// not truncated; `robot/xml_scan.rs`), for code that parses the same text again (the MCAP
+/// writer reads the link tree). `source` names the text in errors.
+pub fn check_text(xml: &str, source: &str) -> Result<(), ModelError> {
+    super::xml_scan::scan(xml, source).map(|_| ())
+}
+
 /// Placement of a URDF `<origin>`: `rpy` is roll about x, then pitch about y, then yaw about
 /// z, all about fixed axes (`R = Rz(yaw) Ry(pitch) Rx(roll)`).
 fn pose_to_iso(pose: &urdf_rs::Pose) -> Iso3 {
