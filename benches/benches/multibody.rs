@@ -13,7 +13,7 @@ use gait_benches::multibody::{gaitbot_toml, random_states, talos_urdf};
 use gait_core::math::Iso3;
 use gait_core::multibody::{
     centroidal_momentum_rate, frame_placement, multibody_zmp, whole_body_state, BodyReference,
-    LegChain, Model, Side, WholeBody, WholeBodyData, WholeBodyReference,
+    Model, Side, WholeBodyData, WholeBodyReference,
 };
 use gait_core::robot::Robot;
 use std::hint::black_box;
@@ -34,12 +34,12 @@ fn models() -> Vec<(&'static str, Model)> {
         None => eprintln!("TALOS (example-robot-data) not found: its benches are skipped"),
     }
     if let Ok(robot) = Robot::load(gaitbot_toml()) {
-        if let Ok(wb) = WholeBody::from_robot(&robot) {
+        if let Ok(wb) = robot.whole_body() {
             out.push(("gaitbot_reduced", wb.reduced_model().clone()));
         }
     }
     if let Some(Ok(robot)) = gait_benches::multibody::talos_robot() {
-        if let Ok(wb) = WholeBody::from_robot(&robot) {
+        if let Ok(wb) = robot.whole_body() {
             out.push(("talos_reduced", wb.reduced_model().clone()));
         }
     }
@@ -77,10 +77,10 @@ fn ik(c: &mut Criterion) {
         return;
     };
     let model = robot.model();
-    let Ok(chain) = LegChain::from_robot(&robot, Side::Left) else {
+    let Ok(chain) = robot.leg_chain(Side::Left) else {
         return;
     };
-    let Ok(wb) = WholeBody::from_robot(&robot) else {
+    let Ok(wb) = robot.whole_body() else {
         return;
     };
     let mut data = model.create_data();

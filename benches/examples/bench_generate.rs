@@ -18,7 +18,7 @@ use std::time::Instant;
 
 use gait_benches::multibody::{gaitbot_toml, stage1_config, talos_robot};
 use gait_core::generator::{Generator, GeneratorConfig, Pattern};
-use gait_core::multibody::{multibody_zmp, WholeBody};
+use gait_core::multibody::multibody_zmp;
 use gait_core::preview::{preview_track_into, CartState, PreviewGains, PreviewState};
 use gait_core::robot::Robot;
 use gait_core::stage1::{Planner, Stage1Plan, WalkCommand};
@@ -211,7 +211,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     .0;
     // The multibody ZMP of every final state, on the full and on the reduced model.
     let model = robot.model();
-    let whole_body = WholeBody::from_robot(&robot)?;
+    let whole_body = robot.whole_body()?;
     let reduced = whole_body.reduced();
     let (nq, nv) = (model.nq(), model.nv());
     let mut data = model.create_data();

@@ -14,8 +14,7 @@ use gait_core::math::Iso3;
 use gait_core::multibody::{
     center_of_mass, centroidal_momentum, centroidal_momentum_rate, forward_kinematics,
     forward_kinematics_motion, frame_placement, frame_placements, multibody_zmp, whole_body_state,
-    whole_body_trajectory, BodyReference, LegChain, Side, WholeBody, WholeBodyData,
-    WholeBodyReference,
+    whole_body_trajectory, BodyReference, Side, WholeBodyData, WholeBodyReference,
 };
 use gait_core::robot::Robot;
 
@@ -33,8 +32,8 @@ fn multibody_hot_paths_do_not_allocate() {
     let v: Vec<f64> = (0..model.nv()).map(|i| 0.01 * i as f64).collect();
     let a: Vec<f64> = (0..model.nv()).map(|i| 0.02 * i as f64 - 0.1).collect();
     let sole = robot.left_sole_frame();
-    let chain = LegChain::from_robot(&robot, Side::Left).expect("leg");
-    let wb = WholeBody::from_robot(&robot).expect("legs");
+    let chain = robot.leg_chain(Side::Left).expect("leg");
+    let wb = robot.whole_body().expect("legs");
     let mut wd = WholeBodyData::new(model, &wb);
     let base = Iso3::translation(0.0, 0.0, 0.8);
     let target: Iso3 = {

@@ -5,7 +5,7 @@
 use gait_core::math::{Iso3, Quat, Vec3};
 use gait_core::multibody::{
     center_of_mass, frame_placement, whole_body_state, whole_body_trajectory, BodyReference,
-    StateError, TrajectoryError, WholeBody, WholeBodyData, WholeBodyReference,
+    StateError, TrajectoryError, WholeBodyData, WholeBodyReference,
 };
 use gait_core::robot::Robot;
 use nalgebra::{Translation3, Unit};
@@ -98,7 +98,7 @@ fn nominal_geometry(robot: &Robot) -> (f64, f64) {
 fn whole_body_state_matches_references_and_finite_differences() {
     let robot = gaitbot();
     let model = robot.model();
-    let wb = WholeBody::from_robot(&robot).expect("legs");
+    let wb = robot.whole_body().expect("legs");
     assert!(wb.leg(gait_core::multibody::Side::Left).is_analytic());
     let mut wd = WholeBodyData::new(model, &wb);
     let mut data = model.create_data();
@@ -166,7 +166,7 @@ fn whole_body_state_matches_references_and_finite_differences() {
 fn trajectory_form_matches_samples_and_reports_the_failing_sample() {
     let robot = gaitbot();
     let model = robot.model();
-    let wb = WholeBody::from_robot(&robot).expect("legs");
+    let wb = robot.whole_body().expect("legs");
     let mut wd = WholeBodyData::new(model, &wb);
     let (height, half_width) = nominal_geometry(&robot);
     let dt = 0.01;
@@ -220,7 +220,7 @@ fn trajectory_form_matches_samples_and_reports_the_failing_sample() {
 fn a_stretched_knee_is_refused_as_singular() {
     let robot = gaitbot();
     let model = robot.model();
-    let wb = WholeBody::from_robot(&robot).expect("legs");
+    let wb = robot.whole_body().expect("legs");
     let mut wd = WholeBodyData::new(model, &wb);
     let mut data = model.create_data();
     // Every joint at zero: both legs straight (gaitbot's knee range starts at 0).

@@ -175,7 +175,7 @@ mod tests {
     use super::*;
     use crate::multibody::{
         centroidal_momentum_rate, frame_placements, multibody_zmp, whole_body_state, BodyReference,
-        WholeBody, WholeBodyData, WholeBodyReference,
+        WholeBodyData, WholeBodyReference,
     };
 
     use crate::test_support::{gaitbot, Rng};
@@ -262,7 +262,7 @@ mod tests {
     fn whole_body_zmp_matches_full_model() {
         let robot = gaitbot();
         let model = robot.model();
-        let wb = WholeBody::from_robot(&robot).expect("legs");
+        let wb = robot.whole_body().expect("legs");
         let mut wd = WholeBodyData::new(model, &wb);
         let general = wb.clone().general_route();
         let mut wd_general = WholeBodyData::new(model, &general);

@@ -33,7 +33,8 @@ use std::path::Path;
 pub use description::RobotDescription;
 pub use error::ModelError;
 
-use crate::multibody::{JointKind, Model};
+use crate::multibody::{IkError, JointKind, LegChain, Model, WholeBody};
+use crate::side::Side;
 
 /// A robot: its [`Model`] and its [`RobotDescription`], validated against each other, with
 /// the description's names resolved to indices.
@@ -153,6 +154,26 @@ impl Robot {
             right_sole,
             hands,
             nominal,
+        })
+    }
+
+    /// The leg on `side` for the IK: the description's leg joints and sole frame on the
+    /// model (the multibody module knows only [`Model`]s; this builds its chain once).
+    pub fn leg_chain(&self, side: Side) -> Result<LegChain, IkError> {
+        let (joints, sole) = match side {
+            Side::Left => (self.left_leg, self.left_sole),
+            Side::Right => (self.right_leg, self.right_sole),
+        };
+        LegChain::new(&self.model, side, joints, sole)
+    }
+
+    /// Both legs and the nominal posture, for [`crate::multibody::whole_body_state`].
+    pub fn whole_body(&self) -> Result<WholeBody, IkError> {
+        let left = self.leg_chain(Side::Left)?;
+        let right = self.leg_chain(Side::Right)?;
+        WholeBody::new(&self.model, left, right, &self.nominal).map_err(|_| IkError::InvalidChain {
+            leg: Side::Left,
+            reason: "the nominal posture does not fit the model",
         })
     }
 
