@@ -29,8 +29,8 @@
 //! use gait_core::robot::Robot;
 //! use gait_core::stage1::WalkCommand;
 //!
-//! let robot = Robot::load("models/gaitbot.toml")?;
-//! let urdf = std::fs::read_to_string("models/gaitbot.urdf")?;
+//! let robot = Robot::bundled("gaitbot")?;
+//! let urdf = Robot::bundled_urdf("gaitbot").unwrap_or_default();
 //! let mut generator = Generator::new(&robot, GeneratorConfig::default())?;
 //! let pattern = generator.generate(&WalkCommand::uniform(14, 0.15, 0.19, 0.082))?;
 //! gait_mcap::write_pattern("regular.mcap", &pattern, &robot, &urdf)?;

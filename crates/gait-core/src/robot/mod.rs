@@ -1,9 +1,9 @@
 //! Robot descriptions, the URDF loader, and [`Robot`]: a model with its description, checked
 //! against each other.
 //!
-//! ```no_run
+//! ```
 //! use gait_core::robot::Robot;
-//! let robot = Robot::load("models/gaitbot.toml")?;
+//! let robot = Robot::bundled("gaitbot")?;    // other robots: Robot::load("path/to/robot.toml")
 //! println!("{}: {:.1} kg, {} joints", robot.description().name, robot.mass(),
 //!          robot.model().njoints());
 //! # Ok::<(), gait_core::robot::ModelError>(())
@@ -21,6 +21,7 @@
 //!   fixed to a body a leg joint moves (such as a sole).
 //! - Every joint of `nominal.joints` exists and its angle lies within its limits.
 
+mod bundled;
 pub mod description;
 mod error;
 pub mod urdf;
@@ -54,7 +55,8 @@ pub struct Robot {
 
 impl Robot {
     /// Loads a robot from a description file; its `urdf` key is resolved relative to the
-    /// description file's directory.
+    /// description file's directory. For the robot bundled with gait, [`Robot::bundled`]
+    /// needs no file.
     pub fn load(description_path: impl AsRef<Path>) -> Result<Robot, ModelError> {
         let path = description_path.as_ref();
         let description = RobotDescription::from_file(path)?;
