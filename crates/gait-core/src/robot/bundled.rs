@@ -45,7 +45,10 @@ impl Robot {
     /// The URDF text of bundled robot `name`, if there is one (for writers that embed it,
     /// such as the MCAP file's robot description).
     pub fn bundled_urdf(name: &str) -> Option<&'static str> {
-        BUNDLED.iter().find(|(n, _, _)| *n == name).map(|(_, urdf, _)| *urdf)
+        BUNDLED
+            .iter()
+            .find(|(n, _, _)| *n == name)
+            .map(|(_, urdf, _)| *urdf)
     }
 }
 
@@ -68,7 +71,10 @@ mod tests {
     fn an_unknown_name_lists_the_bundled_ones() {
         let err = Robot::bundled("talos").expect_err("not bundled");
         let message = err.to_string();
-        assert!(message.contains("talos") && message.contains("bundled: gaitbot"), "{message}");
+        assert!(
+            message.contains("talos") && message.contains("bundled: gaitbot"),
+            "{message}"
+        );
         assert!(message.contains("Robot::load"), "{message}");
     }
 }
