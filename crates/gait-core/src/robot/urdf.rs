@@ -29,7 +29,8 @@
 //! - The XML nests at most [`MAX_XML_DEPTH`](super::xml_scan::MAX_XML_DEPTH) (64) elements
 //!   deep and has at most [`MAX_URDF_BYTES`](crate::io::MAX_URDF_BYTES) (32 MiB); the root is
 //!   `<robot>`; a truncated text is named as such (`robot/xml_scan.rs`, before parsing).
-//! - Revolute and prismatic joints need a `<limit>` element, a non-zero axis (normalised here), finite position
+//! - Revolute and prismatic joints need a `<limit>` element (as urdfdom does; without one a
+//!   parser reads the limits `[0, 0]`), a non-zero axis (normalised here), finite position
 //!   limits with `lower <= upper`, and non-negative velocity and effort limits.
 //! - Link and joint names are unique, each joint's parent and child exist, each link has at
 //!   most one parent joint, there is one root and every link is reachable from it.

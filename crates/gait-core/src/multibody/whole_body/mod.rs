@@ -24,13 +24,14 @@
 //!   the bundled humanoid), and the multibody ZMP is computed on it, equal to the full
 //!   model's to round-off (tested to 1e-12). `q`, `v`, `a` stay full-size.
 //! - **One pass over the legs.** When the reduced model is the base and the two chains (always
-//!   with [`crate::robot::Robot::whole_body`]), the IK's verification forward pass (the placements of the
-//!   six leg bodies) is the only forward kinematics: the bias acceleration, the joint
-//!   accelerations and the momentum rate all come from it in one recursion per leg
+//!   with [`crate::robot::Robot::whole_body`]), the IK's verification forward pass (the
+//!   placements of the six leg bodies) is the only forward kinematics: the bias acceleration,
+//!   the joint accelerations and the momentum rate all come from it in one recursion per leg
 //!   (`multibody/leg_dynamics.rs`, equal to the general route to round-off). Otherwise the bias
 //!   `J' q'` comes from [`LegChain::bias_acceleration`] and the ZMP from
 //!   [`super::multibody_zmp`] on the reduced model. On both routes the Jacobian is factored
-//!   once for the two solves (two 3x3 blocks at the hip point, `LegSolver`, or an LU).
+//!   once for the two solves (two 3x3 blocks at the hip point, `LegSolver`, or nalgebra's
+//!   fixed-size LU; `whole_body/solver.rs`).
 //!
 //! The derivatives are exact for the given references, sample by sample; no finite differences
 //! and no future samples. The waist's world-frame velocities are converted to Pinocchio's
