@@ -27,7 +27,9 @@
 pub mod command;
 pub mod error;
 pub mod filter;
+pub mod footprint;
 pub mod generator;
+pub mod io;
 pub mod math;
 pub mod multibody;
 pub mod preview;

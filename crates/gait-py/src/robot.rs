@@ -12,9 +12,11 @@ use gait_core::robot::{Robot as CoreRobot, RobotDescription};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::errors::{parameter_error, GaitPyError};
+use crate::errors::{error, parameter_error, GaitPyError};
 use crate::multibody;
-use numpy::{PyArray1, PyArrayDyn};
+use gait_core::footprint::{support_polygon, Sole, SolePose};
+use gait_core::stage1::Phase;
+use numpy::{PyArray1, PyArray2, PyArrayDyn};
 
 /// The keyword arguments of `Robot.from_urdf`: (name, required).
 const DESCRIPTION_KEYWORDS: &[(&str, bool)] = &[
@@ -47,14 +49,64 @@ pub struct Robot {
     pub urdf: Arc<str>,
 }
 
-/// Reads the URDF text at `path` (already parsed once by the loader).
+/// Reads the URDF text at `path` (already parsed once by the loader), with the loader's
+/// bounds (a regular file, at most `gait_core::io::MAX_URDF_BYTES`, UTF-8).
 fn read_urdf(path: &Path) -> Result<Arc<str>, GaitPyError> {
-    std::fs::read_to_string(path).map(Arc::from).map_err(|e| {
-        GaitPyError::from(gait_core::robot::ModelError::Io {
-            path: path.display().to_string(),
-            reason: e.to_string(),
-        })
-    })
+    gait_core::io::read_text(path, gait_core::io::MAX_URDF_BYTES)
+        .map(Arc::from)
+        .map_err(|e| GaitPyError::from(gait_core::robot::ModelError::from(e)))
+}
+
+/// The description path `Robot.load(path)` reads: `gait._models.resolve_description(path)`,
+/// with an empty path refused by name (Python's `Path("")` is `.`, which read as "cannot read
+/// .") and an operating-system error of the name lookup (a name too long for the file
+/// system) mapped to `ModelNotFoundError` with the name's length.
+fn resolve_description(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<PathBuf> {
+    let text: Option<String> = py
+        .import("os")?
+        .getattr("fsdecode")?
+        .call1((path,))
+        .and_then(|t| t.extract())
+        .ok();
+    if text.as_deref() == Some("") {
+        return Err(error(
+            "ModelNotFoundError",
+            "Robot.load: the path is empty; give the path of a robot description (TOML) or \
+             the name of a bundled model such as 'gaitbot'",
+        ));
+    }
+    let resolved = py
+        .import("gait._models")?
+        .getattr("resolve_description")?
+        .call1((path,));
+    match resolved {
+        Ok(p) => p.extract(),
+        Err(e) if is_plain_os_error(py, &e) => {
+            let length = text.as_deref().map_or(0, str::len);
+            let reason = e
+                .value(py)
+                .getattr("strerror")
+                .and_then(|r| r.extract::<String>())
+                .unwrap_or_else(|_| "operating system error".to_owned());
+            Err(error(
+                "ModelNotFoundError",
+                format!(
+                    "Robot.load: cannot look up a model of that name: {reason} (the name has \
+                     {length} bytes; file systems allow 255 bytes per name and 4096 per path)"
+                ),
+            ))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// Whether `e` is an `OSError` that is not one of ours (`gait.GaitError`).
+fn is_plain_os_error(py: Python<'_>, e: &PyErr) -> bool {
+    let ours = py
+        .import("gait._gait")
+        .and_then(|m| m.getattr("GaitError"))
+        .is_ok_and(|cls| e.value(py).is_instance(&cls).unwrap_or(false));
+    !ours && e.is_instance_of::<pyo3::exceptions::PyOSError>(py)
 }
 
 #[pymethods]
@@ -63,11 +115,7 @@ impl Robot {
     /// `"gaitbot"` loads a model bundled with gait.
     #[staticmethod]
     fn load(py: Python<'_>, path: &Bound<'_, PyAny>) -> PyResult<Robot> {
-        let resolved: PathBuf = py
-            .import("gait._models")?
-            .getattr("resolve_description")?
-            .call1((path,))?
-            .extract()?;
+        let resolved = resolve_description(py, path)?;
         let (robot, urdf) = py.detach(|| -> Result<_, GaitPyError> {
             let robot = CoreRobot::load(&resolved)?;
             let relative = robot.description().urdf.clone().unwrap_or_default();
@@ -282,6 +330,62 @@ impl Robot {
         multibody::qva_state(py, &self.inner, q, v, a, multibody::StateOutput::Zmp)
     }
 
+    /// The four corners `(4, 2)` (world x, y; m) of a sole centred at `(x, y)` with heading
+    /// `yaw` (rad about world z), counter-clockwise seen from above from the back right
+    /// (`gait_core::footprint`).
+    #[pyo3(signature = (x, y, yaw = 0.0))]
+    fn sole_corners<'py>(
+        &self,
+        py: Python<'py>,
+        x: f64,
+        y: f64,
+        yaw: f64,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let pose = sole_pose("Robot.sole_corners", (x, y, yaw))?;
+        let corners = Sole::of(self.inner.description()).corners(&pose);
+        Ok(PyArray2::from_vec2(py, &corners.map(|c| c.to_vec()))?)
+    }
+
+    /// The support polygon `(n, 2)` (world x, y; m; counter-clockwise) of contact `phase`
+    /// (`"left"`, `"right"` or `"double"`, as in `Pattern.phase`) with the left and right
+    /// soles at `left` and `right`, each `(x, y)` or `(x, y, yaw)`: the supporting sole, or
+    /// the convex hull of both.
+    fn support_polygon<'py>(
+        &self,
+        py: Python<'py>,
+        phase: &str,
+        left: Vec<f64>,
+        right: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let context = "Robot.support_polygon";
+        let phase = match phase {
+            "left" => Phase::LeftSupport,
+            "right" => Phase::RightSupport,
+            "double" => Phase::DoubleSupport,
+            other => {
+                return Err(parameter_error(format!(
+                    "{context}: phase '{other}' is not 'left', 'right' or 'double'"
+                )))
+            }
+        };
+        let pose = |name: &str, v: &[f64]| match v {
+            [x, y] => sole_pose(context, (*x, *y, 0.0)),
+            [x, y, yaw] => sole_pose(context, (*x, *y, *yaw)),
+            _ => Err(parameter_error(format!(
+                "{context}: {name} has {} numbers, expected (x, y) or (x, y, yaw)",
+                v.len()
+            ))),
+        };
+        let polygon = support_polygon(
+            &Sole::of(self.inner.description()),
+            phase,
+            &pose("left", &left)?,
+            &pose("right", &right)?,
+        );
+        let rows: Vec<Vec<f64>> = polygon.vertices().iter().map(|v| v.to_vec()).collect();
+        Ok(PyArray2::from_vec2(py, &rows)?)
+    }
+
     fn __repr__(&self) -> String {
         let model = self.inner.model();
         format!(
@@ -294,6 +398,18 @@ impl Robot {
             self.inner.com_height()
         )
     }
+}
+
+/// A sole pose from `(x, y, yaw)`, each finite.
+fn sole_pose(context: &str, (x, y, yaw): (f64, f64, f64)) -> PyResult<SolePose> {
+    for (name, value) in [("x", x), ("y", y), ("yaw", yaw)] {
+        if !value.is_finite() {
+            return Err(parameter_error(format!(
+                "{context}: {name} = {value} is not a finite number"
+            )));
+        }
+    }
+    Ok(SolePose { x, y, yaw })
 }
 
 /// The keyword arguments of `Robot.from_urdf`, checked against [`DESCRIPTION_KEYWORDS`].

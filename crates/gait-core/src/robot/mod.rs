@@ -1,9 +1,9 @@
 //! Robot descriptions, the URDF loader, and [`Robot`]: a model with its description, checked
 //! against each other.
 //!
-//! ```no_run
+//! ```
 //! use gait_core::robot::Robot;
-//! let robot = Robot::load("models/gaitbot.toml")?;
+//! let robot = Robot::bundled("gaitbot")?;    // other robots: Robot::load("path/to/robot.toml")
 //! println!("{}: {:.1} kg, {} joints", robot.description().name, robot.mass(),
 //!          robot.model().njoints());
 //! # Ok::<(), gait_core::robot::ModelError>(())
@@ -17,19 +17,25 @@
 //!   the body of joint `k + 1` is a child of the body of joint `k` (fixed links in between
 //!   are merged, so they do not break the chain). The sole frame is fixed to the body of
 //!   the sixth joint. The two legs share no joint.
-//! - Arm joints and hand frames exist; arm and leg joints do not overlap.
+//! - Arm joints and hand frames exist; arm and leg joints do not overlap; no hand frame is
+//!   fixed to a body a leg joint moves (such as a sole).
 //! - Every joint of `nominal.joints` exists and its angle lies within its limits.
 
+mod bundled;
 pub mod description;
 mod error;
 pub mod urdf;
+mod xml_scan;
+
+pub use xml_scan::MAX_XML_DEPTH;
 
 use std::path::Path;
 
 pub use description::RobotDescription;
 pub use error::ModelError;
 
-use crate::multibody::{JointKind, Model};
+use crate::multibody::{IkError, JointKind, LegChain, Model, WholeBody};
+use crate::side::Side;
 
 /// A robot: its [`Model`] and its [`RobotDescription`], validated against each other, with
 /// the description's names resolved to indices.
@@ -49,7 +55,8 @@ pub struct Robot {
 
 impl Robot {
     /// Loads a robot from a description file; its `urdf` key is resolved relative to the
-    /// description file's directory.
+    /// description file's directory. For the robot bundled with gait, [`Robot::bundled`]
+    /// needs no file.
     pub fn load(description_path: impl AsRef<Path>) -> Result<Robot, ModelError> {
         let path = description_path.as_ref();
         let description = RobotDescription::from_file(path)?;
@@ -114,8 +121,8 @@ impl Robot {
         let hands = match &d.hands {
             None => None,
             Some(h) => Some([
-                frame(&model, &h.left, "hands.left")?,
-                frame(&model, &h.right, "hands.right")?,
+                hand(&model, &h.left, "hands.left", [&left_leg, &right_leg])?,
+                hand(&model, &h.right, "hands.right", [&left_leg, &right_leg])?,
             ]),
         };
         let mut nominal = vec![0.0; model.njoints()];
@@ -149,6 +156,26 @@ impl Robot {
             right_sole,
             hands,
             nominal,
+        })
+    }
+
+    /// The leg on `side` for the IK: the description's leg joints and sole frame on the
+    /// model (the multibody module knows only [`Model`]s; this builds its chain once).
+    pub fn leg_chain(&self, side: Side) -> Result<LegChain, IkError> {
+        let (joints, sole) = match side {
+            Side::Left => (self.left_leg, self.left_sole),
+            Side::Right => (self.right_leg, self.right_sole),
+        };
+        LegChain::new(&self.model, side, joints, sole)
+    }
+
+    /// Both legs and the nominal posture, for [`crate::multibody::whole_body_state`].
+    pub fn whole_body(&self) -> Result<WholeBody, IkError> {
+        let left = self.leg_chain(Side::Left)?;
+        let right = self.leg_chain(Side::Right)?;
+        WholeBody::new(&self.model, left, right, &self.nominal).map_err(|_| IkError::InvalidChain {
+            leg: Side::Left,
+            reason: "the nominal posture does not fit the model",
         })
     }
 
@@ -241,6 +268,31 @@ fn frame(model: &Model, name: &str, context: &str) -> Result<usize, ModelError> 
             name: name.to_owned(),
             context: context.to_owned(),
         })
+}
+
+/// Index of hand frame `name` (description field `context`): a frame that does not move with
+/// a leg (a sole frame given as a hand would make the hands follow the feet).
+fn hand(
+    model: &Model,
+    name: &str,
+    context: &str,
+    legs: [&[usize; 6]; 2],
+) -> Result<usize, ModelError> {
+    let f = frame(model, name, context)?;
+    let body = model.frames[f].body;
+    for (leg, side) in legs.iter().zip(["left", "right"]) {
+        if let Some(k) = leg.iter().position(|&j| j + 2 == body) {
+            return Err(ModelError::InvalidDescription {
+                field: context.to_owned(),
+                reason: format!(
+                    "frame '{name}' is fixed to body '{}', which the {side} leg joint '{}' \
+                     moves; a hand frame must be on the trunk or an arm (e.g. a hand link)",
+                    model.body_names[body], model.joint_names[leg[k]]
+                ),
+            });
+        }
+    }
+    Ok(f)
 }
 
 /// Resolves and checks one leg (see the module docs).
