@@ -1,13 +1,17 @@
 //! Argument conversions with `ParameterError`s that name the argument and what was expected
-//! (rather than pyo3's `TypeError`s), and numpy outputs.
+//! (rather than pyo3's `TypeError`s), and the numpy views of the outputs.
+
+use std::any::Any;
+use std::sync::Arc;
 
 use gait_core::math::Vec3;
 use gait_core::stage1::Side;
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use numpy::ndarray::{ArrayView, Dimension, ShapeBuilder};
+use numpy::PyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyString};
 
-use crate::errors::parameter_error;
+use crate::errors::{error, parameter_error};
 
 /// A short description of `obj` for messages: its type, and its value if short.
 pub fn describe(obj: &Bound<'_, PyAny>) -> String {
@@ -153,40 +157,68 @@ pub fn side_name(side: Side) -> &'static str {
     }
 }
 
-/// A read-only numpy array: the pattern's arrays are copies made once, so that `Pattern`
-/// stays immutable while `pattern.q` costs nothing on each access.
+/// The base object of the numpy views [`view`] makes: a share of the Rust value the view's
+/// memory lies in. While one lives, the value is shared (`Arc::strong_count > 1`), so its
+/// owner cannot have it mutably (`Arc::get_mut` fails, a writer takes fresh buffers): a view
+/// never sees its memory change, and the memory outlives every view of it.
+#[pyclass(frozen, module = "gait._gait", name = "PatternMemory")]
+pub struct Memory {
+    _owner: Arc<dyn Any + Send + Sync>,
+}
+
+/// A read-only numpy view (no copy) of `select(owner)` with the row-major `shape`, whose base
+/// object keeps `owner` alive; a `GaitError` if the slice does not have
+/// the shape (a bug of the binding).
+pub fn view<'py, T, D, Sh>(
+    py: Python<'py>,
+    owner: &Arc<T>,
+    shape: Sh,
+    select: impl FnOnce(&T) -> &[f64],
+) -> PyResult<Bound<'py, PyArray<f64, D>>>
+where
+    T: Send + Sync + 'static,
+    D: Dimension,
+    Sh: ShapeBuilder<Dim = D> + std::fmt::Debug + Copy,
+{
+    let values = select(owner);
+    let array = ArrayView::from_shape(shape, values).map_err(|e| {
+        error(
+            "GaitError",
+            format!(
+                "a pattern array of {} values does not have the shape {shape:?} ({e}); \
+                 a bug of the binding",
+                values.len()
+            ),
+        )
+    })?;
+    let shared: Arc<dyn Any + Send + Sync> = Arc::<T>::clone(owner);
+    let base = Bound::new(py, Memory { _owner: shared })?;
+    // SAFETY: `values` lies in `*owner`, which `base` keeps alive (its Arc) for as long as
+    // the array (its base object) lives. A value behind an `Arc` is never mutated while
+    // shared: it has no interior mutability, and `Arc::get_mut` fails while `base` holds a
+    // share; so the memory neither moves, nor changes, nor is freed under the array.
+    let array = unsafe { PyArray::borrow_from_array(&array, base.into_any()) };
+    read_only(array)
+}
+
+/// `points` (3-vectors) as one slice of `3 * points.len()` values.
+pub fn flat3(points: &[Vec3]) -> &[f64] {
+    const _: () = assert!(
+        std::mem::size_of::<Vec3>() == 3 * std::mem::size_of::<f64>()
+            && std::mem::align_of::<Vec3>() == std::mem::align_of::<f64>()
+    );
+    // SAFETY: nalgebra's `Matrix` is `repr(C)` around its storage, and `ArrayStorage` is
+    // `repr(transparent)` around `[[f64; 3]; 1]`: a `Vec3` is three contiguous `f64` (size and
+    // alignment checked above), so `points` is `3 * len` initialised `f64`, borrowed as long.
+    unsafe { std::slice::from_raw_parts(points.as_ptr().cast::<f64>(), 3 * points.len()) }
+}
+
+/// Clears the WRITEABLE flag of `array`: the pattern's arrays are views of memory that must
+/// not change (numpy refuses to set it back, the base object exposing no buffer).
 pub fn read_only<'py, T>(array: Bound<'py, T>) -> PyResult<Bound<'py, T>> {
     array
         .as_any()
         .getattr("flags")?
         .setattr("writeable", false)?;
     Ok(array)
-}
-
-/// `(N,)` from a slice.
-pub fn array1<'py>(py: Python<'py>, values: &[f64]) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    read_only(PyArray1::from_slice(py, values))
-}
-
-/// `(N, width)` from a row-major slice.
-pub fn array2<'py>(
-    py: Python<'py>,
-    values: &[f64],
-    width: usize,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let rows = values.len().checked_div(width).unwrap_or(0);
-    let flat = PyArray1::from_slice(py, values);
-    read_only(flat.reshape([rows, width])?)
-}
-
-/// `(N, 3)` from points.
-pub fn points3<'py>(py: Python<'py>, points: &[Vec3]) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let flat: Vec<f64> = points.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
-    array2(py, &flat, 3)
-}
-
-/// `(N, 2)` from planar points.
-pub fn points2<'py>(py: Python<'py>, points: &[[f64; 2]]) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let flat: Vec<f64> = points.iter().flatten().copied().collect();
-    array2(py, &flat, 2)
 }

@@ -9,7 +9,9 @@
 use std::sync::{Arc, Mutex};
 
 use gait_core::filter::FilterConfig;
-use gait_core::generator::{Generator as CoreGenerator, GeneratorConfig, Workspace};
+use gait_core::generator::{
+    Generator as CoreGenerator, GeneratorConfig, Pattern as CorePattern, Workspace,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -30,6 +32,42 @@ pub struct Generator {
     robot: Py<Robot>,
     inner: Arc<CoreGenerator>,
     pool: Mutex<Vec<Workspace>>,
+    /// The buffer sizes of this generator's patterns, which an `out=` pattern must have.
+    room: Room,
+}
+
+/// The buffer sizes of a pattern, measured on it: samples, footsteps and pass statistics.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Debug)]
+struct Room {
+    samples: usize,
+    footsteps: usize,
+    passes: usize,
+}
+
+impl Room {
+    fn of(p: &CorePattern) -> Room {
+        Room {
+            samples: p.stage1.t.capacity(),
+            footsteps: p.stage1.footsteps.capacity(),
+            passes: p.passes.capacity(),
+        }
+    }
+
+    fn holds(&self, need: &Room) -> bool {
+        self.samples >= need.samples
+            && self.footsteps >= need.footsteps
+            && self.passes >= need.passes
+    }
+}
+
+/// The core pattern behind `core` for writing: in place when nothing else shares it (no numpy
+/// view, no call reading it), else fresh buffers of `g` (the sharers keep the old ones).
+fn writable<'a>(g: &CoreGenerator, core: &'a mut Arc<CorePattern>) -> &'a mut CorePattern {
+    if Arc::get_mut(core).is_none() {
+        *core = Arc::new(g.new_pattern());
+    }
+    // Unique now: no copy is made.
+    Arc::make_mut(core)
 }
 
 impl Generator {
@@ -71,18 +109,61 @@ impl Generator {
     /// The core pattern of `pattern`, which must be a `gait.Pattern`. Whether this generator
     /// made it (the same robot and configuration) the core checks by the pattern's generator
     /// identity.
-    fn own_pattern(
-        &self,
-        context: &str,
-        pattern: &Bound<'_, PyAny>,
-    ) -> PyResult<Arc<gait_core::generator::Pattern>> {
+    fn own_pattern(&self, context: &str, pattern: &Bound<'_, PyAny>) -> PyResult<Arc<CorePattern>> {
         let pattern = pattern.cast::<Pattern>().map_err(|_| {
             parameter_error(format!(
                 "{context}: pattern must be a gait.Pattern, got {}",
                 describe(pattern)
             ))
         })?;
-        Ok(Arc::clone(&pattern.get().inner))
+        pattern.get().core(&format!("{context}: pattern"))
+    }
+
+    /// `out`, which must be a `gait.Pattern` of this generator's robot and configuration with
+    /// this generator's buffer sizes, and its buffers, taken (it is busy until given back).
+    fn take_out<'py>(
+        &self,
+        context: &str,
+        out: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, Pattern>, Arc<CorePattern>)> {
+        let pattern = out.cast::<Pattern>().map_err(|_| {
+            parameter_error(format!(
+                "{context}: out must be a gait.Pattern (from Generator.new_pattern() or an \
+                 earlier call), got {}",
+                describe(out)
+            ))
+        })?;
+        let robot = pattern.get().robot.get().inner.description().name.clone();
+        let core = pattern.get().take(&format!("{context}: out"), |p| {
+            if p.generator != self.inner.identity() {
+                return Err(parameter_error(format!(
+                    "{context}: out is a pattern of another generator (robot '{robot}', or \
+                     another configuration than this generator's for '{}'); use this \
+                     generator's new_pattern()",
+                    self.robot.get().inner.description().name
+                )));
+            }
+            let room = Room::of(p);
+            if !room.holds(&self.room) {
+                let c = self.inner.config();
+                return Err(parameter_error(format!(
+                    "{context}: out has room for {} samples, {} footsteps and {} passes, this \
+                     generator needs {}, {} and {} (max_duration = {} s, max_steps = {}, \
+                     max_passes = {}); use this generator's new_pattern()",
+                    room.samples,
+                    room.footsteps,
+                    room.passes,
+                    self.room.samples,
+                    self.room.footsteps,
+                    self.room.passes,
+                    c.max_duration,
+                    c.max_steps,
+                    c.filter.max_passes
+                )));
+            }
+            Ok(())
+        })?;
+        Ok((pattern.clone(), core))
     }
 
     /// The core command of `command`, which must be a `gait.WalkCommand`.
@@ -185,50 +266,93 @@ impl Generator {
         // The core checks every limit (GeneratorConfig::MAX_SAMPLES, MAX_STEPS,
         // FilterConfig::MAX_PASSES, the range of dt) before it allocates anything.
         let shared = Arc::clone(&robot.get().inner);
-        let inner = py
-            .detach(move || CoreGenerator::with_shared(shared, config))
+        let (inner, room) = py
+            .detach(move || {
+                let g = CoreGenerator::with_shared(shared, config)?;
+                // Measured once on a pattern the generator makes (allocates, as construction
+                // does): what an `out=` pattern must hold.
+                let room = Room::of(&g.new_pattern());
+                Ok::<_, gait_core::Error>((g, room))
+            })
             .map_err(|e| core_error(C, e))?;
         Ok(Generator {
             robot: robot.clone().unbind(),
             inner: Arc::new(inner),
             pool: Mutex::new(Vec::with_capacity(POOL)),
+            room,
         })
     }
 
-    /// Generates the pattern of `command` (stage 1, then the dynamics filter). The GIL is
-    /// released while it runs.
-    fn generate(&self, py: Python<'_>, command: &Bound<'_, PyAny>) -> PyResult<Pattern> {
-        let command = Self::command("Generator.generate", command)?;
-        let pattern = self.with_workspace(py, move |g, ws| {
-            let mut pattern = g.new_pattern();
-            g.generate_into(ws, &command, &mut pattern)?;
-            Ok(pattern)
-        })?;
-        Pattern::new(py, pattern, self.robot.clone_ref(py))
+    /// An empty pattern with this generator's buffers, to generate into (`out=`).
+    fn new_pattern(&self, py: Python<'_>) -> PyResult<Pattern> {
+        let inner = &*self.inner;
+        let core = py.detach(move || inner.new_pattern());
+        Pattern::new(py, core, self.robot.clone_ref(py))
+    }
+
+    /// Generates the pattern of `command` (stage 1, then the dynamics filter), into `out`'s
+    /// buffers if given (then returns `out`). The GIL is released while it runs.
+    #[pyo3(signature = (command, *, out = None))]
+    fn generate(
+        &self,
+        py: Python<'_>,
+        command: &Bound<'_, PyAny>,
+        out: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Py<Pattern>> {
+        const C: &str = "Generator.generate";
+        let command = Self::command(C, command)?;
+        let Some(out) = out.filter(|o| !o.is_none()) else {
+            let pattern = self.with_workspace(py, move |g, ws| {
+                let mut pattern = g.new_pattern();
+                g.generate_into(ws, &command, &mut pattern)?;
+                Ok(pattern)
+            })?;
+            return Py::new(py, Pattern::new(py, pattern, self.robot.clone_ref(py))?);
+        };
+        let (out, mut core) = self.take_out(C, out)?;
+        let result = self.with_workspace(py, |g, ws| {
+            Ok(g.generate_into(ws, &command, writable(g, &mut core))?)
+        });
+        out.get().put(core, result.is_ok());
+        result?;
+        Ok(out.unbind())
     }
 
     /// Regenerates `pattern` from the connection `at` (a time in seconds or a
     /// `gait.Connection`) with `command`, the walk from the step in progress on (paper
     /// section 5; `gait_core::regen`). The GIL is released while it runs.
+    #[pyo3(signature = (pattern, at, command, *, out = None))]
     fn regenerate(
         &self,
         py: Python<'_>,
         pattern: &Bound<'_, PyAny>,
         at: &Bound<'_, PyAny>,
         command: &Bound<'_, PyAny>,
-    ) -> PyResult<Pattern> {
+        out: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Py<Pattern>> {
         const C: &str = "Generator.regenerate";
         let old = self.own_pattern(C, pattern)?;
         let at = connection_from(C, at)?;
         let command = Self::command(C, command)?;
-        let pattern = self
-            .with_workspace(py, move |g, ws| {
-                let mut pattern = g.new_pattern();
-                g.regenerate_into(ws, &old, at, &command, &mut pattern)?;
-                Ok(pattern)
-            })
-            .map_err(|e| core_error(C, e.0))?;
-        Pattern::new(py, pattern, self.robot.clone_ref(py))
+        let Some(out) = out.filter(|o| !o.is_none()) else {
+            let pattern = self
+                .with_workspace(py, move |g, ws| {
+                    let mut pattern = g.new_pattern();
+                    g.regenerate_into(ws, &old, at, &command, &mut pattern)?;
+                    Ok(pattern)
+                })
+                .map_err(|e| core_error(C, e.0))?;
+            return Py::new(py, Pattern::new(py, pattern, self.robot.clone_ref(py))?);
+        };
+        // `out` may be `pattern` itself: `old` shares its buffers, so it gets fresh ones.
+        let (out, mut core) = self.take_out(C, out)?;
+        let result = self.with_workspace(py, |g, ws| {
+            Ok(g.regenerate_into(ws, &old, at, &command, writable(g, &mut core))?)
+        });
+        drop(old);
+        out.get().put(core, result.is_ok());
+        result.map_err(|e| core_error(C, e.0))?;
+        Ok(out.unbind())
     }
 
     /// Resolves the connection `at` on `pattern`: the first regenerated sample, the foot in

@@ -1,15 +1,15 @@
-//! `gait.Pattern`, `gait.Footstep`, `gait.PassStats`: the generator's output as numpy arrays.
+//! `gait.Pattern`, `gait.Footstep`, `gait.PassStats`: the generator's output as numpy views.
 
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 use gait_core::generator::Pattern as CorePattern;
 use gait_core::stage1::{Footstep as CoreFootstep, Phase};
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 
-use crate::convert::{array1, array2, describe, points2, points3, side_name};
+use crate::convert::{describe, flat3, read_only, side_name, view};
 use crate::errors::{error, parameter_error};
 use crate::regen::ConnectionPoint;
 use crate::robot::Robot;
@@ -84,37 +84,42 @@ impl Footstep {
     }
 }
 
-/// The numpy copies of a pattern's arrays, made once.
-struct Arrays {
-    t: Py<PyAny>,
-    q: Py<PyAny>,
-    v: Py<PyAny>,
-    a: Py<PyAny>,
-    com: Py<PyAny>,
-    com_lipm: Py<PyAny>,
-    waist: Py<PyAny>,
-    waist_velocity: Py<PyAny>,
-    waist_acceleration: Py<PyAny>,
-    left_foot: Py<PyAny>,
-    right_foot: Py<PyAny>,
-    left_hand: Py<PyAny>,
-    right_hand: Py<PyAny>,
-    zmp_reference: Py<PyAny>,
-    zmp_multibody: Py<PyAny>,
-    zmp_passes: Py<PyAny>,
-    phase: Py<PyAny>,
+/// What a `gait.Pattern` holds: its core pattern, or nothing while a call generates into it.
+enum Contents {
+    /// A whole pattern (empty, from `Generator.new_pattern`), with its numpy arrays once
+    /// made (in [`FIELDS`] order).
+    Ready {
+        core: Arc<CorePattern>,
+        arrays: Arrays,
+    },
+    /// Taken by a call generating into it (`out=`), which runs with the GIL released.
+    Busy,
+    /// The last call generating into it failed: the buffers are kept for the next `out=`,
+    /// the contents are not a pattern.
+    Failed(Arc<CorePattern>),
 }
 
 /// A walking pattern: every sample's references, joint trajectories and what the filter did.
-/// Immutable: the arrays are read-only copies (`numpy.array(p.q)` gives a writeable one).
+///
+/// The arrays are read-only numpy views of the pattern's Rust memory (no copy). A view is a
+/// snapshot: it keeps the memory it shows alive and unchanged after the pattern is dropped or
+/// generated into again. `Generator.generate(..., out=p)` refills `p`'s buffers in place when
+/// no view of them (nor a call reading `p`) is alive, and otherwise gives `p` fresh buffers,
+/// the views keeping the old ones (copy-on-write, as `Arc::make_mut`).
 #[pyclass(frozen, module = "gait", name = "Pattern")]
 pub struct Pattern {
-    /// The core pattern (kept for writing files and, later, regenerating from it).
-    pub inner: Arc<CorePattern>,
+    contents: Mutex<Contents>,
     /// The robot it was generated for.
     pub robot: Py<Robot>,
-    arrays: Arrays,
 }
+
+/// The arrays of a pattern, in the order of the getters' indices: `t`, `q`, `v`, `a`, `com`,
+/// `com_lipm`, `waist`, `waist_velocity`, `waist_acceleration`, `left_foot`, `right_foot`,
+/// `left_hand`, `right_hand`, `zmp_reference`, `zmp_multibody`, `zmp_passes`, `phase`.
+const FIELDS: usize = 17;
+
+/// The numpy arrays of one contents, made on first access, so that `p.q is p.q`.
+type Arrays = [Option<Py<PyAny>>; FIELDS];
 
 fn phase_name(p: Phase) -> &'static str {
     match p {
@@ -125,190 +130,339 @@ fn phase_name(p: Phase) -> &'static str {
 }
 
 impl Pattern {
-    /// Copies `inner`'s arrays into numpy.
-    pub fn new(py: Python<'_>, inner: CorePattern, robot: Py<Robot>) -> PyResult<Self> {
-        let n = inner.len();
-        let passes = inner.passes.len();
-        let flat: Vec<f64> = inner.zmp_passes.iter().flatten().copied().collect();
-        let zmp_passes = PyArray1::from_slice(py, &flat).reshape([passes, n, 2])?;
-        zmp_passes.getattr("flags")?.setattr("writeable", false)?;
-        let names: Vec<&str> = inner.phase().iter().map(|&p| phase_name(p)).collect();
-        let phase = py
-            .import("numpy")?
-            .call_method1("array", (PyList::new(py, names)?, "<U6"))?;
-        phase.getattr("flags")?.setattr("writeable", false)?;
-        let arrays = Arrays {
-            t: array1(py, inner.t())?.into_any().unbind(),
-            q: array2(py, &inner.q, inner.nq)?.into_any().unbind(),
-            v: array2(py, &inner.v, inner.nv)?.into_any().unbind(),
-            a: array2(py, &inner.a, inner.nv)?.into_any().unbind(),
-            com: points3(py, &inner.com)?.into_any().unbind(),
-            com_lipm: points3(py, &inner.stage1.com)?.into_any().unbind(),
-            waist: points3(py, &inner.waist)?.into_any().unbind(),
-            waist_velocity: points3(py, &inner.waist_velocity)?.into_any().unbind(),
-            waist_acceleration: points3(py, &inner.waist_acceleration)?.into_any().unbind(),
-            left_foot: points3(py, inner.left_foot())?.into_any().unbind(),
-            right_foot: points3(py, inner.right_foot())?.into_any().unbind(),
-            left_hand: points3(py, &inner.left_hand)?.into_any().unbind(),
-            right_hand: points3(py, &inner.right_hand)?.into_any().unbind(),
-            zmp_reference: points2(py, inner.zmp_reference())?.into_any().unbind(),
-            zmp_multibody: points2(py, &inner.zmp_multibody)?.into_any().unbind(),
-            zmp_passes: zmp_passes.into_any().unbind(),
-            phase: phase.unbind(),
-        };
+    /// Wraps `inner` (no copy).
+    pub fn new(_py: Python<'_>, inner: CorePattern, robot: Py<Robot>) -> PyResult<Self> {
         Ok(Pattern {
-            inner: Arc::new(inner),
+            contents: Mutex::new(Contents::Ready {
+                core: Arc::new(inner),
+                arrays: Arrays::default(),
+            }),
             robot,
-            arrays,
         })
     }
+
+    fn lock(&self) -> MutexGuard<'_, Contents> {
+        // A panic while the lock is held (a bug) leaves a valid state: take it as it is.
+        self.contents.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// The core pattern, shared; `context` names the caller and argument in the errors for a
+    /// pattern being generated into or whose last generation failed.
+    pub fn core(&self, context: &str) -> PyResult<Arc<CorePattern>> {
+        match &*self.lock() {
+            Contents::Ready { core, .. } => Ok(Arc::clone(core)),
+            Contents::Busy => Err(busy(context)),
+            Contents::Failed(_) => Err(failed(context)),
+        }
+    }
+
+    /// The array `index` of [`FIELDS`]: the one made before for these contents, or `make`'s
+    /// (made without the lock held, since numpy may run Python code; kept if the contents
+    /// are still those it was made of).
+    fn cached<'py>(
+        &self,
+        py: Python<'py>,
+        index: usize,
+        context: &str,
+        make: impl FnOnce(&Arc<CorePattern>) -> PyResult<Bound<'py, PyAny>>,
+    ) -> PyResult<Py<PyAny>> {
+        let core = match &*self.lock() {
+            Contents::Ready { arrays, core } => match arrays.get(index) {
+                Some(Some(array)) => return Ok(array.clone_ref(py)),
+                _ => Arc::clone(core),
+            },
+            Contents::Busy => return Err(busy(context)),
+            Contents::Failed(_) => return Err(failed(context)),
+        };
+        let array = make(&core)?.unbind();
+        if let Contents::Ready { core: now, arrays } = &mut *self.lock() {
+            if let Some(slot @ None) = arrays.get_mut(index) {
+                if Arc::ptr_eq(now, &core) {
+                    *slot = Some(array.clone_ref(py));
+                }
+            }
+        }
+        Ok(array)
+    }
+
+    /// Takes the buffers for a call generating into the pattern (`out=`), after `check` on
+    /// them; the pattern is busy until [`Pattern::put`].
+    pub fn take(
+        &self,
+        context: &str,
+        check: impl FnOnce(&CorePattern) -> PyResult<()>,
+    ) -> PyResult<Arc<CorePattern>> {
+        let mut guard = self.lock();
+        let core = match &*guard {
+            Contents::Ready { core, .. } | Contents::Failed(core) => core,
+            Contents::Busy => return Err(busy(context)),
+        };
+        check(core)?;
+        let old = std::mem::replace(&mut *guard, Contents::Busy);
+        drop(guard);
+        // The arrays made (Python objects) are dropped without the lock held, since a
+        // finaliser may run Python code that reads this pattern. Those only this pattern
+        // held die, giving back their share of the buffers; a view someone still holds keeps
+        // its share, so that `writable` gives the pattern fresh buffers.
+        match old {
+            Contents::Ready { core, .. } | Contents::Failed(core) => Ok(core),
+            Contents::Busy => Err(busy(context)),
+        }
+    }
+
+    /// Gives back the buffers [`Pattern::take`] took, whole if `ok`.
+    pub fn put(&self, core: Arc<CorePattern>, ok: bool) {
+        *self.lock() = if ok {
+            Contents::Ready {
+                core,
+                arrays: Arrays::default(),
+            }
+        } else {
+            Contents::Failed(core)
+        };
+    }
+}
+
+fn busy(context: &str) -> PyErr {
+    error(
+        "GaitError",
+        format!(
+            "{context}: the pattern is being generated into (out=) by a call that has not \
+             returned"
+        ),
+    )
+}
+
+fn failed(context: &str) -> PyErr {
+    error(
+        "GaitError",
+        format!(
+            "{context}: the last call that generated into this pattern (out=) failed, so it \
+             holds no pattern; generate into it again or use another"
+        ),
+    )
 }
 
 #[pymethods]
 impl Pattern {
     /// Sampling period (s).
     #[getter]
-    fn dt(&self) -> f64 {
-        self.inner.dt
+    fn dt(&self) -> PyResult<f64> {
+        Ok(self.core("Pattern.dt")?.dt)
     }
 
     /// Time of each sample, `(N,)` (s).
     #[getter]
-    fn t(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.t.clone_ref(py)
+    fn t(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 0, "Pattern.t", |core| {
+            Ok(view(py, core, core.len(), |p: &CorePattern| p.t())?.into_any())
+        })
     }
 
     /// Configurations `(N, nq)`: base position, base quaternion `(x, y, z, w)`, joints.
     #[getter]
-    fn q(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.q.clone_ref(py)
+    fn q(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 1, "Pattern.q", |core| {
+            Ok(view(py, core, (core.len(), core.nq), |p: &CorePattern| &p.q[..])?.into_any())
+        })
     }
 
     /// Velocities `(N, nv)`: base linear and angular (local frame), joints.
     #[getter]
-    fn v(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.v.clone_ref(py)
+    fn v(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 2, "Pattern.v", |core| {
+            Ok(view(py, core, (core.len(), core.nv), |p: &CorePattern| &p.v[..])?.into_any())
+        })
     }
 
     /// Accelerations `(N, nv)`.
     #[getter]
-    fn a(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.a.clone_ref(py)
+    fn a(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 3, "Pattern.a", |core| {
+            Ok(view(py, core, (core.len(), core.nv), |p: &CorePattern| &p.a[..])?.into_any())
+        })
     }
 
     /// Multibody centre of mass `(N, 3)` (m).
     #[getter]
-    fn com(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.com.clone_ref(py)
+    fn com(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 4, "Pattern.com", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| flat3(&p.com))?.into_any())
+        })
     }
 
     /// Stage-1 CoM `(N, 3)` (m): the linear inverted pendulum's, at the CoM height.
     #[getter]
-    fn com_lipm(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.com_lipm.clone_ref(py)
+    fn com_lipm(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 5, "Pattern.com_lipm", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                flat3(&p.stage1.com)
+            })?
+            .into_any())
+        })
     }
 
     /// Waist (base) position `(N, 3)` (m).
     #[getter]
-    fn waist(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.waist.clone_ref(py)
+    fn waist(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 6, "Pattern.waist", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| flat3(&p.waist))?.into_any())
+        })
     }
 
     /// Waist velocity `(N, 3)` (m/s).
     #[getter]
-    fn waist_velocity(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.waist_velocity.clone_ref(py)
+    fn waist_velocity(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 7, "Pattern.waist_velocity", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                flat3(&p.waist_velocity)
+            })?
+            .into_any())
+        })
     }
 
     /// Waist acceleration `(N, 3)` (m/s^2).
     #[getter]
-    fn waist_acceleration(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.waist_acceleration.clone_ref(py)
+    fn waist_acceleration(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 8, "Pattern.waist_acceleration", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                flat3(&p.waist_acceleration)
+            })?
+            .into_any())
+        })
     }
 
     /// Left sole centre `(N, 3)` (m).
     #[getter]
-    fn left_foot(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.left_foot.clone_ref(py)
+    fn left_foot(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 9, "Pattern.left_foot", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                flat3(p.left_foot())
+            })?
+            .into_any())
+        })
     }
 
     /// Right sole centre `(N, 3)` (m).
     #[getter]
-    fn right_foot(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.right_foot.clone_ref(py)
+    fn right_foot(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 10, "Pattern.right_foot", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                flat3(p.right_foot())
+            })?
+            .into_any())
+        })
     }
 
     /// Left hand frame position `(N, 3)` (m).
     #[getter]
-    fn left_hand(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.left_hand.clone_ref(py)
+    fn left_hand(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 11, "Pattern.left_hand", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                flat3(&p.left_hand)
+            })?
+            .into_any())
+        })
     }
 
     /// Right hand frame position `(N, 3)` (m).
     #[getter]
-    fn right_hand(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.right_hand.clone_ref(py)
+    fn right_hand(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 12, "Pattern.right_hand", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                flat3(&p.right_hand)
+            })?
+            .into_any())
+        })
     }
 
     /// ZMP reference `(N, 2)` (m).
     #[getter]
-    fn zmp_reference(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.zmp_reference.clone_ref(py)
+    fn zmp_reference(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 13, "Pattern.zmp_reference", |core| {
+            Ok(view(py, core, (core.len(), 2), |p: &CorePattern| {
+                p.zmp_reference().as_flattened()
+            })?
+            .into_any())
+        })
     }
 
     /// Multibody ZMP of the final pattern `(N, 2)` (m).
     #[getter]
-    fn zmp_multibody(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.zmp_multibody.clone_ref(py)
+    fn zmp_multibody(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 14, "Pattern.zmp_multibody", |core| {
+            Ok(view(py, core, (core.len(), 2), |p: &CorePattern| {
+                p.zmp_multibody.as_flattened()
+            })?
+            .into_any())
+        })
     }
 
     /// Multibody ZMP of every pass `(P, N, 2)` (m); pass 0 is unfiltered.
     #[getter]
-    fn zmp_passes(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.zmp_passes.clone_ref(py)
+    fn zmp_passes(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 15, "Pattern.zmp_passes", |core| {
+            Ok(view(
+                py,
+                core,
+                (core.passes.len(), core.len(), 2),
+                |p: &CorePattern| p.zmp_passes.as_flattened(),
+            )?
+            .into_any())
+        })
     }
 
-    /// Support phase of each sample, `(N,)` strings `'left'`, `'right'` or `'double'`.
+    /// Support phase of each sample, `(N,)` strings `'left'`, `'right'` or `'double'` (a
+    /// read-only copy, made once per contents).
     #[getter]
-    fn phase(&self, py: Python<'_>) -> Py<PyAny> {
-        self.arrays.phase.clone_ref(py)
+    fn phase(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 16, "Pattern.phase", |core| {
+            let names: Vec<&str> = core.phase().iter().map(|&p| phase_name(p)).collect();
+            let phase = py
+                .import("numpy")?
+                .call_method1("array", (PyList::new(py, names)?, "<U6"))?;
+            read_only(phase)
+        })
     }
 
     /// The footsteps, the two standing feet first.
     #[getter]
-    fn footsteps(&self) -> Vec<Footstep> {
-        self.inner
+    fn footsteps(&self) -> PyResult<Vec<Footstep>> {
+        Ok(self
+            .core("Pattern.footsteps")?
             .footsteps()
             .iter()
             .map(|&inner| Footstep { inner })
-            .collect()
+            .collect())
     }
 
     /// Largest and RMS ZMP error of every pass; pass 0 is the unfiltered pattern.
     #[getter]
-    fn passes(&self) -> Vec<PassStats> {
-        self.inner
+    fn passes(&self) -> PyResult<Vec<PassStats>> {
+        Ok(self
+            .core("Pattern.passes")?
             .passes
             .iter()
             .map(|p| PassStats {
                 max_error: p.max_error,
                 rms_error: p.rms_error,
             })
-            .collect()
+            .collect())
     }
 
     /// For a regenerated pattern, where it joins the pattern it was regenerated from (samples
     /// before `connection.sample` are that pattern's, and `passes` cover the regenerated
     /// samples only); `None` for a pattern generated from standing.
     #[getter]
-    fn connection(&self) -> Option<ConnectionPoint> {
-        self.inner.connection.map(|inner| ConnectionPoint { inner })
+    fn connection(&self) -> PyResult<Option<ConnectionPoint>> {
+        let core = self.core("Pattern.connection")?;
+        Ok(core.connection.map(|inner| ConnectionPoint { inner }))
     }
 
     /// Whether the last pass met the filter's tolerance.
     #[getter]
-    fn converged(&self) -> bool {
-        self.inner.converged
+    fn converged(&self) -> PyResult<bool> {
+        Ok(self.core("Pattern.converged")?.converged)
     }
 
     /// Sole (length, width) of the robot (m).
@@ -374,7 +528,7 @@ impl Pattern {
             )));
         }
         let (pattern, core_robot, urdf) = (
-            Arc::clone(&self.inner),
+            self.core("Pattern.save_mcap")?,
             Arc::clone(&robot.inner),
             Arc::clone(&robot.urdf),
         );
@@ -391,12 +545,19 @@ impl Pattern {
             })
     }
 
-    fn __len__(&self) -> usize {
-        self.inner.len()
+    fn __len__(&self) -> PyResult<usize> {
+        Ok(self.core("Pattern.__len__")?.len())
     }
 
     fn __repr__(&self) -> String {
-        let p = &self.inner;
+        let name = &self.robot.get().inner.description().name;
+        let p = match &*self.lock() {
+            Contents::Ready { core, .. } => Arc::clone(core),
+            Contents::Busy => return format!("Pattern('{name}', being generated into)"),
+            Contents::Failed(_) => {
+                return format!("Pattern('{name}', empty: the last generation into it failed)")
+            }
+        };
         let duration = match (p.t().first(), p.t().last()) {
             (Some(a), Some(b)) => b - a,
             _ => 0.0,
@@ -423,7 +584,7 @@ impl Pattern {
         };
         format!(
             "Pattern('{}', {} samples at {} ms = {:.2} s{regenerated}, {} footsteps, {} filter pass(es): {}, {})",
-            self.robot.get().inner.description().name,
+            name,
             p.len(),
             1e3 * p.dt,
             duration,
