@@ -289,15 +289,29 @@ class Generator:
 
         Raises ParameterError for an invalid value.
         """
-    def generate(self, command: WalkCommand) -> "Pattern":
+    def new_pattern(self) -> "Pattern":
+        """An empty pattern (no samples) with this generator's buffers, to pass as ``out=``."""
+    def generate(self, command: WalkCommand, *, out: Optional["Pattern"] = None) -> "Pattern":
         """The pattern of ``command``.
 
-        Raises ParameterError (a command value out of range, too many steps or samples),
-        PlanError (the command cannot be walked), IkError (a pose the legs cannot reach) and,
-        with ``strict=True``, ConvergenceError.
+        ``out``: a pattern of this generator (``new_pattern()`` or an earlier result) to
+        generate into, returned: its buffers are refilled in place when no array of it is
+        still referenced, otherwise it gets fresh buffers and those arrays keep showing the
+        old contents (see ``Pattern``). If the call raises, ``out`` holds no pattern until a
+        later call into it succeeds (reading it raises GaitError).
+
+        Raises ParameterError (a command value out of range, too many steps or samples;
+        ``out`` not a pattern of this generator's robot and configuration, or with other
+        buffer sizes), PlanError (the command cannot be walked), IkError (a pose the legs
+        cannot reach) and, with ``strict=True``, ConvergenceError.
         """
     def regenerate(
-        self, pattern: "Pattern", at: Union[float, "Connection"], command: WalkCommand
+        self,
+        pattern: "Pattern",
+        at: Union[float, "Connection"],
+        command: WalkCommand,
+        *,
+        out: Optional["Pattern"] = None,
     ) -> "Pattern":
         """Regenerate ``pattern`` from the connection ``at`` (paper section 5): a time in
         seconds (absolute, moved to the nearest sample) or a ``Connection``. ``command`` is
@@ -306,6 +320,8 @@ class Generator:
         length measured from the support foot. The new pattern equals ``pattern`` before
         the connection sample, bit for bit, and is planned and filtered anew from the state
         there; its ``passes`` cover the regenerated samples only. Releases the GIL.
+        ``out`` as for ``generate`` (it may be ``pattern`` itself: that one then gets fresh
+        buffers, since the call reads the old ones).
 
         Raises ParameterError (not a pattern of this robot, a connection before the start,
         after the end, not finite or naming a step that does not exist, a bad command value)
@@ -352,8 +368,16 @@ class Footstep:
 
 @final
 class Pattern:
-    """A walking pattern. Immutable: every array is a read-only copy made once
-    (``numpy.array(p.q)`` gives a writeable one). World frame, SI units; ``N = len(p)``."""
+    """A walking pattern. World frame, SI units; ``N = len(p)``.
+
+    Every array is a read-only numpy view of the pattern's own memory (no copy; made once
+    per contents, so ``p.q is p.q``; ``numpy.array(p.q)`` gives a writeable copy), except
+    ``phase`` (a copy). A view is a snapshot: it keeps the memory it shows alive after the
+    pattern and its generator are gone, and never changes. Generating into the pattern
+    again (``out=p``) refills its buffers in place only when no array of it (nor a slice of
+    one) is referenced any more; if one is, the pattern gets fresh buffers and the arrays
+    held keep the old contents (copy-on-write). To keep ``out=`` allocation-free, drop the
+    arrays (or copy what you keep) before the next call."""
 
     @property
     def dt(self) -> float: ...

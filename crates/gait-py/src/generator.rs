@@ -116,7 +116,7 @@ impl Generator {
                 describe(pattern)
             ))
         })?;
-        pattern.get().core(&format!("{context}: pattern"))
+        pattern.get().argument(&format!("{context}: pattern"))
     }
 
     /// `out`, which must be a `gait.Pattern` of this generator's robot and configuration with

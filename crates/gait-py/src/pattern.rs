@@ -149,10 +149,20 @@ impl Pattern {
     /// The core pattern, shared; `context` names the caller and argument in the errors for a
     /// pattern being generated into or whose last generation failed.
     pub fn core(&self, context: &str) -> PyResult<Arc<CorePattern>> {
+        self.core_as("GaitError", context)
+    }
+
+    /// [`Pattern::core`] for a pattern passed as an argument: the errors are
+    /// `ParameterError`s.
+    pub fn argument(&self, context: &str) -> PyResult<Arc<CorePattern>> {
+        self.core_as("ParameterError", context)
+    }
+
+    fn core_as(&self, class: &str, context: &str) -> PyResult<Arc<CorePattern>> {
         match &*self.lock() {
             Contents::Ready { core, .. } => Ok(Arc::clone(core)),
-            Contents::Busy => Err(busy(context)),
-            Contents::Failed(_) => Err(failed(context)),
+            Contents::Busy => Err(busy(class, context)),
+            Contents::Failed(_) => Err(failed(class, context)),
         }
     }
 
@@ -171,8 +181,8 @@ impl Pattern {
                 Some(Some(array)) => return Ok(array.clone_ref(py)),
                 _ => Arc::clone(core),
             },
-            Contents::Busy => return Err(busy(context)),
-            Contents::Failed(_) => return Err(failed(context)),
+            Contents::Busy => return Err(busy("GaitError", context)),
+            Contents::Failed(_) => return Err(failed("GaitError", context)),
         };
         let array = make(&core)?.unbind();
         if let Contents::Ready { core: now, arrays } = &mut *self.lock() {
@@ -195,7 +205,7 @@ impl Pattern {
         let mut guard = self.lock();
         let core = match &*guard {
             Contents::Ready { core, .. } | Contents::Failed(core) => core,
-            Contents::Busy => return Err(busy(context)),
+            Contents::Busy => return Err(busy("ParameterError", context)),
         };
         check(core)?;
         let old = std::mem::replace(&mut *guard, Contents::Busy);
@@ -206,7 +216,7 @@ impl Pattern {
         // its share, so that `writable` gives the pattern fresh buffers.
         match old {
             Contents::Ready { core, .. } | Contents::Failed(core) => Ok(core),
-            Contents::Busy => Err(busy(context)),
+            Contents::Busy => Err(busy("ParameterError", context)),
         }
     }
 
@@ -223,9 +233,9 @@ impl Pattern {
     }
 }
 
-fn busy(context: &str) -> PyErr {
+fn busy(class: &str, context: &str) -> PyErr {
     error(
-        "GaitError",
+        class,
         format!(
             "{context}: the pattern is being generated into (out=) by a call that has not \
              returned"
@@ -233,9 +243,9 @@ fn busy(context: &str) -> PyErr {
     )
 }
 
-fn failed(context: &str) -> PyErr {
+fn failed(class: &str, context: &str) -> PyErr {
     error(
-        "GaitError",
+        class,
         format!(
             "{context}: the last call that generated into this pattern (out=) failed, so it \
              holds no pattern; generate into it again or use another"
@@ -412,8 +422,8 @@ impl Pattern {
         })
     }
 
-    /// Support phase of each sample, `(N,)` strings `'left'`, `'right'` or `'double'` (a
-    /// read-only copy, made once per contents).
+    /// Support phase of each sample, `(N,)` strings `'left'`, `'right'` or `'double'` (made
+    /// once per contents: a view of a read-only copy, the phases being Rust enums).
     #[getter]
     fn phase(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         self.cached(py, 16, "Pattern.phase", |core| {
@@ -421,7 +431,9 @@ impl Pattern {
             let phase = py
                 .import("numpy")?
                 .call_method1("array", (PyList::new(py, names)?, "<U6"))?;
-            read_only(phase)
+            // A view of the read-only copy: numpy refuses to make it writeable again, so
+            // the array every reader shares stays as made.
+            read_only(phase)?.call_method0("view")
         })
     }
 
