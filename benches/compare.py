@@ -2,7 +2,7 @@
 """Times gait and its peers in the same run, on the same work: the regular walk of the paper
 (14 steps of 0.15 m, width 0.19 m, apex velocity 0.082 m/s, 10 ms samples).
 
-    python benches/compare.py [--reps 20] [--core 1] [--skip-build]
+    python benches/compare.py [--reps 20] [--core 1] [--skip-build] [--python-only]
 
 What runs:
 - gait through Rust: `benches/examples/bench_generate.rs` (release build), which times the
@@ -15,7 +15,10 @@ What runs:
 - gait's regeneration in the real-time setting, whole and streamed (until the first 10
   samples after the join are final): `benches/examples/bench_regenerate.rs` (no peer
   regenerates).
-- gait through Python: `gait.Generator`, if the installed `gait` package has it.
+- gait through Python: `gait.Generator`, if the installed `gait` package has it; and, in
+  alternating rounds on the same CPU, `Generator.generate(command, out=pattern)` (buffers
+  reused, arrays as views) against Rust's `generate_into` in the real-time setting, with
+  the ratio (`--python-only` runs just that).
 - a numpy/scipy preview controller (Kajita 2003: gains from scipy's solve_discrete_are, then
   the loop) on our stage-1 ZMP reference.
 - Drake's `ZmpPlanner` on the same reference (optional: `pip install drake`).
@@ -263,6 +266,53 @@ def python_gait(reps):
     return median_time(lambda: gen.generate(command), reps)
 
 
+def python_against_rust(reps: int, core: int | None, export: Path, rounds: int = 5) -> dict:
+    """The regular walk in the real-time setting (2 passes, no pass 0, pass 1 every 30 ms)
+    on gaitbot: `Generator.generate(command, out=pattern)` in this process against Rust's
+    `generate_into` (the `bench_generate` example, one workspace and one pattern), in
+    alternating rounds on the same CPU; per round the median of `reps` calls. Returns the
+    medians over the rounds (ms per call) and their ratio."""
+    import gait
+
+    if core is not None and hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {core})
+    robot = gait.Robot.load(str(ROOT / "models" / "gaitbot.toml"))
+    gen = gait.Generator(robot, max_passes=2, evaluate_unfiltered=False,
+                         intermediate_spacing=REAL_TIME_SPACING)
+    command = gait.WalkCommand.uniform(steps=14, step_length=0.15, step_width=0.19,
+                                       apex_velocity=0.082)
+    out = gen.new_pattern()
+    rust, into, fresh = [], [], []
+    for _ in range(rounds):
+        r = run_ours("gaitbot", reps, core, export, pass0=False, spacing=REAL_TIME_SPACING)
+        rust.append(r["median_ms"])
+        into.append(1e3 * median_time(lambda: gen.generate(command, out=out), reps))
+        fresh.append(1e3 * median_time(lambda: gen.generate(command), reps))
+    if core is not None and hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, range(os.cpu_count() or 1))
+    rust_ms, into_ms, fresh_ms = (statistics.median(x) for x in (rust, into, fresh))
+    return {"samples": len(out), "rust_ms": rust_ms, "out_ms": into_ms, "fresh_ms": fresh_ms,
+            "ratio": into_ms / rust_ms, "fresh_ratio": fresh_ms / rust_ms,
+            "rounds": {"rust": rust, "out": into, "fresh": fresh}}
+
+
+def print_python_against_rust(reps: int, core: int | None, export: Path) -> None:
+    try:
+        r = python_against_rust(reps, core, export)
+    except Exception as e:  # noqa: BLE001
+        print(f"note: Python against Rust: skipped ({type(e).__name__}: {e})")
+        return
+    print(f"Python against Rust, regular walk on gaitbot ({r['samples']} samples), real time "
+          f"(2 passes, no pass 0, pass 1 every {1e3 * REAL_TIME_SPACING:.0f} ms); median of "
+          f"{len(r['rounds']['rust'])} alternating rounds of {reps} calls each, ms per call:")
+    print(f"  Rust generate_into (bench_generate)     {r['rust_ms']:8.3f}  1.00")
+    print(f"  Python generate(command, out=pattern)   {r['out_ms']:8.3f}  {r['ratio']:.3f}")
+    print(f"  Python generate(command) (fresh)        {r['fresh_ms']:8.3f}  {r['fresh_ratio']:.3f}")
+    rounds = r["rounds"]
+    print("  rounds (rust / out / fresh): " + "; ".join(
+        f"{a:.2f} / {b:.2f} / {c:.2f}" for a, b, c in zip(rounds["rust"], rounds["out"], rounds["fresh"])))
+
+
 def placo_walk(python: str, footsteps: Path, urdf: Path) -> dict:
     """PlaCo on TALOS for our footsteps, by `benches/placo_walk.py` in PlaCo's own venv."""
     cmd = [python, str(ROOT / "benches" / "placo_walk.py"), "--footsteps", str(footsteps),
@@ -290,6 +340,8 @@ def main():
     ap.add_argument("--reps", type=int, default=20)
     ap.add_argument("--core", type=int, default=1, help="CPU for taskset (-1: none)")
     ap.add_argument("--skip-build", action="store_true")
+    ap.add_argument("--python-only", action="store_true",
+                    help="only Python's generate(..., out=) against Rust's generate_into")
     ap.add_argument("--placo-python", default=os.environ.get("GAIT_PLACO_PYTHON"),
                     help="Python of a venv with placo (it pins its own pinocchio)")
     args = ap.parse_args()
@@ -303,6 +355,11 @@ def main():
             )
     print(f"load average before: {os.getloadavg()}")
     tmp = Path(tempfile.mkdtemp(prefix="gait-compare-"))
+    if args.python_only:
+        print_python_against_rust(args.reps, core, tmp / "python-rust")
+        print(f"load average after: {os.getloadavg()}")
+        shutil.rmtree(tmp, ignore_errors=True)
+        return
     ours = {}
     every_sample = {}
     with_pass0 = {}
@@ -445,6 +502,8 @@ def main():
                   f"{rnd['samples_min']} to {rnd['samples_max']} samples")
     except Exception as e:  # noqa: BLE001
         notes.append(f"regeneration: skipped ({type(e).__name__}: {e})")
+    print()
+    print_python_against_rust(args.reps, core, tmp / "python-rust")
     print()
     for n in notes:
         print("note:", n)

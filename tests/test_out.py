@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import gc
 import os
+import threading
 import tracemalloc
 
 import numpy as np
@@ -209,6 +210,35 @@ def test_a_failed_call_leaves_out_empty_not_stale(generator) -> None:
     # A call that succeeds makes it a pattern again.
     generator.generate(gait.WalkCommand.uniform(**WALK), out=out)
     assert_identical(out, generator.generate(gait.WalkCommand.uniform(**WALK)))
+
+
+def test_reading_a_pattern_while_another_thread_generates_into_it(generator) -> None:
+    # The call releases the GIL; a reader in another thread meanwhile gets either the old
+    # contents (before the call took the buffers), a GaitError saying the pattern is being
+    # generated into, or the new contents: never half-written arrays.
+    old_cmd, new_cmd = gait.WalkCommand.uniform(**LONG), gait.WalkCommand.uniform(**WALK)
+    old_q = generator.generate(old_cmd).q.copy()
+    new_q = generator.generate(new_cmd).q.copy()
+    out = generator.generate(old_cmd)
+    worker = threading.Thread(target=generator.generate, args=(new_cmd,), kwargs={"out": out})
+    seen = set()
+    worker.start()
+    while worker.is_alive():
+        try:
+            q = out.q
+        except gait.GaitError as e:
+            assert "being generated into" in str(e)
+            seen.add("busy")
+            continue
+        if np.array_equal(q, old_q):
+            seen.add("old")
+        else:
+            assert np.array_equal(q, new_q)
+            seen.add("new")
+        del q
+    worker.join()
+    assert np.array_equal(out.q, new_q)
+    assert seen <= {"old", "busy", "new"}
 
 
 # ------------------------------------------------------------------------------------------
