@@ -4,85 +4,17 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
 use gait_core::generator::Pattern as CorePattern;
-use gait_core::stage1::{Footstep as CoreFootstep, Phase};
-use numpy::PyArray1;
+use gait_core::stage1::Phase;
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 
-use crate::convert::{describe, flat3, read_only, side_name, view};
+use crate::convert::{describe, flat3, read_only, view};
 use crate::errors::{error, parameter_error};
 use crate::regen::ConnectionPoint;
 use crate::robot::Robot;
 
-/// The largest and RMS multibody ZMP error of one filter pass (m).
-#[pyclass(frozen, eq, module = "gait", name = "PassStats")]
-#[derive(Clone, Copy, PartialEq)]
-pub struct PassStats {
-    /// Largest error (m).
-    #[pyo3(get)]
-    max_error: f64,
-    /// Root mean square of the error (m).
-    #[pyo3(get)]
-    rms_error: f64,
-}
-
-#[pymethods]
-impl PassStats {
-    fn __repr__(&self) -> String {
-        format!(
-            "PassStats(max_error={:.3e}, rms_error={:.3e})",
-            self.max_error, self.rms_error
-        )
-    }
-}
-
-/// One foot placement.
-#[pyclass(frozen, module = "gait", name = "Footstep")]
-#[derive(Clone, Copy)]
-pub struct Footstep {
-    inner: CoreFootstep,
-}
-
-#[pymethods]
-impl Footstep {
-    /// `'left'` or `'right'`.
-    #[getter]
-    fn side(&self) -> &'static str {
-        side_name(self.inner.side)
-    }
-
-    /// Sole centre on the ground, `(3,)` (m, world).
-    #[getter]
-    fn position<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let p = self.inner.position;
-        PyArray1::from_slice(py, &[p.x, p.y, p.z])
-    }
-
-    /// When the foot lands here (s); 0 for the standing feet.
-    #[getter]
-    fn touchdown(&self) -> f64 {
-        self.inner.touchdown
-    }
-
-    /// When it lifts off (s); the pattern's end for the final feet.
-    #[getter]
-    fn liftoff(&self) -> f64 {
-        self.inner.liftoff
-    }
-
-    fn __repr__(&self) -> String {
-        let p = self.inner.position;
-        format!(
-            "Footstep('{}', position=({:.4}, {:.4}, {:.4}), touchdown={:.3}, liftoff={:.3})",
-            side_name(self.inner.side),
-            p.x,
-            p.y,
-            p.z,
-            self.inner.touchdown,
-            self.inner.liftoff
-        )
-    }
-}
+mod records;
+pub use records::{Footstep, PassStats};
 
 /// What a `gait.Pattern` holds: its core pattern, or nothing while a call generates into it.
 enum Contents {

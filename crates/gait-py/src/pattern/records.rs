@@ -1,0 +1,77 @@
+//! `gait.Footstep` and `gait.PassStats`: small records of a pattern, copied out of it.
+
+use gait_core::stage1::Footstep as CoreFootstep;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+
+use crate::convert::side_name;
+
+/// The largest and RMS multibody ZMP error of one filter pass (m).
+#[pyclass(frozen, eq, module = "gait", name = "PassStats")]
+#[derive(Clone, Copy, PartialEq)]
+pub struct PassStats {
+    /// Largest error (m).
+    #[pyo3(get)]
+    pub(super) max_error: f64,
+    /// Root mean square of the error (m).
+    #[pyo3(get)]
+    pub(super) rms_error: f64,
+}
+
+#[pymethods]
+impl PassStats {
+    fn __repr__(&self) -> String {
+        format!(
+            "PassStats(max_error={:.3e}, rms_error={:.3e})",
+            self.max_error, self.rms_error
+        )
+    }
+}
+
+/// One foot placement.
+#[pyclass(frozen, module = "gait", name = "Footstep")]
+#[derive(Clone, Copy)]
+pub struct Footstep {
+    pub(super) inner: CoreFootstep,
+}
+
+#[pymethods]
+impl Footstep {
+    /// `'left'` or `'right'`.
+    #[getter]
+    fn side(&self) -> &'static str {
+        side_name(self.inner.side)
+    }
+
+    /// Sole centre on the ground, `(3,)` (m, world).
+    #[getter]
+    fn position<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let p = self.inner.position;
+        PyArray1::from_slice(py, &[p.x, p.y, p.z])
+    }
+
+    /// When the foot lands here (s); 0 for the standing feet.
+    #[getter]
+    fn touchdown(&self) -> f64 {
+        self.inner.touchdown
+    }
+
+    /// When it lifts off (s); the pattern's end for the final feet.
+    #[getter]
+    fn liftoff(&self) -> f64 {
+        self.inner.liftoff
+    }
+
+    fn __repr__(&self) -> String {
+        let p = self.inner.position;
+        format!(
+            "Footstep('{}', position=({:.4}, {:.4}, {:.4}), touchdown={:.3}, liftoff={:.3})",
+            side_name(self.inner.side),
+            p.x,
+            p.y,
+            p.z,
+            self.inner.touchdown,
+            self.inner.liftoff
+        )
+    }
+}
