@@ -4,6 +4,9 @@
 # test and pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The off-screen OpenGL of the render tests (Debian packages): installed when run as root,
+# else the apt-get line to run is printed and the suite stops here.
+bash scripts/system-deps.sh
 . scripts/setup-env.sh
 gait_setup test "Pinocchio, MuJoCo, scipy, example-robot-data, mypy...: about 350 MB of downloads, 1.2 GB installed"
 # The environment's python3, gait and maturin first on PATH: the Rust tests find TALOS

@@ -31,8 +31,8 @@
 //!
 //! let robot = Robot::bundled("gaitbot")?;
 //! let urdf = Robot::bundled_urdf("gaitbot").unwrap_or_default();
-//! let mut generator = Generator::new(&robot, GeneratorConfig::default())?;
-//! let pattern = generator.generate(&WalkCommand::uniform(14, 0.15, 0.19, 0.082))?;
+//! let generator = Generator::new(&robot, GeneratorConfig::default())?;
+//! let pattern = generator.generate(&WalkCommand::uniform(14, 0.15, 0.19, 0.082).into())?;
 //! gait_mcap::write_pattern("regular.mcap", &pattern, &robot, &urdf)?;
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

@@ -141,6 +141,9 @@ fn class_of(e: &gait_core::Error) -> &'static str {
             | PlanError::Parameter { .. }
             | PlanError::StepParameter { .. }
             | PlanError::NoSteps
+            | PlanError::TooManySteps { .. }
+            | PlanError::ParameterRange { .. }
+            | PlanError::LateralTargetTooEarly { .. }
             | PlanError::TooManySamples { .. },
         ) => "ParameterError",
         E::Plan(_) => "PlanError",

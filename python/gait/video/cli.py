@@ -31,7 +31,7 @@ def _video_options(p: argparse.ArgumentParser, video_flag: str) -> None:
     p.add_argument("--speed", type=float, default=1.0, help="pattern seconds per video second (default 1)")
 
 
-def add_cli(subparsers: "argparse._SubParsersAction[argparse.ArgumentParser]",
+def add_cli(subparsers: "argparse._SubParsersAction[Any]",
             simulate_parser: Optional[argparse.ArgumentParser] = None) -> None:
     """Adds ``gait render`` to the ``gait`` command's subparsers and the ``--video`` options
     to its ``simulate`` parser (``simulate_parser``; then :func:`simulate_command` runs it)."""

@@ -67,9 +67,10 @@ impl GeneratorConfig {
     /// exhaust the memory.
     pub const MAX_SAMPLES: usize = 100_000;
 
-    /// Most steps of a command ([`GeneratorConfig::max_steps`]): a step lasts at least a
-    /// double support and a swing, so [`GeneratorConfig::MAX_SAMPLES`] hold fewer.
-    pub const MAX_STEPS: usize = 10_000;
+    /// Most steps of a command ([`GeneratorConfig::max_steps`]): the command's own limit,
+    /// [`crate::command::MAX_STEPS`] (a step lasts at least a double support and a swing, so
+    /// [`GeneratorConfig::MAX_SAMPLES`] hold fewer).
+    pub const MAX_STEPS: usize = crate::command::MAX_STEPS;
 
     /// Shortest sampling period (s): the preview gains span the horizon in samples (16 000
     /// for the default 1.6 s), and the pattern's length is bounded by
