@@ -237,7 +237,7 @@ impl WalkSpec {
         let mut steps = Vec::with_capacity(total);
         steps.extend_from_slice(&self.step);
         if let Some(u) = self.uniform {
-            steps.extend(std::iter::repeat(u.step).take(u.steps));
+            steps.extend(std::iter::repeat_n(u.step, u.steps));
         }
         let command = WalkCommand {
             first_swing: self.first_swing.unwrap_or(default_swing),

@@ -18,7 +18,7 @@ mod preview {
             let n = (10.0 / dt) as usize;
             let r: Vec<f64> = (0..n)
                 .map(|k| {
-                    if ((k as f64 * dt) / 0.8) as usize % 2 == 0 {
+                    if (((k as f64 * dt) / 0.8) as usize).is_multiple_of(2) {
                         0.095
                     } else {
                         -0.095

@@ -36,10 +36,10 @@ mod preview {
         let mut r = vec![0.0; samples(standing)];
         let mut jumps = vec![r.len()];
         for k in 0..steps {
-            r.extend(std::iter::repeat(value(k)).take(samples(step_time)));
+            r.extend(std::iter::repeat_n(value(k), samples(step_time)));
             jumps.push(r.len());
         }
-        r.extend(std::iter::repeat(end).take(samples(end_time)));
+        r.extend(std::iter::repeat_n(end, samples(end_time)));
         (r, jumps)
     }
 

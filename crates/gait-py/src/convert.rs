@@ -169,6 +169,7 @@ pub struct Memory {
 /// A read-only numpy view (no copy) of `select(owner)` with the row-major `shape`, whose base
 /// object keeps `owner` alive; a `GaitError` if the slice does not have
 /// the shape (a bug of the binding).
+#[allow(unsafe_code)] // the zero-copy borrow below, its SAFETY argument beside it
 pub fn view<'py, T, D, Sh>(
     py: Python<'py>,
     owner: &Arc<T>,
@@ -202,6 +203,7 @@ where
 }
 
 /// `points` (3-vectors) as one slice of `3 * points.len()` values.
+#[allow(unsafe_code)] // the reinterpretation below, its SAFETY argument beside it
 pub fn flat3(points: &[Vec3]) -> &[f64] {
     const _: () = assert!(
         std::mem::size_of::<Vec3>() == 3 * std::mem::size_of::<f64>()

@@ -68,7 +68,7 @@ pub(crate) fn scan(xml: &str, source: &str) -> Result<Scan, ModelError> {
             line(xml, at)
         ))
     };
-    let mut stack: Vec<Open> = Vec::with_capacity(8);
+    let mut stack: Vec<Open<'_>> = Vec::with_capacity(8);
     let mut scan = Scan::default();
     let mut root_seen = false;
     // The `<joint>` being read (a child of the root) and whether it has a `<limit>`.

@@ -19,6 +19,7 @@ fn bump() {
 }
 
 // SAFETY: forwards every call to the system allocator unchanged; only counts.
+#[allow(unsafe_code)]
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         bump();

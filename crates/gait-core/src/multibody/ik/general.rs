@@ -394,10 +394,10 @@ impl LegChain {
                         for (k, c) in cand.iter_mut().enumerate() {
                             c.value = c.value.clamp(self.lower[k], self.upper[k]);
                         }
-                        if best.map_or(true, |(_, d)| dist_seed < d) {
+                        if best.is_none_or(|(_, d)| dist_seed < d) {
                             best = Some((cand, dist_seed));
                         }
-                    } else if least_bad.map_or(true, |(_, v)| violation < v) {
+                    } else if least_bad.is_none_or(|(_, v)| violation < v) {
                         least_bad = Some((cand.map(|c| c.value), violation));
                     }
                 }

@@ -93,13 +93,19 @@ mod tests {
 
     #[test]
     fn joint_names_are_held_whole_or_cut_at_a_character_boundary() {
-        assert_eq!(JointName::new("leg_left_4_joint").to_string(), "leg_left_4_joint");
+        assert_eq!(
+            JointName::new("leg_left_4_joint").to_string(),
+            "leg_left_4_joint"
+        );
         let long = "a".repeat(JointName::CAPACITY + 5);
         let cut = JointName::new(&long);
         assert_eq!(cut.as_str().len(), JointName::CAPACITY);
         assert!(cut.to_string().ends_with("..."));
         // A two-byte character across the capacity is left out whole.
         let accented = format!("{}é", "a".repeat(JointName::CAPACITY - 1));
-        assert_eq!(JointName::new(&accented).as_str(), &accented[..JointName::CAPACITY - 1]);
+        assert_eq!(
+            JointName::new(&accented).as_str(),
+            &accented[..JointName::CAPACITY - 1]
+        );
     }
 }
