@@ -15,7 +15,7 @@ use gait_core::multibody::{
     forward_kinematics_motion, frame_placements, multibody_zmp, Model, MultibodyError,
 };
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
 /// Cases run (about 2 s in a release build).
 const CASES: u32 = 3000;
@@ -146,11 +146,15 @@ fn hostile_states_give_typed_errors_or_finite_results() {
     // `run` takes a `Fn`: the buffers sit in cells.
     let data = std::cell::RefCell::new(model.create_data());
     let counts = std::cell::RefCell::new(BTreeMap::new());
-    let mut runner = TestRunner::new(Config {
-        cases: CASES,
-        failure_persistence: None,
-        ..Config::default()
-    });
+    // A fixed seed: CI sees the same 3000 states every run (change the seed to explore more).
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases: CASES,
+            failure_persistence: None,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[18; 32]),
+    );
     let strategy = (configuration(nq), vector(nv), vector(nv));
     let result = runner.run(&strategy, |(q, v, a)| {
         check(
@@ -182,4 +186,24 @@ fn hostile_states_give_typed_errors_or_finite_results() {
             "no case reached '{expected}'"
         );
     }
+}
+
+/// A state a random run found: a joint angle of 4e99 rad and a joint acceleration of 9e299
+/// rad/s^2 give finite totals whose moments about the CoM overflow. It must be an
+/// [`MultibodyError::Overflow`], not a NaN momentum rate.
+#[test]
+fn momentum_rate_overflow_about_the_com_is_an_error() {
+    let (model, _) = humanoid();
+    let mut data = model.create_data();
+    let (nq, nv) = (model.nq(), model.nv());
+    let mut q = vec![0.0; nq];
+    q[6] = 1.0;
+    q[nq - 11] = 3.9639704145801505e99;
+    let v = vec![0.0; nv];
+    let mut a = vec![0.0; nv];
+    a[nv - 3] = 9.292362974354836e299;
+    let mut counts = BTreeMap::new();
+    check(&model, &mut data, (&q, &v, &a), &mut counts).expect("a non-finite result");
+    let r = centroidal_momentum_rate(&model, &mut data, &q, &v, &a);
+    assert!(matches!(r, Err(MultibodyError::Overflow { .. })), "{r:?}");
 }

@@ -163,8 +163,14 @@ fn totals<const MOMENTUM: bool>(
     Ok(t)
 }
 
-/// Writes the centroidal quantities from the totals.
-fn store_centroidal(data: &mut Data, t: &Totals) {
+/// Writes the centroidal quantities from the totals; an overflow error if the moments about
+/// the CoM overflow (finite totals of order 1e300 whose cross products with the CoM do not fit
+/// in `f64`).
+fn store_centroidal(
+    data: &mut Data,
+    t: &Totals,
+    inputs: &[(&'static str, &[f64])],
+) -> Result<(), MultibodyError> {
     let m = data.mass;
     let com = t.mass_com / m;
     data.com = Com {
@@ -184,6 +190,21 @@ fn store_centroidal(data: &mut Data, t: &Totals) {
             angular: t.angular_momentum_rate - com.cross(&t.momentum_rate),
         },
     };
+    let c = &data.centroidal;
+    let finite = [
+        c.com.velocity,
+        c.com.acceleration,
+        c.momentum.angular,
+        c.rate.angular,
+    ]
+    .iter()
+    .flat_map(|x| x.iter())
+    .fold(true, |ok, x| ok & x.is_finite());
+    if finite {
+        Ok(())
+    } else {
+        Err(super::overflow("centroidal momentum", inputs))
+    }
 }
 
 /// CoM position, velocity and acceleration (Pinocchio's `centerOfMass(q, v, a)`).
@@ -195,7 +216,7 @@ pub fn center_of_mass<'d>(
     a: &[f64],
 ) -> Result<&'d Com, MultibodyError> {
     let t = totals::<true>(model, data, q, v, a)?;
-    store_centroidal(data, &t);
+    store_centroidal(data, &t, &[("q", q), ("v", v), ("a", a)])?;
     Ok(&data.com)
 }
 
@@ -211,7 +232,7 @@ pub fn centroidal_momentum<'d>(
     // Accelerations zero: a zero-length slice would fail the size check, so run the pass with
     // `v` as `a` and discard the rate; the momentum does not depend on `a`.
     let t = totals::<true>(model, data, q, v, v)?;
-    store_centroidal(data, &t);
+    store_centroidal(data, &t, &[("q", q), ("v", v)])?;
     data.centroidal.rate = Momentum::default();
     Ok(&data.centroidal.momentum)
 }
@@ -226,7 +247,7 @@ pub fn centroidal_momentum_rate<'d>(
     a: &[f64],
 ) -> Result<&'d Centroidal, MultibodyError> {
     let t = totals::<true>(model, data, q, v, a)?;
-    store_centroidal(data, &t);
+    store_centroidal(data, &t, &[("q", q), ("v", v), ("a", a)])?;
     Ok(&data.centroidal)
 }
 
