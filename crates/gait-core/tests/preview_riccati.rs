@@ -158,4 +158,55 @@ mod preview {
             prop_assert!(g.spectral_radius() < 1.0);
         }
     }
+
+    /// The weights' admissible range (`PreviewConfig::WEIGHT_RATIO`) is where the solver is
+    /// tested: at both ends of `qe / r` and at the top of `|Qx| / r`, over the sampling times
+    /// and CoM heights of humanoids, the residual is within the tests' tolerance and the
+    /// closed loop stable; just beyond, the configuration is refused with a message that names
+    /// the ratio and its range.
+    #[test]
+    fn weight_ratio_range_is_solved_at_its_ends_and_refused_beyond() {
+        let (low, high) = PreviewConfig::WEIGHT_RATIO;
+        for &dt in &[0.002, 0.01, 0.03] {
+            for &z in &[0.3, 0.8, 1.5] {
+                for (qe, qx, r) in [
+                    (high * 1e-6, 0.0, 1e-6),
+                    (1.0, 0.0, 1.0 / low),
+                    (1.0, high * 1e-6, 1e-6),
+                ] {
+                    let c = PreviewConfig {
+                        qe,
+                        r,
+                        ..PreviewConfig::new(dt, z)
+                    }
+                    .with_qx_scalar(qx);
+                    let g = PreviewGains::new(&c).expect("gains at the end of the range");
+                    assert!(
+                        g.residual() < RESIDUAL_TOL,
+                        "{c:?}: residual {:e}",
+                        g.residual()
+                    );
+                    assert!(
+                        g.spectral_radius() < 1.0,
+                        "{c:?}: rho {}",
+                        g.spectral_radius()
+                    );
+                }
+            }
+        }
+        for (qe, qx, r, name) in [
+            (high * 1e-6 * 1.01, 0.0, 1e-6, "qe / r"),
+            (1.0, 0.0, 1.01 / low, "qe / r"),
+            (1.0, 1e300, 1e-6, "qx / r"),
+        ] {
+            let c = PreviewConfig {
+                qe,
+                r,
+                ..PreviewConfig::new(0.01, 0.8)
+            }
+            .with_qx_scalar(qx);
+            let e = c.validate().expect_err("beyond the range").to_string();
+            assert!(e.starts_with(name) && e.contains("1e12"), "{e}");
+        }
+    }
 }

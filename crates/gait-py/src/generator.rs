@@ -8,10 +8,11 @@
 
 use std::sync::{Arc, Mutex};
 
-use gait_core::filter::FilterConfig;
+use gait_core::filter::{FilterConfig, FilterError};
 use gait_core::generator::{
     Generator as CoreGenerator, GeneratorConfig, Pattern as CorePattern, Workspace,
 };
+use gait_core::preview::PreviewError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -274,7 +275,7 @@ impl Generator {
                 let room = Room::of(&g.new_pattern());
                 Ok::<_, gait_core::Error>((g, room))
             })
-            .map_err(|e| core_error(C, e))?;
+            .map_err(|e| core_error(C, keyword_names(e)))?;
         Ok(Generator {
             robot: robot.clone().unbind(),
             inner: Arc::new(inner),
@@ -420,5 +421,29 @@ impl Generator {
             c.filter.max_passes,
             if c.strict { "True" } else { "False" }
         )
+    }
+}
+
+/// A construction error with the core's field names in the keywords' names: the core calls the
+/// preview horizon `horizon` (`FilterConfig::horizon`), the constructor `preview_horizon`.
+fn keyword_names(e: gait_core::Error) -> gait_core::Error {
+    let rename = |p: PreviewError| match p {
+        PreviewError::Parameter {
+            name: "horizon",
+            value,
+            expected,
+        } => PreviewError::Parameter {
+            name: "preview_horizon",
+            value,
+            expected,
+        },
+        other => other,
+    };
+    match e {
+        gait_core::Error::Preview(p) => gait_core::Error::Preview(rename(p)),
+        gait_core::Error::Filter(FilterError::Preview(p)) => {
+            gait_core::Error::Filter(FilterError::Preview(rename(p)))
+        }
+        other => other,
     }
 }

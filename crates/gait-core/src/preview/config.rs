@@ -66,6 +66,13 @@ impl PreviewConfig {
     /// mistyped horizon). Its value is written out in [`PreviewConfig::validate`]'s message.
     pub const MAX_PREVIEW_SAMPLES: usize = 1_000_000;
 
+    /// Admissible range of the weight ratios `qe / r` (and upper bound of `max |Qx| / r`): the
+    /// Riccati equation depends on the weights only through these ratios, and
+    /// `tests/preview_riccati.rs` checks the solver's residual and stability at both ends
+    /// (beyond them, e.g. `qx = 1e300`, the doubling overflows). Written out in
+    /// [`PreviewConfig::validate`]'s message.
+    pub const WEIGHT_RATIO: (f64, f64) = (1e-12, 1e12);
+
     /// The default configuration with sample time `dt` (s) and CoM height `com_height` (m).
     pub fn new(dt: f64, com_height: f64) -> Self {
         Self {
@@ -95,6 +102,23 @@ impl PreviewConfig {
             ));
         }
         validate_qx(&self.qx)?;
+        let (low, high) = Self::WEIGHT_RATIO;
+        let ratio = self.qe / self.r;
+        if !(low..=high).contains(&ratio) {
+            return Err(bad(
+                "qe / r",
+                ratio,
+                "between 1e-12 and 1e12 (the weights' range over which the Riccati solver is tested)",
+            ));
+        }
+        let ratio = self.qx.amax() / self.r;
+        if ratio > high {
+            return Err(bad(
+                "qx / r",
+                ratio,
+                "at most 1e12 (largest |qx| entry over r; the weights' range over which the Riccati solver is tested)",
+            ));
+        }
         if !(self.horizon.is_finite() && self.horizon > 0.0) {
             return Err(bad(
                 "horizon",
