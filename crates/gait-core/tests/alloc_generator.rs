@@ -95,3 +95,34 @@ fn check(config: GeneratorConfig, label: &str) {
     }
     assert_eq!(calls() - before, 0, "{label}: repeated calls");
 }
+
+/// A walk longer than the buffers (`max_duration`) is refused by stage 1 before it samples the
+/// plan (the planner's sample limit is the generator's capacity), as the generator's
+/// `max_duration` limit, and without allocating: before, stage 1 sampled up to its own limit
+/// of 10^7 samples into the workspace's plan (gigabytes) and the generator refused afterwards.
+#[test]
+fn a_walk_longer_than_the_buffers_is_refused_before_it_is_sampled() {
+    let config = GeneratorConfig {
+        max_duration: 8.0,
+        ..GeneratorConfig::default()
+    };
+    let g = regen_support::generator(config);
+    let mut ws = g.new_workspace();
+    let mut pattern = g.new_pattern();
+    // 40 steps of about 0.6 s: some 26 s of walking against 8 s of buffers.
+    let long = Command::from(WalkCommand::uniform(40, 0.15, 0.19, 0.082));
+    let before = calls();
+    let e = g
+        .generate_into(&mut ws, &long, &mut pattern)
+        .expect_err("longer than max_duration");
+    assert_eq!(calls() - before, 0, "the refused walk allocated");
+    assert!(
+        matches!(
+            e,
+            gait_core::Error::Limit(gait_core::generator::LimitError::Duration { .. })
+        ),
+        "{e:?}"
+    );
+    let message = e.to_string();
+    assert!(message.contains("max_duration = 8 s"), "{message}");
+}

@@ -7,7 +7,7 @@ use crate::filter::{FilterError, FilterInput, FilterStart};
 use crate::math::Vec3;
 use crate::multibody::{BodyReference, Model, Pose3, WholeBodyData};
 use crate::preview::PreviewState;
-use crate::stage1::Stage1Plan;
+use crate::stage1::{PlanError, Stage1Plan};
 use crate::Error;
 
 impl Generator {
@@ -42,12 +42,32 @@ impl Generator {
         self.check_steps(walk.steps.len())?;
         let mut plan = std::mem::take(&mut ws.plan);
         let result = self.planner.plan_into(walk, &mut plan);
-        let result = result.map_err(Error::from).and_then(|_| {
+        let result = result.map_err(|e| self.plan_error(e)).and_then(|_| {
             let start = self.filter.start_at_rest(&plan.com[0]);
             self.filter_plan(ws, &plan, start, pattern, None)
         });
         ws.plan = plan;
         result
+    }
+
+    /// A stage-1 error as the generator reports it: a plan longer than the buffers (the
+    /// planner's sample limit is the generator's capacity) is the `max_duration` limit.
+    pub(super) fn plan_error(&self, e: PlanError) -> Error {
+        match e {
+            PlanError::TooManySamples { samples, .. } => {
+                let dt = self.config.dt;
+                LimitError::Duration {
+                    // Saturating: a plan of more than usize::MAX samples says usize::MAX.
+                    samples: samples as usize,
+                    capacity: self.capacity,
+                    duration: (samples - 1.0) * dt,
+                    dt,
+                    max_duration: self.config.max_duration,
+                }
+                .into()
+            }
+            other => other.into(),
+        }
     }
 
     /// `steps` fit [`super::GeneratorConfig::max_steps`].
@@ -237,7 +257,7 @@ impl Generator {
                         .extend_from_slice(&os.corrections_x[r.clone()]);
                     states.corrections_y.extend_from_slice(&os.corrections_y[r]);
                 } else {
-                    let zero = std::iter::repeat(PreviewState::default()).take(k0);
+                    let zero = std::iter::repeat_n(PreviewState::default(), k0);
                     states.corrections_x.extend(zero.clone());
                     states.corrections_y.extend(zero);
                 }

@@ -145,7 +145,8 @@ impl Generator {
             },
             ..Stage1Config::default()
         };
-        let planner = Planner::new(stage1)?;
+        // Stage 1 refuses a plan longer than the buffers before it samples it.
+        let planner = Planner::new(stage1)?.with_max_samples(capacity);
         let left = LegChain::new(
             model,
             Side::Left,

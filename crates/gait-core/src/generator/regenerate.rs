@@ -6,7 +6,7 @@ use super::{Generator, Pattern, Streaming, Workspace};
 use crate::command::Command;
 use crate::filter::FilterStart;
 use crate::regen::{Connection, ConnectionPoint, RegenError};
-use crate::stage1::{Phase, PivotSegment, Side, Stage1Plan, Stage1State};
+use crate::stage1::{Phase, PivotSegment, PlanError, Side, Stage1Plan, Stage1State};
 use crate::Error;
 
 /// The ZMP of the pivot segment running at `t` (the last one starting at or before it).
@@ -304,7 +304,10 @@ impl Generator {
         let result = self
             .planner
             .plan_from_state_into(&state, new_command, &mut plan)
-            .map_err(Error::from)
+            .map_err(|e| match e {
+                RegenError::Plan(p @ PlanError::TooManySamples { .. }) => self.plan_error(p),
+                other => other.into(),
+            })
             .and_then(|_| {
                 if plan.t.first() != Some(&cp.time) {
                     return Err(RegenError::Incompatible {

@@ -51,6 +51,9 @@ pub(super) struct SupportScratch {
 pub struct Planner {
     config: Stage1Config,
     lipm: Lipm,
+    /// Most samples a plan may have: [`MAX_SAMPLES`] unless lowered with
+    /// [`Planner::with_max_samples`].
+    max_samples: usize,
 }
 
 fn step_check(
@@ -89,7 +92,23 @@ impl Planner {
         Ok(Self {
             config,
             lipm: Lipm::new(config.com_height, config.gravity),
+            max_samples: MAX_SAMPLES,
         })
+    }
+
+    /// The planner refusing plans of more than `max_samples` samples
+    /// ([`PlanError::TooManySamples`]) before it samples them, so that a plan never grows past
+    /// buffers sized for `max_samples` (the generator passes its capacity). At most
+    /// [`MAX_SAMPLES`]; a larger value keeps that.
+    #[must_use]
+    pub fn with_max_samples(mut self, max_samples: usize) -> Self {
+        self.max_samples = max_samples.min(MAX_SAMPLES);
+        self
+    }
+
+    /// Most samples a plan may have ([`Planner::with_max_samples`]).
+    pub fn max_samples(&self) -> usize {
+        self.max_samples
     }
 
     /// The configuration.

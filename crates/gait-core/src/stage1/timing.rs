@@ -13,7 +13,7 @@
 
 use super::origin::Origin;
 use super::output::Stage1Plan;
-use super::plan::{finite_or, Planner, MAX_SAMPLES};
+use super::plan::{finite_or, Planner};
 use super::PlanError;
 use crate::command::WalkCommand;
 
@@ -80,7 +80,7 @@ impl Planner {
     }
 
     /// Sets the duration from the end of the lateral stop `end` (s) plus the rest time, refused
-    /// beyond [`MAX_SAMPLES`] samples; step `n + 1` (the closing step) in errors.
+    /// beyond [`Planner::max_samples`] samples; step `n + 1` (the closing step) in errors.
     pub(super) fn set_duration(
         &self,
         n: usize,
@@ -91,10 +91,10 @@ impl Planner {
         let duration = end + cfg.rest_time;
         finite_or(duration, n + 1, "duration")?;
         let samples = (duration / cfg.dt).ceil() + 1.0;
-        if !(samples <= MAX_SAMPLES as f64) {
+        if !(samples <= self.max_samples() as f64) {
             return Err(PlanError::TooManySamples {
                 samples,
-                max: MAX_SAMPLES,
+                max: self.max_samples(),
             });
         }
         plan.duration = (samples - 1.0) * cfg.dt;
