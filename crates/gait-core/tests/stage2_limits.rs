@@ -94,7 +94,8 @@ fn a_pattern_of_another_robot_is_not_regenerated() {
 
 /// Issue 18: `dt = 0.5` was accepted and reported converged. The LIPM's time constant
 /// `sqrt(z / g)` (0.283 s on gaitbot, z = 0.784 m) must span at least 10 samples, so dt is at
-/// most 0.0283 s; the message names dt, the value, the range in numbers and the reason.
+/// most 0.0283 s; the message names dt, the value, the range in numbers, the reason and the
+/// robot's com_height that sets it.
 #[test]
 fn a_coarse_sampling_period_is_refused_with_its_range() {
     for dt in [0.5, 0.03, 1e-5, 0.0, -0.01, f64::NAN, f64::INFINITY] {
@@ -102,10 +103,16 @@ fn a_coarse_sampling_period_is_refused_with_its_range() {
             dt,
             ..GeneratorConfig::default()
         });
-        let Error::Limit(LimitError::Range { name, min, max, .. }) = err else {
+        let Error::Limit(LimitError::SamplingPeriod {
+            min,
+            max,
+            com_height,
+            ..
+        }) = err
+        else {
             panic!("dt = {dt}: {err:?}");
         };
-        assert_eq!(name, "dt");
+        assert_eq!(com_height, 0.784352514455133);
         let tc = (0.784352514455133f64 / 9.81).sqrt();
         assert!(
             (max - tc / 10.0).abs() < 1e-12 && min == 1e-4,
@@ -114,7 +121,9 @@ fn a_coarse_sampling_period_is_refused_with_its_range() {
         let msg = err.to_string();
         assert!(msg.starts_with(&format!("dt = {dt} s")), "{msg}");
         assert!(
-            msg.contains("0.0001 to 0.0282") && msg.contains("sqrt(z/g)"),
+            msg.contains("0.0001 to 0.0282")
+                && msg.contains("sqrt(z/g)")
+                && msg.contains("com_height z = 0.784"),
             "{msg}"
         );
     }

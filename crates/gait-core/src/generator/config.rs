@@ -95,14 +95,11 @@ impl GeneratorConfig {
     pub fn validate(&self, com_height: f64) -> Result<usize, LimitError> {
         let max_dt = Self::max_dt(com_height);
         if !(self.dt.is_finite() && (Self::MIN_DT..=max_dt).contains(&self.dt)) {
-            return Err(LimitError::Range {
-                name: "dt",
+            return Err(LimitError::SamplingPeriod {
                 value: self.dt,
                 min: Self::MIN_DT,
                 max: max_dt,
-                unit: "s",
-                why: "a tenth of the pendulum's time constant sqrt(z/g) at most, so that the \
-                      walk is resolved; lower dt",
+                com_height,
             });
         }
         let max_duration = (Self::MAX_SAMPLES - 1) as f64 * self.dt;
@@ -156,6 +153,23 @@ pub enum LimitError {
         unit: &'static str,
         /// Why, and what to change.
         why: &'static str,
+    },
+    /// The sampling period `dt` out of its range, whose upper end depends on the robot's CoM
+    /// height (so a robot option can put the default `dt` out of range).
+    #[error(
+        "dt = {value} s is out of range: expected {min} to {max} s, at most a tenth of the \
+         pendulum's time constant sqrt(z/g) for the robot's com_height z = {com_height} m, so \
+         that the walk is resolved: lower dt (or check com_height)"
+    )]
+    SamplingPeriod {
+        /// The value of `dt` (s).
+        value: f64,
+        /// Smallest admissible value (s).
+        min: f64,
+        /// Largest admissible value (s) for this robot.
+        max: f64,
+        /// The robot's CoM height (m) that sets `max`.
+        com_height: f64,
     },
     /// The walk is longer than the buffers (`max_duration`).
     #[error(
