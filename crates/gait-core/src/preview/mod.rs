@@ -58,8 +58,8 @@
 //! * Beyond the end of a reference the reference is held at its last value.
 //! * The controller starts from the state it is given. If the reference (or, in a
 //!   correction pass, the ZMP shift target) changes within the first preview window, the
-//!   window sees that change at once and the start needs a violent transient (87 mm ZMP dip
-//!   for a 0.095 m step 1 s after a start from rest). Start with at least one horizon of
+//!   window sees that change at once and the start needs a violent transient (a ZMP dip of
+//!   centimetres; `docs/method.md`, "Figures behind doc comments"). Start with at least one horizon of
 //!   standing, or from the state of a previous pattern (regeneration, paper section 5.2).
 //!   The recursive sum sees every future change, with weight `~exp(-sqrt(g/z) t)`.
 //! * The windowed law is not invariant to a shift of the reference: `G_x[0] + sum G_p` is

@@ -34,9 +34,9 @@ const STEP_TOLERANCE: f64 = 1e-14;
 /// Newton refinement steps after the doubling, at most.
 const NEWTON_STEPS: usize = 3;
 
-/// Largest relative residual ([`dare_residual`]) accepted from the solver. Measured
-/// residuals after refinement are below 1e-15 over the tested parameters (the doubling
-/// alone gives 1e-16 to 1e-13, and 3e-10 for `Qe / R ~ 1e10`).
+/// Largest relative residual ([`dare_residual`]) accepted from the solver: far above the
+/// round-off a refined solution reaches and far below an error that would show in the gains
+/// (the residuals measured are in `docs/method.md`, "Figures behind doc comments").
 pub const RICCATI_RESIDUAL_BOUND: f64 = 1e-10;
 
 /// The relative residual of `p` in the DARE of `(a, b, q, r)`:
