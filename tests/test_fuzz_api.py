@@ -24,7 +24,6 @@ import io
 import json
 import math
 import os
-import re
 import subprocess
 import sys
 import tomllib
@@ -57,21 +56,6 @@ def finding(test: str, key: str, text: str) -> None:
     else:
         pytest.fail(f"{test}: {text}")
 
-
-#: Messages that do not name the user's keyword, found by this suite in Rust code another
-#: part of the project owns (see the xfail tests at the end, which pin each one): the fuzz
-#: counts them as "known: ..." instead of failing, and checks everything else about them.
-KNOWN = {
-    "horizon": re.compile(r"^horizon = .* is invalid"),
-    "riccati": re.compile(r"^Riccati equation not solved"),
-    "closed loop": re.compile(r"^closed loop is not stable"),
-}
-
-#: Rust panics found by this suite (pinned by an xfail test below), by the test that meets
-#: them: counted as "known panic", everything else about the case still checked.
-KNOWN_PANICS = {
-    "robot_options.generate": re.compile(r"min > max, or either was NaN"),  # tiny sole_length
-}
 
 #: Robot.from_urdf's keywords and the description TOML elements its messages name.
 TOML_NAMES = {
@@ -122,10 +106,6 @@ def classify(test: str, call: Callable[[], Any], keywords: List[str]) -> Tuple[O
     except gait.GaitError as exc:
         message = str(exc)
         assert message.strip(), f"{type(exc).__name__} without a message"
-        known = next((key for key, pattern in KNOWN.items() if pattern.search(message)), None)
-        if known is not None:
-            outcome(test, f"{type(exc).__name__} (known: {known})")
-            return None, exc
         if not isinstance(exc, (gait.PlanError, gait.ConvergenceError)) and not any(
                 names(message, k) for k in keywords):
             finding(test, f"{type(exc).__name__}: {message[:60]}",
@@ -135,10 +115,6 @@ def classify(test: str, call: Callable[[], Any], keywords: List[str]) -> Tuple[O
     except BaseException as exc:  # a panic, TypeError, OSError...: a finding
         if isinstance(exc, (KeyboardInterrupt, SystemExit)):
             raise
-        panic = KNOWN_PANICS.get(test)
-        if type(exc).__name__ == "PanicException" and panic is not None and panic.search(str(exc)):
-            outcome(test, "PanicException (known: tiny sole_length)")
-            return None, exc
         finding(test, f"{type(exc).__name__}: {str(exc)[:60]}",
                 f"{type(exc).__module__}.{type(exc).__name__}: {exc} (keywords {keywords})")
         outcome(test, f"FINDING {type(exc).__name__}")
@@ -550,46 +526,33 @@ def test_cli(path_dir: Path, argv: List[str]) -> None:
         outcome("cli", "done")
 
 
-# ---- the known findings (Rust code of the generator part): each fails today ----
+# ---- the findings of this suite's first run (issue 18), each fixed: regression tests ----
 
 
-@pytest.mark.xfail(strict=True, reason="generator binding: preview_horizon is reported as 'horizon = 0 is "
-                   "invalid' (issue 18: messages name the user's keyword)")
 def test_preview_horizon_error_names_the_keyword(robot: gait.Robot) -> None:
     with pytest.raises(gait.ParameterError, match="preview_horizon"):
         gait.Generator(robot, preview_horizon=0.0)
 
 
-@pytest.mark.xfail(strict=True, reason="generator: qe = 0 gives 'closed loop is not stable: spectral "
-                   "radius 1' without naming qe (issue 18)")
 def test_unstable_weights_name_the_keyword(robot: gait.Robot) -> None:
     with pytest.raises(gait.ParameterError, match="qe"):
         gait.Generator(robot, qe=0.0)
 
 
-@pytest.mark.xfail(strict=True, reason="generator: qx = 1e300 gives 'Riccati equation not solved: relative "
-                   "residual NaN after 1 iterations' without naming qx (issue 18)")
 def test_riccati_failure_names_the_keyword(robot: gait.Robot) -> None:
     with pytest.raises(gait.ParameterError, match="qx"):
         gait.Generator(robot, qx=1e300)
 
 
-@pytest.mark.xfail(strict=True, reason="stage 1 (plan_sagittal): a sole_length of 1e-6 m, which the loader "
-                   "accepts, panics in f64::clamp (issue 18)")
 def test_tiny_sole_length_is_an_error_not_a_panic() -> None:
+    # It panicked in stage 1's f64::clamp; the generator now refuses the sole (its start and
+    # stop move the ZMP by a fraction of the sole length, which must be resolvable).
     robot = gait.Robot.from_urdf(GAITBOT_URDF, **{**ROBOT_BASE, "sole_length": 1e-6})
-    generator = gait.Generator(robot, max_passes=0)
-    try:
-        generator.generate(ROBOT_COMMAND)
-    except gait.GaitError:
-        return
-    except BaseException as exc:  # pyo3's PanicException
-        pytest.fail(f"{type(exc).__name__}: {exc}")
+    with pytest.raises(gait.ParameterError, match="sole_length"):
+        gait.Generator(robot, max_passes=0).generate(ROBOT_COMMAND)
 
 
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs (POSIX)")
-@pytest.mark.xfail(strict=True, reason="robot loading (file reading): a FIFO given as a description blocks "
-                   "Robot.load forever instead of being refused as not a regular file (issue 18)")
 def test_fifo_does_not_hang(tmp_path: Path) -> None:
     fifo = tmp_path / "robot.toml"
     os.mkfifo(fifo)
