@@ -14,6 +14,10 @@ gait_setup test "Pinocchio, MuJoCo, scipy, example-robot-data, mypy...: about 35
 export PATH="$(dirname "$GAIT_PYTHON"):$PATH"
 # TALOS comes from example-robot-data (a test extra): require it rather than skip.
 export GAIT_REQUIRE_TALOS=1
+# The property tests draw from a fixed seed here, so that every run of the suite checks the
+# same cases (hypothesis is derandomized in the tests themselves); set PROPTEST_RNG_SEED to
+# explore others, or run cargo test directly for a random seed.
+export PROPTEST_RNG_SEED="${PROPTEST_RNG_SEED:-2026121718}"
 echo "== cargo test (release; the first build of the tests takes a few minutes)"
 cargo test --workspace --exclude gait-py --release
 echo "== pytest"
