@@ -125,7 +125,9 @@ def classify(test: str, call: Callable[[], Any], keywords: List[str]) -> Tuple[O
 # ---- what a valid pattern must satisfy ----
 
 
-def check_pattern(pattern: gait.Pattern, robot: gait.Robot, config: Dict[str, Any]) -> None:
+def check_pattern(pattern: gait.Pattern, robot: gait.Robot, config: Dict[str, Any],
+                  sole_ceiling: Optional[float] = None) -> None:
+    """``sole_ceiling``: the highest a sole may go (m), by default the swing height."""
     n = len(pattern)
     dt = config["dt"]
     assert n >= 2
@@ -143,9 +145,10 @@ def check_pattern(pattern: gait.Pattern, robot: gait.Robot, config: Dict[str, An
     np.testing.assert_allclose(np.linalg.norm(pattern.q[:, 3:7], axis=1), 1.0, atol=1e-9)
     # Soles: never below the floor, never above the swing height (1 mm of margin: the swing
     # trajectory's apex is the swing height itself).
+    ceiling = config["swing_height"] if sole_ceiling is None else sole_ceiling
     for foot in (pattern.left_foot, pattern.right_foot):
         assert foot[:, 2].min() >= -1e-9
-        assert foot[:, 2].max() <= config["swing_height"] + 1e-3
+        assert foot[:, 2].max() <= ceiling + 1e-3
     # The LIPM CoM stays at the robot's CoM height (the model's plane, eq. (1)).
     np.testing.assert_allclose(pattern.com_lipm[:, 2], robot.com_height, atol=1e-9)
     # The reference ZMP stays within the footprints' extent (the planner puts it under a
@@ -421,11 +424,33 @@ def test_connection_points(robot: gait.Robot, fast_generator: gait.Generator, wa
                          keywords + ["command", "steps", "first_swing", "swing", "step"])
     if joined is None:
         return
-    check_pattern(joined, robot, fast_generator.config)
+    check_pattern(joined, robot, fast_generator.config,
+                  regenerated_swing_ceiling(walk, joined, point, fast_generator.config))
     # Equal to the walk before the connection (the regeneration keeps what was walked).
     k = point.sample
     np.testing.assert_array_equal(joined.q[:k], walk.q[:k])
     outcome("connections.regenerate", "valid pattern")
+
+
+def regenerated_swing_ceiling(walk: gait.Pattern, joined: gait.Pattern, point: Any,
+                              config: Dict[str, Any]) -> float:
+    """The highest the regenerated swing foot may rise (m). It starts from the old foot's
+    height z0, vertical velocity v0 and acceleration a0 at the connection and lands at rest
+    after T (paper 5.1 C, C2 at the join), so a foot still rising when a later touchdown is
+    asked for goes above the planned apex: the quintic to rest exceeds its start height by at
+    most 0.198 |v0| T + 0.0173 |a0| T^2 (the maxima on [0, 1] of the quintic Hermite basis
+    functions of the initial velocity and acceleration), 0.2 and 0.02 here."""
+    dt = config["dt"]
+    k = point.sample
+    old = (walk.left_foot if point.swing == "left" else walk.right_foot)[:, 2]
+    new = (joined.left_foot if point.swing == "left" else joined.right_foot)[:, 2]
+    if not 1 <= k < len(old) - 1:
+        return config["swing_height"]
+    v0 = (old[k + 1] - old[k - 1]) / (2 * dt)
+    a0 = (old[k + 1] - 2 * old[k] + old[k - 1]) / dt**2
+    down = np.nonzero(new[k:] <= 1e-12)[0]
+    t_rest = (down[0] if len(down) else len(new) - k) * dt
+    return max(config["swing_height"], old[k]) + 0.2 * abs(v0) * t_rest + 0.02 * abs(a0) * t_rest**2
 
 
 # ---- file paths ----
