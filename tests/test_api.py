@@ -53,14 +53,17 @@ def test_uniform_command_is_its_steps() -> None:
 
 
 def test_step_fields_defaults_and_repr() -> None:
-    s = gait.Step(length=0.2, width=0.18, apex_velocity=-0.05, apex_offset=0.01, lateral_target=0.02)
+    s = gait.Step(length=-0.2, width=0.18, apex_velocity=-0.05, apex_offset=0.01, lateral_target=0.02)
     assert (s.length, s.width, s.apex_velocity, s.apex_offset, s.lateral_target) == (
-        0.2, 0.18, -0.05, 0.01, 0.02,
+        -0.2, 0.18, -0.05, 0.01, 0.02,
     )
+    assert s.turn == 0.0
     plain = gait.Step(length=1, width=0, apex_velocity=0)
     assert plain.apex_offset == 0.0 and plain.lateral_target is None
     assert isinstance(plain.length, float)
-    assert repr(s) == "Step(length=0.2, width=0.18, apex_velocity=-0.05, apex_offset=0.01, lateral_target=0.02)"
+    assert repr(s) == "Step(length=-0.2, width=0.18, apex_velocity=-0.05, apex_offset=0.01, lateral_target=0.02)"
+    turning = gait.Step(length=0.1, width=0.19, apex_velocity=0.08, turn=0.3)
+    assert turning.turn == 0.3 and repr(turning).endswith(", turn=0.3)")
     mixed = gait.WalkCommand([s, plain] * 3)
     assert "... 3 more" in repr(mixed) and repr(mixed).startswith("WalkCommand([Step(")
 
@@ -290,3 +293,25 @@ def test_python_and_rust_give_identical_patterns(robot) -> None:
         {"side": f.side, "position": f.position.tolist(), "touchdown": f.touchdown, "liftoff": f.liftoff}
         for f in p.footsteps
     ] == rust["footsteps"]
+
+
+@pytest.mark.parametrize("turn", [float("nan"), float("inf"), -float("inf")])
+def test_step_turn_not_finite_is_named(turn: float) -> None:
+    with pytest.raises(gait.ParameterError, match=r"Step: turn = .* is not finite; expected a finite number \(rad\)"):
+        gait.Step(length=0.1, width=0.19, apex_velocity=0.08, turn=turn)
+
+
+@pytest.mark.parametrize("turn", [1.6, -2.0])
+def test_step_turn_out_of_range_names_turn_and_the_range(turn: float) -> None:
+    """A step turns at most a quarter turn (pi/2, the core's MAX_TURN) either way."""
+    with pytest.raises(gait.ParameterError, match=r"turn = .* expected a number in \[-1.5707963267948966, 1.5707963267948966\]"):
+        gait.Step(length=0.1, width=0.19, apex_velocity=0.08, turn=turn)
+
+
+def test_step_length_and_apex_velocity_signs_must_agree() -> None:
+    """A forward length with a backward apex (and the reverse) contradicts: both named."""
+    for length, v in ((0.15, -0.08), (-0.15, 0.08)):
+        with pytest.raises(gait.ParameterError, match=rf"length = {length} and apex_velocity = {v} contradict"):
+            gait.Step(length=length, width=0.19, apex_velocity=v)
+    gait.Step(length=-0.15, width=0.19, apex_velocity=-0.08)
+    gait.Step(length=0.0, width=0.19, apex_velocity=-0.08)

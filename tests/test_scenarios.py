@@ -164,7 +164,7 @@ def test_sudden_stop_equals_the_rust_example(tmp_path, generator) -> None:
     scenario = gait.Scenario.load("sudden_stop")
     base = generator.generate(scenario.command)
     at = gait.Connection.before_touchdown(6, 0.14)
-    back = gait.Step(length=0.15, width=0.19, apex_velocity=-0.082)
+    back = gait.Step(length=-0.15, width=0.19, apex_velocity=-0.082)
     stop = gait.WalkCommand(
         [gait.Step(length=0.20, width=0.19, apex_velocity=0.0, apex_offset=-0.02), back, back, back]
     )

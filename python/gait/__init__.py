@@ -10,7 +10,7 @@
 Regeneration (paper section 5): 140 ms before the right foot lands at step 6, lengthen the
 step in progress and back out (the bundled ``sudden_stop`` scenario does the same):
 
->>> back = gait.Step(length=0.15, width=0.19, apex_velocity=-0.082)
+>>> back = gait.Step(length=-0.15, width=0.19, apex_velocity=-0.082)
 >>> stop = gait.WalkCommand([gait.Step(length=0.20, width=0.19, apex_velocity=0.0,
 ...                                    apex_offset=-0.02), back, back, back])
 >>> at = gait.Connection.before_touchdown(6, 0.14)

@@ -204,24 +204,32 @@ class Step:
         apex_velocity: float,
         apex_offset: float = 0.0,
         lateral_target: Optional[float] = None,
+        turn: float = 0.0,
     ) -> "Step":
-        """``length``: distance along x from the previous foot (m, >= 0); ``width``: lateral
-        distance from the previous foot (m); ``apex_velocity``: CoM velocity at the apex over
-        this foot (m/s, signed; 0 makes a turn-around step, which needs an ``apex_offset``);
-        ``apex_offset``: x of the apex relative to the foot (m); ``lateral_target``: world y
+        """In the previous support foot's frame: ``length``: signed distance along its heading
+        (m, negative walks backward); ``width``: lateral distance across it (m); ``turn``:
+        yaw of the placed foot relative to it (rad, counter-clockwise, at most pi/2 either way
+        here, the robot's ``max_turn`` when generated); ``apex_velocity``: CoM velocity at the
+        apex over this foot (m/s, signed like ``length``: a forward step needs
+        ``apex_velocity >= 0``, a backward one ``<= 0``; 0 makes a turn-around step, which
+        needs an ``apex_offset``); ``apex_offset``: position of the apex along the heading
+        relative to the foot (m); ``lateral_target``: world y
         of the CoM at the exchange onto this foot (m), None for the walking line; it is
         reached when the next step keeps it; the first two steps of a walk follow the walking
         line (a target other than None or 0 there is refused: the lateral placement decides
         two steps ahead).
 
-        Raises ParameterError for a value that is not a finite real number or a negative
-        length (the core's ``StepCommand::validate``). Ranges that depend on the robot are
+        Raises ParameterError for a value that is not a finite real number, a turn beyond
+        pi/2, or a length and apex_velocity of opposite signs (the core's
+        ``StepCommand::validate``). Ranges that depend on the robot are
         checked when the command is generated.
         """
     @property
     def length(self) -> float: ...
     @property
     def width(self) -> float: ...
+    @property
+    def turn(self) -> float: ...
     @property
     def apex_velocity(self) -> float: ...
     @property

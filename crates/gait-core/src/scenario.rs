@@ -14,7 +14,7 @@
 //! connection = { before_touchdown = { step = 6, seconds = 0.14 } }
 //! [regenerate.walk]             # listed steps first, then uniform ones
 //! steps = 3
-//! length = 0.15
+//! length = -0.15
 //! width = 0.19
 //! apex_velocity = -0.082
 //! [[regenerate.walk.step]]
@@ -253,6 +253,21 @@ impl WalkSpec {
                 key: step_key(context, listed, step, name),
                 value: value.to_string(),
                 expected: range.to_string(),
+            },
+            CommandError::Contradiction {
+                step,
+                name,
+                value,
+                other,
+                other_value,
+                rule,
+            } => ScenarioError::Value {
+                key: step_key(context, listed, step, name),
+                value: value.to_string(),
+                expected: format!(
+                    "a value agreeing with {} = {other_value}: {rule}",
+                    step_key(context, listed, step, other)
+                ),
             },
             other => ScenarioError::Parse(other.to_string()),
         })?;
@@ -511,9 +526,19 @@ mod tests {
         let e = invalid(
             "name = \"t\"\n[walk]\nsteps = 2\nlength = -0.15\nwidth = 0.19\napex_velocity = 0.082\n",
         );
+        assert!(
+            e.starts_with(
+                "invalid scenario: walk.length = -0.15 is invalid: expected a value agreeing \
+                 with walk.apex_velocity = 0.082: a forward step"
+            ),
+            "{e}"
+        );
+        let e = invalid(
+            "name = \"t\"\n[walk]\n[[walk.step]]\nlength = 0.1\nwidth = 0.19\napex_velocity = 0.1\nturn = 2.0\n",
+        );
         assert_eq!(
             e,
-            "invalid scenario: walk.length = -0.15 is invalid: expected a number in [0, inf)"
+            "invalid scenario: walk.step[0].turn = 2 is invalid: expected a number in [-1.5707963267948966, 1.5707963267948966]"
         );
         let e = invalid(
             "name = \"t\"\n[walk]\n[[walk.step]]\nlength = 0.1\nwidth = 0.19\napex_velocity = nan\n",

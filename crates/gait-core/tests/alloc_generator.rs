@@ -35,7 +35,7 @@ fn check(config: GeneratorConfig, label: &str) {
     let shorter = Command::from(WalkCommand::uniform(9, 0.12, 0.2, 0.1));
     let mut stop = WalkCommand {
         first_swing: Side::Right,
-        steps: vec![StepCommand::new(0.15, 0.19, -0.082); 4],
+        steps: vec![StepCommand::new(-0.15, 0.19, -0.082); 4],
     };
     stop.steps[0] = StepCommand::new(0.20, 0.19, 0.0).with_apex_offset(-0.02);
     let stop = Command::from(stop);
@@ -50,7 +50,7 @@ fn check(config: GeneratorConfig, label: &str) {
     let tail = |first_swing| {
         Command::from(WalkCommand {
             first_swing,
-            ..WalkCommand::uniform(2, 0.15, 0.19, -0.082)
+            ..WalkCommand::uniform(2, -0.15, 0.19, -0.082)
         })
     };
     let tails = [tail(Side::Left), tail(Side::Right)];

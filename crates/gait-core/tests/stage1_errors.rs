@@ -159,15 +159,31 @@ fn stage1_apex_unreachable_and_direction() {
     );
     let mut cmd = regular();
     cmd.steps[3].apex_velocity = -0.082;
+    cmd.steps[3].length = -0.15;
     assert_eq!(
         err(Stage1Config::default(), &cmd),
         PlanError::DirectionReversal { step: 3 }
     );
     // A turn-around step on the far side of the foot: the CoM would have to pass over the foot
-    // and still stop before it.
+    // and still stop before it. With a forward length, the offset contradicts the length (the
+    // CoM arrives from the front); with a backward one, the direction reverses.
     let mut cmd = regular();
     cmd.steps[3].apex_velocity = 0.0;
     cmd.steps[3].apex_offset = 0.02;
+    let e = err(Stage1Config::default(), &cmd);
+    assert!(
+        matches!(
+            e,
+            PlanError::Contradiction {
+                step: 3,
+                name: "length",
+                other: "apex_offset",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    cmd.steps[3].length = -0.15;
     let e = err(Stage1Config::default(), &cmd);
     assert!(
         matches!(
@@ -436,7 +452,7 @@ proptest! {
             s.lateral_target = None;
         }
         if backward {
-            for s in &mut steps { s.apex_velocity = -s.apex_velocity; }
+            for s in &mut steps { s.apex_velocity = -s.apex_velocity; s.length = -s.length; }
         }
         let cmd = WalkCommand { first_swing: if left { Side::Left } else { Side::Right }, steps };
         let planner = Planner::new(cfg).expect("config");

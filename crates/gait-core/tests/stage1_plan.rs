@@ -141,7 +141,7 @@ fn stage1_apexes_with_changing_velocities_offsets_and_backward() {
         s.length = 0.12 + 0.01 * i as f64;
     }
     check_apexes(cfg, &cmd);
-    let back = WalkCommand::uniform(5, 0.12, 0.19, -0.08);
+    let back = WalkCommand::uniform(5, -0.12, 0.19, -0.08);
     check_apexes(cfg, &back);
     let plan = plan_of(cfg, &back);
     assert!(plan.footsteps.last().expect("feet").position.x < -0.5);
@@ -155,7 +155,7 @@ fn stage1_turn_around_step_reverses_the_walk() {
     let mut turn = StepCommand::new(0.2, 0.19, 0.0);
     turn.apex_offset = -0.02;
     steps.push(turn);
-    steps.extend([StepCommand::new(0.15, 0.19, -0.1); 3]);
+    steps.extend([StepCommand::new(-0.15, 0.19, -0.1); 3]);
     let cmd = WalkCommand {
         first_swing: Side::Left,
         steps,

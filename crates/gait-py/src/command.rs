@@ -19,8 +19,8 @@ pub struct Step {
 impl Step {
     #[new]
     #[pyo3(
-        signature = (*, length, width, apex_velocity, apex_offset = None, lateral_target = None),
-        text_signature = "(*, length, width, apex_velocity, apex_offset=0.0, lateral_target=None)"
+        signature = (*, length, width, apex_velocity, apex_offset = None, lateral_target = None, turn = None),
+        text_signature = "(*, length, width, apex_velocity, apex_offset=0.0, lateral_target=None, turn=0.0)"
     )]
     // The defaults shown in the signature are `StepCommand::default()`'s; the values used are.
     fn new(
@@ -29,6 +29,7 @@ impl Step {
         apex_velocity: &Bound<'_, PyAny>,
         apex_offset: Option<&Bound<'_, PyAny>>,
         lateral_target: Option<&Bound<'_, PyAny>>,
+        turn: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         const C: &str = "Step";
         let lateral_target = match lateral_target {
@@ -42,28 +43,45 @@ impl Step {
             real(C, "apex_velocity", apex_velocity, "m/s")?,
         )
         .with_apex_offset(real_or(C, "apex_offset", apex_offset, "m", d.apex_offset)?)
-        .with_lateral_target(lateral_target.or(d.lateral_target));
+        .with_lateral_target(lateral_target.or(d.lateral_target))
+        .with_turn(real_or(C, "turn", turn, "rad", d.turn)?);
         inner.validate(0).map_err(|e| match e {
             CommandError::Step {
                 name, value, range, ..
             } => parameter_error(format!(
                 "{C}: {name} = {value} is invalid: expected {range}"
             )),
+            CommandError::Contradiction {
+                name,
+                value,
+                other,
+                other_value,
+                rule,
+                ..
+            } => parameter_error(format!(
+                "{C}: {name} = {value} and {other} = {other_value} contradict: {rule}"
+            )),
             e => parameter_error(format!("{C}: {e}")),
         })?;
         Ok(Step { inner })
     }
 
-    /// Distance along `x` from the previous foot (m).
+    /// Signed distance from the previous foot along its heading (m; negative: backward).
     #[getter]
     fn length(&self) -> f64 {
         self.inner.length
     }
 
-    /// Lateral distance from the previous foot (m).
+    /// Lateral distance from the previous foot, across its heading (m).
     #[getter]
     fn width(&self) -> f64 {
         self.inner.width
+    }
+
+    /// Yaw of this foot relative to the previous support foot (rad, counter-clockwise).
+    #[getter]
+    fn turn(&self) -> f64 {
+        self.inner.turn
     }
 
     /// CoM velocity along `x` at the apex over this foot (m/s).
@@ -99,6 +117,9 @@ fn step_repr(s: &StepCommand) -> String {
     }
     if let Some(y) = s.lateral_target {
         text += &format!(", lateral_target={y}");
+    }
+    if s.turn != 0.0 {
+        text += &format!(", turn={}", s.turn);
     }
     text + ")"
 }

@@ -140,6 +140,7 @@ fn class_of(e: &gait_core::Error) -> &'static str {
             PlanError::NotFinite { .. }
             | PlanError::Parameter { .. }
             | PlanError::StepParameter { .. }
+            | PlanError::Contradiction { .. }
             | PlanError::NoSteps
             | PlanError::TooManySteps { .. }
             | PlanError::ParameterRange { .. }

@@ -7,8 +7,21 @@
 //!
 //! [`StepCommand`] is the one definition of a step: the scenario loader deserializes it, the
 //! binding converts to and from it, and [`StepCommand::validate`] is the one check of its
-//! values that needs no robot (finite numbers, a non-negative length). The planner adds the
-//! checks that depend on the robot's step limits ([`crate::stage1::Planner`]).
+//! values that needs no robot (finite numbers, a turn within a quarter turn, a length and an
+//! apex velocity that agree on the direction of travel). The planner adds the checks that
+//! depend on the robot's step and turn limits ([`crate::stage1::Planner`]).
+//!
+//! # Frames and signs
+//! A step is given in the frame of the previous support foot (the foot the robot stands on
+//! while this one swings): `length` along that foot's heading (negative: backward), `width`
+//! across it, `turn` the yaw of the placed foot relative to it (counter-clockwise seen from
+//! above, rad). The sign of `apex_velocity` is the direction the CoM travels along that
+//! heading when it passes over the placed foot; it must agree with the sign of `length`:
+//! a forward step (`length > 0`) has `apex_velocity >= 0`, a backward step (`length < 0`)
+//! `apex_velocity <= 0`, and a step in place (`length = 0`) either. A turn-around step
+//! (`apex_velocity = 0`) arrives from the side opposite to its `apex_offset`, which must then
+//! agree with `length` the same way. A contradiction is [`CommandError::Contradiction`],
+//! naming both fields.
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -94,9 +107,31 @@ pub enum CommandError {
         /// What is admissible.
         range: Interval,
     },
+    /// Two fields of a step contradict each other (the direction of travel of `length` and
+    /// of `apex_velocity`, see the [module docs](self)).
+    #[error("step {step}: {name} = {value} and {other} = {other_value} contradict: {rule}")]
+    Contradiction {
+        /// The step index.
+        step: usize,
+        /// The first field.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The field it contradicts.
+        other: &'static str,
+        /// Its value.
+        other_value: f64,
+        /// The rule, in words.
+        rule: &'static str,
+    },
 }
 
-/// One step: the swing that places a foot, and the CoM apex over that foot.
+/// Largest `|turn|` of one step whatever the robot (rad): a quarter turn. A robot's own
+/// limits ([`crate::robot::RobotDescription`]'s `limits.max_turn`) are usually tighter.
+pub const MAX_TURN: f64 = std::f64::consts::FRAC_PI_2;
+
+/// One step: the swing that places a foot, and the CoM apex over that foot, in the frame of
+/// the previous support foot (see the [module docs](self) for the signs).
 ///
 /// Construct with [`StepCommand::new`] and the `with_` methods (or `Default`, the paper's
 /// regular step); the fields stay public for reading and changing, and new fields (a yaw)
@@ -107,20 +142,25 @@ pub enum CommandError {
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
 pub struct StepCommand {
-    /// Distance along `x` from the previous foot to this one (m, `>= 0`). The foot is placed in
-    /// the direction the CoM travels (forward for positive apex velocities).
+    /// Signed distance from the previous foot to this one along the previous foot's heading
+    /// (m; negative walks backward). Its sign agrees with `apex_velocity`'s (module docs).
     pub length: f64,
-    /// Signed CoM velocity along `x` at the apex over this foot (m/s; negative walks backward).
-    /// Zero makes a turn-around step: the CoM stops at `apex_offset` and comes back.
+    /// Signed CoM velocity along the heading at the apex over this foot (m/s; negative walks
+    /// backward). Zero makes a turn-around step: the CoM stops at `apex_offset` and comes back.
     pub apex_velocity: f64,
-    /// World-`x` position of the apex relative to the foot (m). With a non-zero apex velocity
+    /// Position of the apex along the heading relative to the foot (m). With a non-zero apex velocity
     /// the ZMP (the pendulum's support point) is moved by this offset inside the sole; with a
     /// zero apex velocity the ZMP stays at the sole centre and the CoM turns around here.
     /// Default 0.
     #[serde(default = "default_apex_offset")]
     pub apex_offset: f64,
-    /// Lateral distance from the previous foot (m).
+    /// Lateral distance from the previous foot, across its heading (m).
     pub width: f64,
+    /// Yaw of this foot relative to the previous support foot (rad, counter-clockwise seen
+    /// from above; default 0), in `[-MAX_TURN, MAX_TURN]` here and within the robot's
+    /// `max_turn` in the planner. The heading of the walk turns with the feet.
+    #[serde(default)]
+    pub turn: f64,
     /// World `y` of the CoM at the exchange onto this foot (m); `None` (the default) is the
     /// walking line `y = 0`. Each lateral placement aims two steps ahead and is re-planned at
     /// the next exchange, so a target is reached exactly when the next step keeps it (a
@@ -144,6 +184,7 @@ impl Default for StepCommand {
             apex_velocity: 0.082,
             apex_offset: 0.0,
             width: 0.19,
+            turn: 0.0,
             lateral_target: None,
         }
     }
@@ -173,6 +214,12 @@ impl StepCommand {
         }
     }
 
+    /// The same step turning the placed foot by `turn` (rad) relative to the previous foot.
+    #[must_use]
+    pub fn with_turn(self, turn: f64) -> Self {
+        Self { turn, ..self }
+    }
+
     /// The same step with a lateral target (world `y` of the CoM at the exchange, m; `None`
     /// for the walking line).
     #[must_use]
@@ -183,11 +230,25 @@ impl StepCommand {
         }
     }
 
-    /// Checks the values that are wrong whatever the robot: every field finite, the length
-    /// not negative. `step` is the step's index, for the error.
+    /// The direction of travel (`+1`, `-1`) of the CoM as it arrives over this foot, `0` for
+    /// none (a zero apex velocity and offset, refused by the planner).
+    pub fn entry_direction(&self) -> f64 {
+        if self.apex_velocity != 0.0 {
+            self.apex_velocity.signum()
+        } else if self.apex_offset != 0.0 {
+            -self.apex_offset.signum()
+        } else {
+            0.0
+        }
+    }
+
+    /// Checks the values that are wrong whatever the robot: every field finite, the turn
+    /// within [`MAX_TURN`], the length's sign agreeing with the direction of travel (module
+    /// docs). `step` is the step's index, for the error.
     pub fn validate(&self, step: usize) -> Result<(), CommandError> {
         let fields = [
-            ("length", self.length, Interval::new(0.0, f64::INFINITY)),
+            ("length", self.length, Interval::FINITE),
+            ("turn", self.turn, Interval::new(-MAX_TURN, MAX_TURN)),
             ("apex_velocity", self.apex_velocity, Interval::FINITE),
             ("apex_offset", self.apex_offset, Interval::FINITE),
             ("width", self.width, Interval::FINITE),
@@ -206,6 +267,24 @@ impl StepCommand {
                     range,
                 });
             }
+        }
+        let dir = self.entry_direction();
+        if self.length != 0.0 && dir != 0.0 && dir != self.length.signum() {
+            let (other, other_value) = if self.apex_velocity != 0.0 {
+                ("apex_velocity", self.apex_velocity)
+            } else {
+                ("apex_offset", self.apex_offset)
+            };
+            return Err(CommandError::Contradiction {
+                step,
+                name: "length",
+                value: self.length,
+                other,
+                other_value,
+                rule: "a forward step (length > 0) needs apex_velocity >= 0, a backward step \
+                       (length < 0) apex_velocity <= 0 (a turn-around step, apex_velocity = 0, \
+                       an apex_offset of the opposite sign to length)",
+            });
         }
         Ok(())
     }
@@ -290,12 +369,12 @@ mod tests {
 
     #[test]
     fn builders_keep_the_other_fields() {
-        let s = StepCommand::new(0.2, 0.18, -0.05)
+        let s = StepCommand::new(-0.2, 0.18, -0.05)
             .with_apex_offset(0.01)
             .with_lateral_target(0.02);
         assert_eq!(
             (s.length, s.width, s.apex_velocity, s.apex_offset),
-            (0.2, 0.18, -0.05, 0.01)
+            (-0.2, 0.18, -0.05, 0.01)
         );
         assert_eq!(s.lateral_target, Some(0.02));
         assert_eq!(s.with_lateral_target(None).lateral_target, None);
@@ -304,10 +383,46 @@ mod tests {
     #[test]
     fn validation_names_the_field_value_and_range() {
         let e = StepCommand::new(-0.15, 0.19, 0.1).validate(3).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "step 3: length = -0.15 is invalid: expected a number in [0, inf)"
+        assert!(
+            e.to_string().starts_with(
+                "step 3: length = -0.15 and apex_velocity = 0.1 contradict: a forward step"
+            ),
+            "{e}"
         );
+        // Backward with a backward apex, a step in place either way, a turn-around arriving
+        // from behind the foot.
+        assert!(StepCommand::new(-0.15, 0.19, -0.1).validate(0).is_ok());
+        assert!(StepCommand::new(0.0, 0.19, -0.1).validate(0).is_ok());
+        assert!(StepCommand::new(0.2, 0.19, 0.0)
+            .with_apex_offset(-0.02)
+            .validate(0)
+            .is_ok());
+        let e = StepCommand::new(0.2, 0.19, 0.0)
+            .with_apex_offset(0.02)
+            .validate(1)
+            .unwrap_err();
+        assert!(matches!(
+            e,
+            CommandError::Contradiction {
+                step: 1,
+                other: "apex_offset",
+                ..
+            }
+        ));
+        for turn in [f64::NAN, f64::INFINITY, 1.6, -1.6] {
+            let e = StepCommand::default()
+                .with_turn(turn)
+                .validate(2)
+                .unwrap_err();
+            assert_eq!(
+                e.to_string(),
+                format!("step 2: turn = {turn} is invalid: expected a number in [-1.5707963267948966, 1.5707963267948966]")
+            );
+        }
+        assert!(StepCommand::default()
+            .with_turn(-MAX_TURN)
+            .validate(0)
+            .is_ok());
         let e = StepCommand::default()
             .with_lateral_target(f64::NAN)
             .validate(0)

@@ -55,6 +55,22 @@ pub enum PlanError {
         /// Where the range comes from, or what else to change (empty or starting with `" "`).
         note: &'static str,
     },
+    /// Two fields of a step contradict each other ([`CommandError::Contradiction`]).
+    #[error("step {step}: {name} = {value} and {other} = {other_value} contradict: {rule}")]
+    Contradiction {
+        /// The step index.
+        step: usize,
+        /// The first field.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The field it contradicts.
+        other: &'static str,
+        /// Its value.
+        other_value: f64,
+        /// The rule, in words.
+        rule: &'static str,
+    },
     /// An apex with zero velocity exactly over the support point is reached only after an
     /// infinite time.
     #[error("step {step}: apex_velocity = 0 needs a non-zero apex_offset (the turn-around point, m from the foot): give an apex_offset or a non-zero apex_velocity")]
@@ -196,6 +212,21 @@ impl From<CommandError> for PlanError {
                 value,
                 range,
                 note: "",
+            },
+            CommandError::Contradiction {
+                step,
+                name,
+                value,
+                other,
+                other_value,
+                rule,
+            } => PlanError::Contradiction {
+                step,
+                name,
+                value,
+                other,
+                other_value,
+                rule,
             },
         }
     }

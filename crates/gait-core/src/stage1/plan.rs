@@ -147,8 +147,8 @@ impl Planner {
                 j,
                 "length",
                 s.length,
-                Interval::new(0.0, lim.max_stride),
-                " (0 to the robot's max_stride)",
+                Interval::new(-lim.max_stride, lim.max_stride),
+                " (the robot's max_stride either way)",
             )?;
             step_check(
                 j,

@@ -239,7 +239,9 @@ impl Planner {
             } else if apex.entry_dir != exit_prev {
                 return Err(PlanError::DirectionReversal { step: j });
             }
-            let x = x_prev + apex.entry_dir * s.length;
+            // `length` is signed and agrees with the direction of travel (checked by
+            // `StepCommand::validate`): `entry_dir * |length|`.
+            let x = x_prev + apex.entry_dir * s.length.abs();
             plan.supports.push(SupportScratch {
                 x,
                 pivot: x + apex.pivot_shift,
@@ -302,7 +304,7 @@ impl Planner {
             }
         }
         let dir_c = end.exit_dir;
-        let xc = end.x + dir_c * last.length;
+        let xc = end.x + dir_c * last.length.abs();
         let an = plan.apexes[n];
         let b1 = self.zmp_shift(dir_c * (xc - plan.supports[n].pivot), &an);
         plan.apexes
@@ -399,7 +401,7 @@ impl Planner {
         let l_min = root(x0p, x0p * x0p - 2.0 * k2 * de)
             .max(root(-p1p, p1p * p1p + 2.0 * k2 * de))
             .max(0.0);
-        let length_min = (l_min - (lp - step.length)).max(0.0);
+        let length_min = (l_min - (lp - step.length.abs())).max(0.0);
         let (lo, hi) = (lp * (x0p - 0.5 * lp) / k2, lp * (p1p + 0.5 * lp) / k2);
         // v^2 = 2 E + x^2 / k^2 at the apex position x.
         let speeds = |e_min: f64, e_max: f64, x: f64| {
@@ -418,7 +420,7 @@ impl Planner {
         RatioHint {
             known: lp > 0.0 && de.is_finite(),
             step: j,
-            length: step.length,
+            length: step.length.abs(),
             length_range: Interval::new(length_min, self.config().limits.max_stride),
             speed: step.apex_velocity.abs(),
             speed_range,

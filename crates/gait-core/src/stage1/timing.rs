@@ -54,7 +54,8 @@ impl Planner {
                 let step = s.saturating_sub(1).min(n - 1);
                 let c = &command.steps[step];
                 let k = self.lipm().time_constant();
-                let min_speed = c.length / (2.0 * k * (MAX_SINGLE_SUPPORT / (2.0 * k)).sinh());
+                let min_speed =
+                    c.length.abs() / (2.0 * k * (MAX_SINGLE_SUPPORT / (2.0 * k)).sinh());
                 return Err(PlanError::SingleSupportTooLong {
                     step,
                     t_ss: t,
