@@ -190,11 +190,12 @@ def test_gait_command_errors_are_one_line(tmp_path, capsys) -> None:
     assert cli.main(["generate", "no-such-scenario"]) == 2
     assert (
         "ParameterError: Scenario.load: unknown scenario 'no-such-scenario'; "
-        "bundled scenarios: regular, step_change, sudden_stop" in capsys.readouterr().err
+        "bundled scenarios: circle, regen_turn, regular, side_step, step_change, sudden_stop, "
+        "turn_in_place, walk_and_turn" in capsys.readouterr().err
     )
     assert cli.main(["generate", "regular", "--robot", str(tmp_path / "none.toml")]) == 2
     assert "ModelNotFoundError" in capsys.readouterr().err
     assert cli.main(["generate", "regular", "--dt", "-1"]) == 2
     assert "ParameterError" in capsys.readouterr().err
     assert cli.main(["scenarios"]) == 0
-    assert capsys.readouterr().out.startswith("regular")
+    assert capsys.readouterr().out.startswith("circle")  # the bundled scenarios, sorted

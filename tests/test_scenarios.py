@@ -21,6 +21,8 @@ import gait
 
 ROOT = Path(__file__).resolve().parents[1]
 BUNDLED = ["regular", "step_change", "sudden_stop"]
+#: The turning scenarios of issue 14 (tests/test_turning.py).
+TURNING = ["circle", "regen_turn", "side_step", "turn_in_place", "walk_and_turn"]
 STOP_AT = gait.Connection.before_touchdown(6, 0.14)
 
 #: Every per-sample array of a pattern, compared bit for bit.
@@ -68,7 +70,7 @@ def _assert_same(a: gait.Pattern, b: gait.Pattern) -> None:
 
 
 def test_bundled_scenarios_load(robot) -> None:
-    assert gait.Scenario.bundled() == BUNDLED == gait.bundled_scenarios()
+    assert gait.Scenario.bundled() == sorted(BUNDLED + TURNING) == gait.bundled_scenarios()
     for name in BUNDLED:
         s = gait.Scenario.load(name)
         assert s.name == name and s.description
@@ -256,7 +258,8 @@ MALFORMED = {
 
 
 def test_bad_scenarios(tmp_path) -> None:
-    with pytest.raises(gait.ParameterError, match="unknown scenario 'nowhere'; bundled scenarios: regular, step_change, sudden_stop"):
+    with pytest.raises(gait.ParameterError, match="unknown scenario 'nowhere'; bundled scenarios: circle, regen_turn, regular, "
+                       "side_step, step_change, sudden_stop, turn_in_place, walk_and_turn"):
         gait.Scenario.load("nowhere")
     with pytest.raises(gait.ParameterError, match="unknown scenario"):
         gait.load_scenario("nowhere")
@@ -366,8 +369,8 @@ def test_gait_scenarios_lists_the_bundled_ones(tmp_path) -> None:
     out = _gait("scenarios", cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     lines = out.stdout.splitlines()
-    assert [line.split()[0] for line in lines] == BUNDLED
-    assert "Sudden stop" in lines[2]
+    assert [line.split()[0] for line in lines] == sorted(BUNDLED + TURNING)
+    assert "Sudden stop" in lines[sorted(BUNDLED + TURNING).index("sudden_stop")]
 
 
 def test_gait_generate_errors(tmp_path) -> None:

@@ -107,6 +107,7 @@ pub fn stage1_config(robot: &Robot, config: &GeneratorConfig) -> Stage1Config {
             max_stride: desc.limits.max_stride,
             min_step_width: desc.limits.min_step_width,
             max_step_width: desc.limits.max_step_width,
+            ..StepLimits::default()
         },
         ..Stage1Config::default()
     }

@@ -386,6 +386,9 @@ class Footstep:
     def position(self) -> _F64:
         """Sole centre on the ground, ``(3,)`` (m, world)."""
     @property
+    def yaw(self) -> float:
+        """Heading of the sole about world z (rad; the turns accumulate, not wrapped)."""
+    @property
     def touchdown(self) -> float:
         """When the foot lands (s); 0 for the standing feet."""
     @property
@@ -438,6 +441,15 @@ class Pattern:
         """``(N, 3)`` left sole centre."""
     @property
     def right_foot(self) -> _F64: ...
+    @property
+    def left_foot_yaw(self) -> _F64:
+        """Left sole yaw about world z, rate, acceleration ``(N, 3)`` (rad, rad/s, rad/s^2)."""
+    @property
+    def right_foot_yaw(self) -> _F64:
+        """Right sole yaw, rate, acceleration ``(N, 3)``."""
+    @property
+    def waist_yaw(self) -> _F64:
+        """Waist (and trunk) yaw, rate, acceleration ``(N, 3)``: the mean of the feet yaws."""
     @property
     def left_hand(self) -> _F64:
         """``(N, 3)`` left hand frame (the waist if the robot has no hands)."""

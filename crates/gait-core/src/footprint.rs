@@ -44,6 +44,33 @@ impl Sole {
     }
 }
 
+impl Sole {
+    /// The gap (m) between the soles at `a` and `b` on the ground: the largest separation of
+    /// their projections on the four edge normals (separating-axis theorem for convex
+    /// polygons); positive when they are apart (a lower bound of their distance, equal to it
+    /// when the closest features are an edge and a point), zero or negative when they touch or
+    /// overlap (minus the smallest overlap of the projections).
+    pub fn gap(&self, a: &SolePose, b: &SolePose) -> f64 {
+        let (ca, cb) = (self.corners(a), self.corners(b));
+        let mut gap = f64::NEG_INFINITY;
+        for yaw in [a.yaw, b.yaw] {
+            let (s, c) = yaw.sin_cos();
+            for axis in [[c, s], [-s, c]] {
+                let range = |pts: &[[f64; 2]; 4]| {
+                    pts.iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                            let d = p[0] * axis[0] + p[1] * axis[1];
+                            (lo.min(d), hi.max(d))
+                        })
+                };
+                let ((a0, a1), (b0, b1)) = (range(&ca), range(&cb));
+                gap = gap.max((b0 - a1).max(a0 - b1));
+            }
+        }
+        gap
+    }
+}
+
 /// Where a sole lies on the ground: its centre `(x, y)` in world coordinates (m) and its yaw
 /// about the world z axis (rad).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -234,6 +261,38 @@ mod tests {
         let p = world_from_sole * nalgebra::Point3::new(0.25, 0.125, 0.0);
         let c = SOLE.corners(&pose)[2];
         assert!((p.x - c[0]).abs() < 1e-15 && (p.y - c[1]).abs() < 1e-15 && p.z == 0.0);
+    }
+
+    #[test]
+    fn gap_of_rotated_soles() {
+        // Side by side 0.4 m apart (centres): a gap of 0.4 - 0.25 = 0.15 m.
+        let (a, b) = (SolePose::new(0.0, 0.2), SolePose::new(0.0, -0.2));
+        assert!((SOLE.gap(&a, &b) - 0.15).abs() < 1e-15);
+        // Overlapping by 0.05 m laterally.
+        let b = SolePose::new(0.0, 0.0);
+        assert!((SOLE.gap(&SolePose::new(0.0, 0.2), &b) + 0.05).abs() < 1e-15);
+        // A quarter turn beside: the turned sole reaches 0.25 m along y from its centre.
+        let turned = SolePose {
+            x: 0.0,
+            y: -0.3,
+            yaw: std::f64::consts::FRAC_PI_2,
+        };
+        assert!((SOLE.gap(&SolePose::new(0.0, 0.0), &turned) - (0.3 - 0.125 - 0.25)).abs() < 1e-12);
+        // Toes crossing: two soles in a V whose corners cross though the centres are apart.
+        let (l, r) = (
+            SolePose {
+                x: 0.0,
+                y: 0.15,
+                yaw: -0.6,
+            },
+            SolePose {
+                x: 0.0,
+                y: -0.15,
+                yaw: 0.6,
+            },
+        );
+        assert!(SOLE.gap(&l, &r) < 0.0);
+        assert!(SOLE.gap(&l, &r) == SOLE.gap(&r, &l));
     }
 
     #[test]

@@ -75,6 +75,7 @@ fn biped_description() -> RobotDescription {
             max_stride: 0.3,
             min_step_width: 0.15,
             max_step_width: 0.3,
+            max_turn: None,
         },
     }
 }
@@ -220,6 +221,7 @@ fn talos_description() -> RobotDescription {
             max_stride: 0.3,
             min_step_width: 0.15,
             max_step_width: 0.35,
+            max_turn: None,
         },
     }
 }

@@ -53,6 +53,8 @@ fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
                 let apex_velocity = rng.random_range(0.03..0.15) * if forward { 1.0 } else { -1.0 };
                 let apex_offset = rng.random_range(-0.02..0.02);
                 let width = rng.random_range(0.16..0.24);
+                // A signed length: backward steps are negative.
+                let length = if forward { length } else { -length };
                 StepCommand::new(length, width, apex_velocity).with_apex_offset(apex_offset)
             })
             .collect();
@@ -60,6 +62,7 @@ fn regen_random_connections_are_continuous_or_refused_with_a_reason() {
             // Turn around in the first step: the CoM arrives forward and leaves backward.
             steps[0].apex_velocity = 0.0;
             steps[0].apex_offset = -rng.random_range(0.005..0.04);
+            steps[0].length = steps[0].length.abs();
         }
         // The swing side from the connection when there is one (else any: it must fail).
         let connection = g.connection_point(&old, at);

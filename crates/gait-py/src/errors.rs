@@ -141,6 +141,7 @@ fn class_of(e: &gait_core::Error) -> &'static str {
             | PlanError::Parameter { .. }
             | PlanError::StepParameter { .. }
             | PlanError::Contradiction { .. }
+            | PlanError::SolesOverlap { .. }
             | PlanError::NoSteps
             | PlanError::TooManySteps { .. }
             | PlanError::ParameterRange { .. }

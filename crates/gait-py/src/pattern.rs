@@ -47,8 +47,9 @@ pub struct Pattern {
 
 /// The arrays of a pattern, in the order of the getters' indices: `t`, `q`, `v`, `a`, `com`,
 /// `com_lipm`, `waist`, `waist_velocity`, `waist_acceleration`, `left_foot`, `right_foot`,
-/// `left_hand`, `right_hand`, `zmp_reference`, `zmp_multibody`, `zmp_passes`, `phase`.
-const FIELDS: usize = 17;
+/// `left_hand`, `right_hand`, `zmp_reference`, `zmp_multibody`, `zmp_passes`, `phase`,
+/// `left_foot_yaw`, `right_foot_yaw`, `waist_yaw`.
+const FIELDS: usize = 20;
 
 /// The numpy arrays of one contents, made on first access, so that `p.q is p.q`.
 type Arrays = [Option<Py<PyAny>>; FIELDS];
@@ -366,6 +367,39 @@ impl Pattern {
             // A view of the read-only copy: numpy refuses to make it writeable again, so
             // the array every reader shares stays as made.
             read_only(phase)?.call_method0("view")
+        })
+    }
+
+    /// Left sole yaw about world z, its rate and acceleration `(N, 3)` (rad, rad/s, rad/s^2).
+    #[getter]
+    fn left_foot_yaw(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 17, "Pattern.left_foot_yaw", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                p.left_foot_yaw().as_flattened()
+            })?
+            .into_any())
+        })
+    }
+
+    /// Right sole yaw, rate and acceleration `(N, 3)`.
+    #[getter]
+    fn right_foot_yaw(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 18, "Pattern.right_foot_yaw", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                p.right_foot_yaw().as_flattened()
+            })?
+            .into_any())
+        })
+    }
+
+    /// Waist (and trunk) yaw, rate and acceleration `(N, 3)`: the mean of the feet yaws.
+    #[getter]
+    fn waist_yaw(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 19, "Pattern.waist_yaw", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                p.waist_yaw().as_flattened()
+            })?
+            .into_any())
         })
     }
 

@@ -32,6 +32,7 @@ const DESCRIPTION_KEYWORDS: &[(&str, bool)] = &[
     ("max_stride", true),
     ("min_step_width", true),
     ("max_step_width", true),
+    ("max_turn", false),
     ("name", false),
     ("left_arm", false),
     ("right_arm", false),
@@ -186,6 +187,7 @@ impl Robot {
                 max_stride: kwargs.required("max_stride")?,
                 min_step_width: kwargs.required("min_step_width")?,
                 max_step_width: kwargs.required("max_step_width")?,
+                max_turn: kwargs.optional("max_turn")?,
             },
         };
         let (robot, urdf) = py.detach(|| -> Result<_, GaitPyError> {

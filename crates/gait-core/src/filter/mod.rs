@@ -130,6 +130,9 @@ pub struct FilterInput<'a> {
     pub com_velocity: &'a [Vec3],
     /// Its acceleration.
     pub com_acceleration: &'a [Vec3],
+    /// Waist (and trunk) yaw about world z `[yaw, yaw', yaw'']` (rad, rad/s, rad/s^2) of
+    /// every sample; the waist offset from the CoM turns with it. Empty: yaw 0.
+    pub waist_yaw: &'a [[f64; 3]],
     /// Left sole references.
     pub left_sole: &'a [BodyReference],
     /// Right sole references.
@@ -211,6 +214,47 @@ struct Scratch {
 }
 
 fn waist_reference(cart_x: &Vector3<f64>, cart_y: &Vector3<f64>, offset: &Vec3) -> BodyReference {
+    waist_reference_yawed(cart_x, cart_y, &[0.0; 3], offset)
+}
+
+/// The waist over the cart states turned by `yaw = [yaw, yaw', yaw'']` about world z: the
+/// horizontal offset `o` from the CoM turns with it (`R(yaw) o`, velocity `yaw' J R o`,
+/// acceleration `yaw'' J R o - yaw'^2 R o`, `J` the quarter turn). Yaw 0 (all three) is the
+/// unturned waist exactly.
+fn waist_reference_yawed(
+    cart_x: &Vector3<f64>,
+    cart_y: &Vector3<f64>,
+    yaw: &[f64; 3],
+    offset: &Vec3,
+) -> BodyReference {
+    if *yaw == [0.0; 3] {
+        return waist_reference_straight(cart_x, cart_y, offset);
+    }
+    let (s, c) = yaw[0].sin_cos();
+    let o = [c * offset.x - s * offset.y, s * offset.x + c * offset.y];
+    let jo = [-o[1], o[0]];
+    let (w, dw) = (yaw[1], yaw[2]);
+    BodyReference {
+        pose: Iso3::from_parts(
+            Translation3::new(cart_x[0] + o[0], cart_y[0] + o[1], offset.z),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, yaw[0]),
+        ),
+        linear_velocity: Vec3::new(cart_x[1] + w * jo[0], cart_y[1] + w * jo[1], 0.0),
+        angular_velocity: Vec3::new(0.0, 0.0, w),
+        linear_acceleration: Vec3::new(
+            cart_x[2] + dw * jo[0] - w * w * o[0],
+            cart_y[2] + dw * jo[1] - w * w * o[1],
+            0.0,
+        ),
+        angular_acceleration: Vec3::new(0.0, 0.0, dw),
+    }
+}
+
+fn waist_reference_straight(
+    cart_x: &Vector3<f64>,
+    cart_y: &Vector3<f64>,
+    offset: &Vec3,
+) -> BodyReference {
     BodyReference {
         pose: Iso3::from_parts(
             Translation3::new(cart_x[0] + offset.x, cart_y[0] + offset.y, offset.z),

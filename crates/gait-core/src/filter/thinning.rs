@@ -5,7 +5,7 @@
 
 use nalgebra::Vector3;
 
-use super::{waist_reference, DynamicsFilter, FilterError, FilterOutput, PassStats, Run};
+use super::{waist_reference_yawed, DynamicsFilter, FilterError, FilterOutput, PassStats, Run};
 use crate::multibody::{whole_body_state, WholeBodyData, WholeBodyReference};
 
 impl DynamicsFilter {
@@ -72,7 +72,12 @@ impl DynamicsFilter {
         k: usize,
     ) -> Result<[f64; 2], FilterError> {
         let refs = WholeBodyReference {
-            waist: waist_reference(cx, cy, &self.waist_offset),
+            waist: waist_reference_yawed(
+                cx,
+                cy,
+                run.input.waist_yaw.get(k).unwrap_or(&[0.0; 3]),
+                &self.waist_offset,
+            ),
             left_sole: run.input.left_sole[k],
             right_sole: run.input.right_sole[k],
         };

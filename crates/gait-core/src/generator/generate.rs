@@ -1,7 +1,7 @@
 //! [`Generator::generate_into`]: stage 1, then the dynamics filter, into a pattern; and the
 //! filling of a pattern from the filter's output, shared with the regeneration.
 
-use super::{sole_reference, Generator, LimitError, Pattern, Workspace};
+use super::{sole_reference_yawed, Generator, LimitError, Pattern, Workspace};
 use crate::command::Command;
 use crate::filter::{FilterError, FilterInput, FilterStart};
 use crate::math::Vec3;
@@ -139,15 +139,17 @@ impl Generator {
             .into());
         }
         for k in 0..n {
-            ws.soles[0][k] = sole_reference(
+            ws.soles[0][k] = sole_reference_yawed(
                 &plan.left_foot[k],
                 &plan.left_foot_vel[k],
                 &plan.left_foot_acc[k],
+                &plan.left_foot_yaw[k],
             );
-            ws.soles[1][k] = sole_reference(
+            ws.soles[1][k] = sole_reference_yawed(
                 &plan.right_foot[k],
                 &plan.right_foot_vel[k],
                 &plan.right_foot_acc[k],
+                &plan.right_foot_yaw[k],
             );
         }
         let model = self.robot.model();
@@ -302,6 +304,7 @@ pub(super) fn filter_input<'a>(
         com: &plan.com,
         com_velocity: &plan.com_vel,
         com_acceleration: &plan.com_acc,
+        waist_yaw: &plan.waist_yaw,
         left_sole: &soles[0][..n],
         right_sole: &soles[1][..n],
     }

@@ -98,13 +98,39 @@ struct Streaming {
     old_len: usize,
 }
 
+/// The default `max_turn` (rad) of a robot (`limits.max_turn` absent): twice the smaller
+/// hip-yaw limit (the legs' first joint) of the two legs towards either side, since with the
+/// waist at the feet's mean yaw each hip yaw takes half the feet's relative yaw; at most
+/// [`crate::command::MAX_TURN`], at least 0.
+fn derived_max_turn(left: &LegChain, right: &LegChain) -> f64 {
+    let reach = [left, right]
+        .iter()
+        .map(|leg| {
+            let (lo, hi) = leg.limits(0);
+            (-lo).min(hi)
+        })
+        .fold(f64::INFINITY, f64::min);
+    (2.0 * reach).clamp(0.0, crate::command::MAX_TURN)
+}
+
 fn sole_reference(p: &Vec3, v: &Vec3, a: &Vec3) -> BodyReference {
+    sole_reference_yawed(p, v, a, &[0.0; 3])
+}
+
+/// A sole reference at `p` (velocity `v`, acceleration `a`) turned by `yaw = [yaw, yaw',
+/// yaw'']` about world z (rad, rad/s, rad/s^2); yaw 0 is the identity exactly.
+fn sole_reference_yawed(p: &Vec3, v: &Vec3, a: &Vec3, yaw: &[f64; 3]) -> BodyReference {
+    let rotation = if yaw[0] == 0.0 {
+        UnitQuaternion::identity()
+    } else {
+        UnitQuaternion::from_euler_angles(0.0, 0.0, yaw[0])
+    };
     BodyReference {
-        pose: Iso3::from_parts(Translation3::from(*p), UnitQuaternion::identity()),
+        pose: Iso3::from_parts(Translation3::from(*p), rotation),
         linear_velocity: *v,
-        angular_velocity: Vec3::zeros(),
+        angular_velocity: Vec3::new(0.0, 0.0, yaw[1]),
         linear_acceleration: *a,
-        angular_acceleration: Vec3::zeros(),
+        angular_acceleration: Vec3::new(0.0, 0.0, yaw[2]),
     }
 }
 
@@ -127,7 +153,7 @@ impl Generator {
         let desc = robot.description();
         let capacity = config.validate(desc.nominal.com_height)?;
         config.filter.validate(config.dt)?;
-        let stage1 = Stage1Config {
+        let mut stage1 = Stage1Config {
             com_height: desc.nominal.com_height,
             dt: config.dt,
             sole_length: desc.feet.sole_length,
@@ -142,11 +168,10 @@ impl Generator {
                 max_stride: desc.limits.max_stride,
                 min_step_width: desc.limits.min_step_width,
                 max_step_width: desc.limits.max_step_width,
+                max_turn: desc.limits.max_turn.unwrap_or(0.0),
             },
             ..Stage1Config::default()
         };
-        // Stage 1 refuses a plan longer than the buffers before it samples it.
-        let planner = Planner::new(stage1)?.with_max_samples(capacity);
         let left = LegChain::new(
             model,
             Side::Left,
@@ -159,6 +184,11 @@ impl Generator {
             robot.right_leg_joints(),
             robot.right_sole_frame(),
         )?;
+        if desc.limits.max_turn.is_none() {
+            stage1.limits.max_turn = derived_max_turn(&left, &right);
+        }
+        // Stage 1 refuses a plan longer than the buffers before it samples it.
+        let planner = Planner::new(stage1)?.with_max_samples(capacity);
         let nominal = robot.nominal_joint_positions();
         let whole_body = WholeBody::new(model, left, right, &nominal).map_err(invalid_nominal)?;
         let waist_offset = nominal_waist_offset(&robot)?;

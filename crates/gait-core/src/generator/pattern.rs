@@ -29,7 +29,8 @@ pub struct Pattern {
     pub v: Vec<f64>,
     /// Accelerations.
     pub a: Vec<f64>,
-    /// Waist (base) position; its orientation stays the identity.
+    /// Waist (base) position; its orientation is `q`'s (a yaw about world z,
+    /// [`Pattern::waist_yaw`]).
     pub waist: Vec<Vec3>,
     /// Waist velocity.
     pub waist_velocity: Vec<Vec3>,
@@ -98,6 +99,21 @@ impl Pattern {
     /// Right sole centre of each sample (m).
     pub fn right_foot(&self) -> &[Vec3] {
         &self.stage1.right_foot
+    }
+
+    /// Left sole yaw about world z `[yaw, yaw', yaw'']` of each sample (rad, rad/s, rad/s^2).
+    pub fn left_foot_yaw(&self) -> &[[f64; 3]] {
+        &self.stage1.left_foot_yaw
+    }
+
+    /// Right sole yaw `[yaw, yaw', yaw'']` of each sample.
+    pub fn right_foot_yaw(&self) -> &[[f64; 3]] {
+        &self.stage1.right_foot_yaw
+    }
+
+    /// Waist (and trunk) yaw `[yaw, yaw', yaw'']` of each sample: the mean of the feet yaws.
+    pub fn waist_yaw(&self) -> &[[f64; 3]] {
+        &self.stage1.waist_yaw
     }
 
     /// The footsteps, the two standing feet first.

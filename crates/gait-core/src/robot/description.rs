@@ -111,6 +111,12 @@ pub struct LimitsDescription {
     pub min_step_width: f64,
     /// Largest lateral distance between the sole centres (m).
     pub max_step_width: f64,
+    /// Largest `|turn|` of one step (rad): the yaw of the placed foot relative to the stance
+    /// foot. Absent (the default): derived from the legs, twice the smaller hip-yaw limit of
+    /// the two legs towards either side (with the waist at the feet's mean yaw each hip yaw
+    /// takes half the relative yaw), at most [`crate::command::MAX_TURN`].
+    #[serde(default)]
+    pub max_turn: Option<f64>,
 }
 
 /// Everything the generator needs to know about a robot beyond its URDF.
@@ -177,6 +183,15 @@ impl RobotDescription {
             }
         }
         let l = &self.limits;
+        if let Some(t) = l.max_turn {
+            let max = crate::command::MAX_TURN;
+            if !(t.is_finite() && t > 0.0 && t <= max) {
+                return Err(invalid(
+                    "limits.max_turn",
+                    format!("{t} must be an angle in (0, {max}] (rad)"),
+                ));
+            }
+        }
         if l.min_step_width > l.max_step_width {
             return Err(invalid(
                 "limits.min_step_width",

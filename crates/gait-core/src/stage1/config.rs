@@ -17,6 +17,14 @@ pub struct StepLimits {
     pub min_step_width: f64,
     /// Largest lateral distance between consecutive feet (m).
     pub max_step_width: f64,
+    /// Largest `|turn|` of a step (rad). Default [`crate::command::MAX_TURN`]; a generator
+    /// takes the robot's (`limits.max_turn`, or derived from its hip-yaw limits).
+    #[serde(default = "default_max_turn")]
+    pub max_turn: f64,
+}
+
+fn default_max_turn() -> f64 {
+    crate::command::MAX_TURN
 }
 
 impl Default for StepLimits {
@@ -25,6 +33,7 @@ impl Default for StepLimits {
             max_stride: 0.4,
             min_step_width: 0.14,
             max_step_width: 0.35,
+            max_turn: default_max_turn(),
         }
     }
 }
@@ -224,6 +233,12 @@ impl Stage1Config {
             l.max_step_width,
             l.max_step_width >= l.min_step_width,
             ">= min_step_width",
+        )?;
+        check(
+            "max_turn",
+            l.max_turn,
+            l.max_turn >= 0.0 && l.max_turn <= crate::command::MAX_TURN,
+            "in [0, pi/2]",
         )?;
         check(
             "foot_separation",

@@ -71,6 +71,27 @@ pub enum PlanError {
         /// The rule, in words.
         rule: &'static str,
     },
+    /// A regeneration from a turned support or swing foot (yaw not 0): its path coordinates
+    /// would have to be turned with it, which is not planned yet.
+    #[error("regeneration from a support or swing foot of yaw {yaw} rad is not supported: connect where both feet have yaw 0 (before the first turning step)")]
+    TurnedOrigin {
+        /// The foot's yaw (rad).
+        yaw: f64,
+    },
+    /// A step's sole would overlap the stance sole, where it lands or on its way there (the
+    /// swing's ground projection, with its yaw, at 17 points): the soles as rotated
+    /// rectangles ([`crate::footprint::Sole::gap`]).
+    #[error("step {step}: the swing sole {where_} overlaps the stance sole by {overlap} m (expected a gap >= 0 m between the sole rectangles): widen the step, shorten it or turn less (turn = {turn} rad)")]
+    SolesOverlap {
+        /// The step index.
+        step: usize,
+        /// `"where it lands"` or `"on its way"`.
+        where_: &'static str,
+        /// How far the rectangles overlap (m, > 0).
+        overlap: f64,
+        /// The step's turn (rad).
+        turn: f64,
+    },
     /// An apex with zero velocity exactly over the support point is reached only after an
     /// infinite time.
     #[error("step {step}: apex_velocity = 0 needs a non-zero apex_offset (the turn-around point, m from the foot): give an apex_offset or a non-zero apex_velocity")]

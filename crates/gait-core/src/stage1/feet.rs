@@ -3,15 +3,21 @@
 //! per-step results, and the feet at a sample time (on the ground, or in a swing of
 //! [`super::references::swing`]).
 
+use super::heading;
 use super::origin::Origin;
 use super::output::{Footstep, Stage1Plan, StepInfo, StepKind};
 use super::plan::Planner;
 use super::references;
+use super::PlanError;
 use crate::command::WalkCommand;
+use crate::footprint::{Sole, SolePose};
 use crate::math::Vec3;
 
 /// Position, velocity and acceleration of a foot (m, m/s, m/s^2).
 pub(super) type FootState = (Vec3, Vec3, Vec3);
+
+/// Yaw of a foot about world z, its rate and acceleration (rad, rad/s, rad/s^2).
+pub(super) type YawState = [f64; 3];
 
 impl Planner {
     /// Footsteps (the two standing feet, or the swing origin and the support in progress,
@@ -27,18 +33,21 @@ impl Planner {
         let swing_first = command.first_swing;
         let first_support = swing_first.other();
         let sup = &plan.supports;
+        let turned = heading::turns(plan);
         match origin {
             Origin::Standing => {
                 let c = 0.5 * self.config().foot_separation;
                 plan.footsteps.push(Footstep {
                     side: swing_first,
                     position: Vec3::new(0.0, -first_support.sign() * c, 0.0),
+                    yaw: 0.0,
                     touchdown: 0.0,
                     liftoff: sup[0].exchange + half_ds,
                 });
                 plan.footsteps.push(Footstep {
                     side: first_support,
                     position: Vec3::new(0.0, sup[0].y, 0.0),
+                    yaw: 0.0,
                     touchdown: 0.0,
                     liftoff: sup[1].exchange + half_ds,
                 });
@@ -62,15 +71,80 @@ impl Planner {
             } else {
                 plan.duration
             };
+            let (x, y) = if turned {
+                (sup[s].world[0], sup[s].world[1])
+            } else {
+                (sup[s].x, sup[s].y)
+            };
             plan.footsteps.push(Footstep {
                 side,
-                position: Vec3::new(sup[s].x, sup[s].y, 0.0),
+                position: Vec3::new(x, y, 0.0),
+                yaw: sup[s].yaw,
                 touchdown: sup[s].exchange - half_ds,
                 liftoff,
             });
             let info = step_info(n, s, plan);
             plan.steps.push(info);
         }
+    }
+}
+
+impl Planner {
+    /// No swing sole overlaps its stance sole where it lands or on its way there (the ground
+    /// projection of [`references::swing`] with its yaw, at 17 points of the quintic's
+    /// parameter): [`PlanError::SolesOverlap`] otherwise. Footstep `f >= 2` swings from
+    /// `f - 2` past the stance foot `f - 1`.
+    pub(super) fn check_soles_apart(
+        &self,
+        command: &WalkCommand,
+        plan: &Stage1Plan,
+    ) -> Result<(), PlanError> {
+        let sole = Sole {
+            length: self.config().sole_length,
+            width: self.config().sole_width,
+        };
+        let pose = |f: &Footstep| SolePose {
+            x: f.position.x,
+            y: f.position.y,
+            yaw: f.yaw,
+        };
+        let fs = &plan.footsteps;
+        for f in 2..fs.len() {
+            let (from, stance, to) = (pose(&fs[f - 2]), pose(&fs[f - 1]), pose(&fs[f]));
+            // Footstep f is step f - 2's (the first two are the standing feet).
+            let step = f - 2;
+            let turn = command.steps.get(step).map_or(0.0, |s| s.turn);
+            let landing = sole.gap(&stance, &to);
+            if !(landing >= 0.0) {
+                return Err(PlanError::SolesOverlap {
+                    step,
+                    where_: "where it lands",
+                    overlap: -landing,
+                    turn,
+                });
+            }
+            const POINTS: usize = 17;
+            let worst = (1..POINTS - 1)
+                .map(|i| {
+                    let s = i as f64 / (POINTS - 1) as f64;
+                    let at = SolePose {
+                        x: from.x + (to.x - from.x) * s,
+                        y: from.y + (to.y - from.y) * s,
+                        yaw: from.yaw + (to.yaw - from.yaw) * s,
+                    };
+                    sole.gap(&stance, &at)
+                })
+                .fold(f64::INFINITY, f64::min);
+            if !(worst >= 0.0) {
+                return Err(PlanError::SolesOverlap {
+                    step,
+                    where_: "on its way",
+                    overlap: -worst,
+                    turn,
+                });
+            }
+        }
+        Ok(())
     }
 }
 
@@ -114,37 +188,47 @@ fn step_info(n: usize, s: usize, plan: &Stage1Plan) -> StepInfo {
 
 /// The foot that stands on footstep `*idx` (same side = same parity) at time `t`: on the
 /// ground, or swinging to footstep `*idx + 2`; `*idx` advances past the footsteps it has left.
-/// `first_swing` replaces the swing from footstep 0 to footstep 2. Returns the foot state and
-/// whether it is on the ground.
+/// `first_swing` replaces the swing from footstep 0 to footstep 2, whose yaw then turns from
+/// `first_swing_start` (s, the regeneration's connection) on. Returns the foot state, its yaw
+/// (the position's quintic from the lift-off yaw to the touchdown yaw) and whether it is on the
+/// ground.
 pub(super) fn foot_at<F>(
     footsteps: &[Footstep],
     idx: &mut usize,
     t: f64,
     swing_height: f64,
-    first_swing: Option<&F>,
-) -> (FootState, bool)
+    (first_swing, first_swing_start): (Option<&F>, f64),
+) -> (FootState, YawState, bool)
 where
     F: Fn(f64) -> FootState,
 {
     loop {
         let cur = footsteps[*idx];
         if t <= cur.liftoff || *idx + 2 >= footsteps.len() {
-            return ((cur.position, Vec3::zeros(), Vec3::zeros()), true);
+            return (
+                (cur.position, Vec3::zeros(), Vec3::zeros()),
+                [cur.yaw, 0.0, 0.0],
+                true,
+            );
         }
         let next = footsteps[*idx + 2];
         if t < next.touchdown {
-            let state = match first_swing {
-                Some(swing) if *idx == 0 => swing(t),
-                _ => references::swing(
-                    &cur.position,
-                    &next.position,
-                    swing_height,
+            let (state, yaw_start) = match first_swing {
+                Some(swing) if *idx == 0 => (swing(t), first_swing_start),
+                _ => (
+                    references::swing(
+                        &cur.position,
+                        &next.position,
+                        swing_height,
+                        cur.liftoff,
+                        next.touchdown,
+                        t,
+                    ),
                     cur.liftoff,
-                    next.touchdown,
-                    t,
                 ),
             };
-            return (state, false);
+            let yaw = references::swing_yaw(cur.yaw, next.yaw, yaw_start, next.touchdown, t);
+            return (state, yaw, false);
         }
         *idx += 2;
     }

@@ -29,8 +29,12 @@
 //! * The lateral stop uses two ZMP phases on the final feet centres; in rare walks whose last
 //!   steps differ much from the standing width it has no solution ([`PlanError::StartStop`]).
 //!
-//! Straight walking on flat ground: feet orientations are the identity, the ground is `z = 0`,
-//! the CoM height is constant. Hands and waist are not planned here.
+//! Flat ground (`z = 0`), constant CoM height. A step may turn (`StepCommand::turn`): each
+//! step is planned in the previous support foot's frame and mapped to the world by
+//! [`heading`]; feet yaw with the swing's quintic, the waist yaw is the feet's mean. The turn
+//! window of the CoM's map is fixed (mid single support to mid single support); the LIPM
+//! does not see the turn (the filter corrects the ZMP of the turning CoM). A regeneration
+//! from a turned foot is refused ([`PlanError::TurnedOrigin`]). Hands are not planned here.
 //!
 //! # Files
 //! [`plan`] is the driver ([`Planner`]); [`sagittal`], [`timing`], [`lateral`] and [`feet`]
@@ -50,6 +54,7 @@ pub mod config;
 pub mod coronal;
 pub mod error;
 pub mod feet;
+pub mod heading;
 pub mod lateral;
 pub mod lipm;
 pub mod origin;

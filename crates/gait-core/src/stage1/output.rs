@@ -24,6 +24,9 @@ pub struct Footstep {
     pub side: Side,
     /// Sole centre on the ground (m, world).
     pub position: Vec3,
+    /// Heading of the sole about world z (rad; 0 along world x). The turns of the steps
+    /// accumulate: it is not wrapped to `(-pi, pi]`.
+    pub yaw: f64,
     /// When the foot lands here (s); 0 for the standing feet.
     pub touchdown: f64,
     /// When it lifts off (s); the pattern's duration for the final feet.
@@ -154,6 +157,13 @@ pub struct Stage1Plan {
     pub right_foot_vel: Vec<Vec3>,
     /// Right sole acceleration (m/s^2).
     pub right_foot_acc: Vec<Vec3>,
+    /// Left sole yaw about world z, its rate and acceleration `[yaw, yaw', yaw'']` (rad,
+    /// rad/s, rad/s^2): constant on the ground, the swing's quintic in the air.
+    pub left_foot_yaw: Vec<[f64; 3]>,
+    /// Same, right sole.
+    pub right_foot_yaw: Vec<[f64; 3]>,
+    /// Waist (and trunk) yaw `[yaw, yaw', yaw'']`: the mean of the feet yaws (C2 as they are).
+    pub waist_yaw: Vec<[f64; 3]>,
     /// Filtered ZMP reference `[x, y]` (m).
     pub zmp_ref: Vec<[f64; 2]>,
     /// Support phase.
@@ -198,6 +208,9 @@ impl Clone for Stage1Plan {
             right_foot: _,
             right_foot_vel: _,
             right_foot_acc: _,
+            left_foot_yaw: _,
+            right_foot_yaw: _,
+            waist_yaw: _,
             zmp_ref: _,
             phase: _,
             pivots_x: _,
@@ -227,6 +240,9 @@ impl Clone for Stage1Plan {
             right_foot,
             right_foot_vel,
             right_foot_acc,
+            left_foot_yaw,
+            right_foot_yaw,
+            waist_yaw,
             zmp_ref,
             phase,
             pivots_x,
@@ -260,6 +276,9 @@ impl Stage1Plan {
             right_foot: Vec::with_capacity(samples),
             right_foot_vel: Vec::with_capacity(samples),
             right_foot_acc: Vec::with_capacity(samples),
+            left_foot_yaw: Vec::with_capacity(samples),
+            right_foot_yaw: Vec::with_capacity(samples),
+            waist_yaw: Vec::with_capacity(samples),
             zmp_ref: Vec::with_capacity(samples),
             phase: Vec::with_capacity(samples),
             pivots_x: Vec::with_capacity(s + 3),
@@ -296,6 +315,9 @@ impl Stage1Plan {
         self.right_foot.clear();
         self.right_foot_vel.clear();
         self.right_foot_acc.clear();
+        self.left_foot_yaw.clear();
+        self.right_foot_yaw.clear();
+        self.waist_yaw.clear();
         self.zmp_ref.clear();
         self.phase.clear();
         self.pivots_x.clear();
@@ -365,6 +387,9 @@ impl Stage1Plan {
             right_foot,
             right_foot_vel,
             right_foot_acc,
+            left_foot_yaw,
+            right_foot_yaw,
+            waist_yaw,
             zmp_ref,
             phase,
             zmp_raw

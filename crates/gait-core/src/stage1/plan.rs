@@ -43,6 +43,15 @@ pub(super) struct SupportScratch {
     pub(super) w: f64,
     /// Lateral CoM velocity at the exchange.
     pub(super) v: f64,
+    /// The map from the plan's path coordinates (the walk unrolled along `x`, in which the
+    /// fields above are) to the world while this foot supports: `world = R(yaw) p + shift`,
+    /// with `yaw` the foot's heading (rad, [`super::heading`]).
+    pub(super) yaw: f64,
+    /// The map's translation (m).
+    pub(super) shift: [f64; 2],
+    /// The sole centre in the world (m): the step from the previous support placed by
+    /// [`crate::footprint::world_from_step`] of that support.
+    pub(super) world: [f64; 2],
 }
 
 /// The stage-1 planner: a validated configuration. Immutable and `Sync`; one planner can fill
@@ -152,6 +161,13 @@ impl Planner {
             )?;
             step_check(
                 j,
+                "turn",
+                s.turn,
+                Interval::new(-lim.max_turn, lim.max_turn),
+                " (the robot's max_turn either way: limits.max_turn, or twice its smaller hip-yaw limit)",
+            )?;
+            step_check(
+                j,
                 "width",
                 s.width,
                 Interval::new(lim.min_step_width, lim.max_step_width),
@@ -194,7 +210,8 @@ impl Planner {
         let rest = self.plan_coronal(command, origin, plan)?;
         self.set_duration(n, rest, plan)?;
         self.sagittal_pivots(n, origin, plan);
+        self.headings(command, origin, plan)?;
         self.footsteps(command, origin, plan);
-        Ok(())
+        self.check_soles_apart(command, plan)
     }
 }

@@ -23,6 +23,7 @@
 //! soles on the ground lies in their convex hull.
 
 use super::feet::{foot_at, FootState};
+use super::heading;
 use super::output::{Phase, Stage1Plan};
 use super::plan::Planner;
 use super::PlanError;
@@ -65,6 +66,19 @@ pub fn swing(from: &Vec3, to: &Vec3, height: f64, t0: f64, t1: f64, t: f64) -> (
     vel.z += vz;
     acc.z += az;
     (pos, vel, acc)
+}
+
+/// Yaw, rate and acceleration at `t` of a swing turning from `from` (rad, at `t0`) to `to`
+/// (at `t1`) with the quintic of [`swing`] (C2, at rest at both ends); `from` before `t0`,
+/// `to` after `t1`.
+pub fn swing_yaw(from: f64, to: f64, t0: f64, t1: f64, t: f64) -> [f64; 3] {
+    let turn = to - from;
+    let d = t1 - t0;
+    if turn == 0.0 || !(d > 0.0) {
+        return [if t < t1 { from } else { to }, 0.0, 0.0];
+    }
+    let (p, dp, ddp) = quintic((t - t0) / d);
+    [from + turn * p, turn * dp / d, turn * ddp / (d * d)]
 }
 
 /// Half-width (samples) of the triangular ZMP filter of total width `window` at period `dt`.
@@ -143,6 +157,10 @@ impl Planner {
         let k2 = lipm.time_constant().powi(2);
         let count = (plan.duration / cfg.dt).round() as usize + 1;
         let (mut ix, mut iy) = (0usize, 0usize);
+        let turned = heading::turns(plan);
+        // The support in contact (for the ZMP's map) and the turn window (for the CoM's).
+        let (mut sc, mut sw) = (0usize, 0usize);
+        let first_swing_start = k0 as f64 * cfg.dt;
         // Per side: index of the footstep the foot stands on (same side = same parity).
         let mut foot_idx = [0usize, 1usize];
         for i in k0..count {
@@ -158,21 +176,62 @@ impl Planner {
             let (x, vx, ax) = lipm.sample_about(sx.zmp, sx.position, sx.velocity, t - sx.start);
             let (y, vy, ay) = lipm.sample_about(sy.zmp, sy.position, sy.velocity, t - sy.start);
             plan.t.push(t);
-            plan.com.push(Vec3::new(x, y, cfg.com_height));
-            plan.com_vel.push(Vec3::new(vx, vy, 0.0));
-            plan.com_acc.push(Vec3::new(ax, ay, 0.0));
             // Eq. (12).
-            plan.zmp_raw.push([x - k2 * ax, y - k2 * ay]);
+            let zmp = [x - k2 * ax, y - k2 * ay];
+            if turned {
+                // Path coordinates to the world (`heading`).
+                let sup = &plan.supports;
+                while sc + 1 < sup.len() && sup[sc + 1].exchange <= t {
+                    sc += 1;
+                }
+                while sw + 1 < sup.len() && heading::turn_window(sup, sw + 1).0 <= t {
+                    sw += 1;
+                }
+                let path = ([x, y], [vx, vy], [ax, ay]);
+                let (c, v, a) = if sw == 0 {
+                    heading::turning_map(
+                        (sup[0].yaw, 0.0, 0.0),
+                        [0.0; 2],
+                        heading::to_world(&sup[0], [0.0; 2]),
+                        path,
+                    )
+                } else {
+                    let (yaw, pivot, pivot_world) = heading::window_map(sup, sw, t);
+                    heading::turning_map(yaw, pivot, pivot_world, path)
+                };
+                plan.com.push(Vec3::new(c[0], c[1], cfg.com_height));
+                plan.com_vel.push(Vec3::new(v[0], v[1], 0.0));
+                plan.com_acc.push(Vec3::new(a[0], a[1], 0.0));
+                plan.zmp_raw.push(heading::to_world(&sup[sc], zmp));
+            } else {
+                plan.com.push(Vec3::new(x, y, cfg.com_height));
+                plan.com_vel.push(Vec3::new(vx, vy, 0.0));
+                plan.com_acc.push(Vec3::new(ax, ay, 0.0));
+                plan.zmp_raw.push(zmp);
+            }
 
             // foot_idx[0] follows the first swing foot.
             let h = cfg.swing_height;
-            let (first, first_down) = foot_at(&plan.footsteps, &mut foot_idx[0], t, h, first_swing);
-            let (second, second_down) =
+            let first_swing = (first_swing, first_swing_start);
+            let (first, first_yaw, first_down) =
+                foot_at(&plan.footsteps, &mut foot_idx[0], t, h, first_swing);
+            let (second, second_yaw, second_down) =
                 foot_at(&plan.footsteps, &mut foot_idx[1], t, h, first_swing);
             let (left, right, left_down, right_down) = match plan.footsteps[0].side {
                 Side::Left => (first, second, first_down, second_down),
                 Side::Right => (second, first, second_down, first_down),
             };
+            let (left_yaw, right_yaw) = match plan.footsteps[0].side {
+                Side::Left => (first_yaw, second_yaw),
+                Side::Right => (second_yaw, first_yaw),
+            };
+            plan.left_foot_yaw.push(left_yaw);
+            plan.right_foot_yaw.push(right_yaw);
+            plan.waist_yaw.push([
+                0.5 * (left_yaw[0] + right_yaw[0]),
+                0.5 * (left_yaw[1] + right_yaw[1]),
+                0.5 * (left_yaw[2] + right_yaw[2]),
+            ]);
             plan.left_foot.push(left.0);
             plan.left_foot_vel.push(left.1);
             plan.left_foot_acc.push(left.2);

@@ -50,6 +50,12 @@ impl Footstep {
         PyArray1::from_slice(py, &[p.x, p.y, p.z])
     }
 
+    /// Heading of the sole about world z (rad; the turns accumulate, not wrapped).
+    #[getter]
+    fn yaw(&self) -> f64 {
+        self.inner.yaw
+    }
+
     /// When the foot lands here (s); 0 for the standing feet.
     #[getter]
     fn touchdown(&self) -> f64 {

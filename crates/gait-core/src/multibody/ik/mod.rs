@@ -252,6 +252,11 @@ impl LegChain {
         &self.joints
     }
 
+    /// The limits `(lower, upper)` of joint `k` (0 the hip, rad or m).
+    pub fn limits(&self, k: usize) -> (f64, f64) {
+        (self.lower[k], self.upper[k])
+    }
+
     /// The sole frame's index.
     pub fn sole_frame(&self) -> usize {
         self.sole_frame

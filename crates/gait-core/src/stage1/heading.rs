@@ -1,0 +1,152 @@
+//! The heading of a walk: how the turns of the steps take the plan from its path coordinates
+//! to the world.
+//!
+//! Stage 1 plans the sagittal chain along `x` and the coronal chain along `y` of *path
+//! coordinates*: the walk unrolled so that every step lies along `x` of the previous support
+//! foot (paper 3.2 A and B applied per step, in that foot's frame). Each support `s` has a
+//! map `M_s(p) = R(yaw_s) p + shift_s` to the world, with `yaw_s` the foot's heading: the
+//! foot placed by step `j = s - 1` is at `M_{s-1}` of its path position, and
+//! `yaw_s = yaw_{s-1} + turn_j`, so the step is `length` along the previous foot's heading,
+//! its lateral placement across it, and the new foot turned by `turn` relative to it.
+//! `M_s` is `M_{s-1}` rotated by `turn_j` about that foot (the foot is at the same world
+//! place under both). The capture and closing steps do not turn.
+//!
+//! The world references:
+//! * footsteps: `M_{s-1}` of the path position, heading `yaw_s`;
+//! * ZMP: eq. (12) in path coordinates (the LIPM support point) mapped by the map of the
+//!   support in contact (`M_s` from the exchange onto `s`), so that it stays the same point
+//!   of the same sole; the filter of [`super::references`] runs on the world points, which
+//!   keeps its convex-combination argument;
+//! * CoM: the path CoM mapped by a map that turns continuously: around the exchange onto `s`,
+//!   from the middle of the single support before it to the middle of the one after, the
+//!   map is `M_{s-1}` rotated about foot `s` by `turn_j σ(t)`, `σ` the quintic of the feet
+//!   ([`super::references::quintic`], C2 with zero rate and acceleration at both ends), so
+//!   that the CoM is C2 in the world and its heading turns with the feet.
+//!
+//! A plan without turns (every `turn` 0, a standing start or a support foot of yaw 0) skips
+//! the mapping, so that a straight walk is exactly what it was before turning existed.
+
+use super::origin::Origin;
+use super::output::Stage1Plan;
+use super::plan::{Planner, SupportScratch};
+use super::references::quintic;
+use super::PlanError;
+use crate::command::WalkCommand;
+use crate::footprint::world_from_step;
+
+/// `R(yaw) p` (a rotation about world z).
+pub(super) fn rotate(yaw: f64, p: [f64; 2]) -> [f64; 2] {
+    let (s, c) = yaw.sin_cos();
+    [c * p[0] - s * p[1], s * p[0] + c * p[1]]
+}
+
+/// The map of support `sp` applied to a path point.
+pub(super) fn to_world(sp: &SupportScratch, p: [f64; 2]) -> [f64; 2] {
+    let r = rotate(sp.yaw, p);
+    [r[0] + sp.shift[0], r[1] + sp.shift[1]]
+}
+
+/// A path point, velocity and acceleration mapped to the world by a map turning at the rate
+/// `yaw'` and acceleration `yaw''` about the path point `pivot` (world `pivot_world`):
+/// `c_w = pivot_world + R(yaw) (c - pivot)`, differentiated twice (`J` the quarter turn,
+/// `R' = yaw' J R`).
+pub(super) fn turning_map(
+    (yaw, rate, acc): (f64, f64, f64),
+    pivot: [f64; 2],
+    pivot_world: [f64; 2],
+    (c, v, a): ([f64; 2], [f64; 2], [f64; 2]),
+) -> ([f64; 2], [f64; 2], [f64; 2]) {
+    let j = |p: [f64; 2]| [-p[1], p[0]];
+    let d = rotate(yaw, [c[0] - pivot[0], c[1] - pivot[1]]);
+    let rv = rotate(yaw, v);
+    let ra = rotate(yaw, a);
+    let (jd, jrv) = (j(d), j(rv));
+    let pos = [pivot_world[0] + d[0], pivot_world[1] + d[1]];
+    let vel = [rv[0] + rate * jd[0], rv[1] + rate * jd[1]];
+    let accel = [
+        ra[0] + 2.0 * rate * jrv[0] + acc * jd[0] - rate * rate * d[0],
+        ra[1] + 2.0 * rate * jrv[1] + acc * jd[1] - rate * rate * d[1],
+    ];
+    (pos, vel, accel)
+}
+
+/// The CoM map at time `t` within the turn window of support `s >= 1`: `(yaw, yaw', yaw'')`,
+/// the pivot (foot `s`'s path point) and its world point.
+pub(super) fn window_map(
+    sup: &[SupportScratch],
+    s: usize,
+    t: f64,
+) -> ((f64, f64, f64), [f64; 2], [f64; 2]) {
+    let (prev, cur) = (&sup[s - 1], &sup[s]);
+    let (b0, b1) = turn_window(sup, s);
+    let turn = cur.yaw - prev.yaw;
+    let d = b1 - b0;
+    let yaw = if d > 0.0 {
+        let (q, dq, ddq) = quintic((t - b0) / d);
+        (prev.yaw + turn * q, turn * dq / d, turn * ddq / (d * d))
+    } else if t >= b1 {
+        (cur.yaw, 0.0, 0.0)
+    } else {
+        (prev.yaw, 0.0, 0.0)
+    };
+    let pivot = [cur.x, cur.y];
+    (yaw, pivot, to_world(cur, pivot))
+}
+
+/// The turn window of support `s >= 1` (s): from the middle of the single support before the
+/// exchange onto `s` to the middle of the one after (windows of consecutive supports abut).
+pub(super) fn turn_window(sup: &[SupportScratch], s: usize) -> (f64, f64) {
+    let e = sup[s].exchange;
+    (e - 0.5 * sup[s - 1].t_ss, e + 0.5 * sup[s].t_ss)
+}
+
+impl Planner {
+    /// The heading and map of every support (module docs), from support 0's: the identity
+    /// from standing or from a support foot of yaw 0.
+    ///
+    /// # Errors
+    /// [`PlanError::TurnedOrigin`] for a regeneration whose support or swing foot is turned
+    /// (yaw not 0): not planned yet.
+    pub(super) fn headings(
+        &self,
+        command: &WalkCommand,
+        origin: Origin<'_>,
+        plan: &mut Stage1Plan,
+    ) -> Result<(), PlanError> {
+        if let Origin::Moving { state, .. } = origin {
+            for yaw in [state.support.yaw, state.swing_origin.yaw] {
+                if yaw != 0.0 {
+                    return Err(PlanError::TurnedOrigin { yaw });
+                }
+            }
+        }
+        let n = command.steps.len();
+        let sup = &mut plan.supports;
+        sup[0].yaw = 0.0;
+        sup[0].shift = [0.0; 2];
+        sup[0].world = [sup[0].x, sup[0].y];
+        for s in 1..sup.len() {
+            let turn = if s <= n {
+                command.steps[s - 1].turn
+            } else {
+                0.0
+            };
+            let prev = sup[s - 1];
+            let p = [sup[s].x, sup[s].y];
+            // The step in the previous support foot's frame, placed in the world.
+            let step = nalgebra::Point3::new(p[0] - prev.x, p[1] - prev.y, 0.0);
+            let world = world_from_step(prev.world[0], prev.world[1], prev.yaw) * step;
+            let yaw = prev.yaw + turn;
+            let r = rotate(yaw, p);
+            sup[s].yaw = yaw;
+            sup[s].world = [world.x, world.y];
+            sup[s].shift = [world.x - r[0], world.y - r[1]];
+        }
+        Ok(())
+    }
+}
+
+/// Whether any support of the plan is turned (else the path coordinates are the world's).
+pub(super) fn turns(plan: &Stage1Plan) -> bool {
+    plan.supports.iter().any(|sp| sp.yaw != 0.0)
+}

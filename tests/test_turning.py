@@ -1,0 +1,152 @@
+"""Omnidirectional walking (issue 14) against Pinocchio and MuJoCo.
+
+For every bundled turning scenario on gaitbot:
+
+* Pinocchio's forward kinematics of the sole frames from the pattern's ``q`` follows the planned
+  feet (position and yaw, 1e-6: the IK solves the sole poses to round-off), the soles stay flat,
+  and a sole on the ground neither slides nor turns;
+* Pinocchio's ZMP recomputed from ``q, v, a`` (Newton-Euler of the whole robot through
+  ``computeCentroidalMomentumTimeVariation``, as in ``test_multibody_pinocchio.py``) is within
+  1.2 mm of the reference at every sample outside the 0.2 s after a join (the filter's
+  tolerance is 1 mm; the printed figures say by how much each scenario meets it);
+* every joint stays within its URDF limits;
+* ``gait.sim``'s ideal playback in MuJoCo (joints driven exactly) does not fall and its CoP
+  follows the reference within 1 mm RMS away from contact changes.
+
+The planning checks (no overlap, the circle's closure, the join's C2) are the core's
+(``crates/gait-core/tests/turning.rs``).
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin  # type: ignore[import-untyped]
+import pytest
+
+import gait
+
+ROOT = Path(__file__).resolve().parent.parent
+URDF = ROOT / "models" / "gaitbot.urdf"
+TURNING = ["turn_in_place", "circle", "side_step", "walk_and_turn", "regen_turn"]
+
+
+@pytest.fixture(scope="module")
+def model() -> pin.Model:
+    return pin.buildModelFromUrdf(str(URDF), pin.JointModelFreeFlyer())
+
+
+@pytest.fixture(scope="module")
+def patterns() -> dict:
+    generator = gait.Generator(gait.Robot.load("gaitbot"))
+    return {name: gait.Scenario.load(name).run(generator) for name in TURNING}
+
+
+def _cases(patterns: dict):
+    for name, runs in patterns.items():
+        for label, p in runs.items():
+            yield f"{name}/{label}", p
+
+
+def _yaw(rotation: np.ndarray) -> float:
+    return math.atan2(rotation[1, 0], rotation[0, 0])
+
+
+def _wrap(angle: np.ndarray) -> np.ndarray:
+    return (angle + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def test_the_turning_scenarios_are_bundled() -> None:
+    assert set(TURNING) <= set(gait.Scenario.bundled())
+    circle = gait.Scenario.load("circle").command
+    assert len(circle) == 36 and all(s.turn == pytest.approx(math.pi / 18) for s in circle.steps)
+
+
+def test_pinocchio_fk_of_the_soles_follows_the_planned_feet(patterns, model) -> None:
+    data = model.createData()
+    frames = [model.getFrameId(name) for name in ("l_sole", "r_sole")]
+    for case, p in _cases(patterns):
+        feet = (p.left_foot, p.right_foot)
+        yaws = (p.left_foot_yaw[:, 0], p.right_foot_yaw[:, 0])
+        pos_err = yaw_err = tilt = 0.0
+        for k in range(len(p)):
+            pin.framesForwardKinematics(model, data, p.q[k])
+            for side, frame in enumerate(frames):
+                placement = data.oMf[frame]
+                pos_err = max(pos_err, float(np.abs(placement.translation - feet[side][k]).max()))
+                yaw_err = max(yaw_err, abs(float(_wrap(_yaw(placement.rotation) - yaws[side][k]))))
+                tilt = max(tilt, 1.0 - float(placement.rotation[2, 2]))
+        print(f"{case}: sole FK vs plan {pos_err:.1e} m, {yaw_err:.1e} rad, tilt {tilt:.1e}")
+        assert pos_err < 1e-6 and yaw_err < 1e-6 and tilt < 1e-9, case
+        # A foot on the ground stays on its footstep: position and yaw.
+        t = p.t
+        for f in p.footsteps:
+            side = 0 if f.side == "left" else 1
+            on = (t >= f.touchdown) & (t <= f.liftoff)
+            assert np.abs(feet[side][on] - f.position).max() < 1e-12
+            assert np.abs(yaws[side][on] - f.yaw).max() < 1e-12
+
+
+def test_pinocchio_zmp_from_q_v_a_follows_the_reference(patterns, model) -> None:
+    data = model.createData()
+    mass = pin.computeTotalMass(model)
+    g = model.gravity.linear
+    for case, p in _cases(patterns):
+        zmp = np.empty((len(p), 2))
+        for k in range(len(p)):
+            pin.computeCentroidalMomentumTimeVariation(model, data, p.q[k], p.v[k], p.a[k])
+            c = data.com[0]
+            dhg = data.dhg.vector
+            f = dhg[:3] - mass * g
+            n_o = dhg[3:] + np.cross(c, f)
+            zmp[k] = (-n_o[1] / f[2], n_o[0] / f[2])
+        keep = np.ones(len(p), dtype=bool)
+        if p.connection is not None:
+            keep &= ~((p.t >= p.connection.time) & (p.t < p.connection.time + 0.2))
+        err = np.linalg.norm(zmp - p.zmp_reference, axis=1)[keep]
+        # Our multibody ZMP is Pinocchio's (test_multibody_pinocchio.py) on these states too.
+        assert np.abs(zmp - p.zmp_multibody).max() < 1e-6, case
+        print(f"{case}: Pinocchio ZMP vs reference max {1e3 * err.max():.3f} mm, "
+              f"rms {1e3 * np.sqrt(np.mean(err ** 2)):.3f} mm")
+        assert err.max() < 1.2e-3, case
+
+
+def test_joints_stay_within_their_urdf_limits(patterns, model) -> None:
+    lo, hi = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
+    for case, p in _cases(patterns):
+        q = p.q[:, 7:]
+        assert np.all(q >= lo - 1e-9) and np.all(q <= hi + 1e-9), case
+        # The hips turn: the turning walks use the hip-yaw joints.
+        if p.footsteps[-1].yaw != 0.0:
+            assert np.abs(q[:, 0]).max() > 0.02, case
+
+
+def test_pattern_orientations(patterns) -> None:
+    """The waist yaw is the base's (q's quaternion, x y z w) and the mean of the feet yaws."""
+    p = patterns["walk_and_turn"]["base"]
+    quat = p.q[:, 3:7]
+    base_yaw = 2.0 * np.arctan2(quat[:, 2], quat[:, 3])
+    assert np.abs(quat[:, :2]).max() < 1e-12
+    assert np.abs(_wrap(base_yaw - p.waist_yaw[:, 0])).max() < 1e-12
+    assert np.abs(p.waist_yaw - 0.5 * (p.left_foot_yaw + p.right_foot_yaw)).max() < 1e-15
+    assert p.footsteps[-1].yaw == pytest.approx(math.pi / 4)
+    for a in (p.left_foot_yaw, p.right_foot_yaw, p.waist_yaw):
+        assert a.shape == (len(p), 3) and not a.flags.writeable
+
+
+@pytest.mark.parametrize("name", TURNING)
+def test_ideal_playback_in_mujoco(patterns, name) -> None:
+    pytest.importorskip("mujoco")
+    from gait import sim
+
+    with (ROOT / "models" / "gaitbot.toml").open("rb") as f:
+        desc = tomllib.load(f)
+    p = list(patterns[name].values())[-1]
+    res = sim.simulate(p, urdf_path=URDF, description=desc, mode="ideal")
+    away = res.errors["reference"]["away"]
+    print(f"{name}: MuJoCo ideal playback CoP vs reference {1e3 * away['rms']:.3f} mm RMS away "
+          f"from contact changes; fell: {res.fell}")
+    assert not res.fell
+    assert away["rms"] < 1e-3, res.summary()
