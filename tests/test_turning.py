@@ -150,3 +150,62 @@ def test_ideal_playback_in_mujoco(patterns, name) -> None:
           f"from contact changes; fell: {res.fell}")
     assert not res.fell
     assert away["rms"] < 1e-3, res.summary()
+
+
+def test_plots_draw_rotated_footprints(patterns) -> None:
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.patches import Rectangle
+
+    from gait import plot as gait_plot
+
+    p = patterns["walk_and_turn"]["base"]
+    fig = gait_plot.overview(p)
+    angles = sorted({round(r.get_angle(), 9) for ax in fig.axes for r in ax.patches
+                     if isinstance(r, Rectangle)})
+    want = sorted({round(math.degrees(f.yaw), 9) for f in p.footsteps})
+    assert want[-1] == pytest.approx(45.0) and set(want) <= set(angles), (want, angles)
+
+
+def test_mcap_footprints_and_support_polygon_turn(patterns, tmp_path) -> None:
+    import json
+    from collections import defaultdict
+
+    from mcap import reader as mcap_reader  # type: ignore[import-untyped]
+
+    p = patterns["turn_in_place"]["base"]
+    path = tmp_path / "turn.mcap"
+    p.save_mcap(path)
+    scenes = defaultdict(list)
+    with open(path, "rb") as f:
+        for _, channel, message in mcap_reader.make_reader(f).iter_messages(topics=["/scene"]):
+            scenes[channel.topic].append(json.loads(message.data))
+    k = len(p) - 1
+    entities = {e["id"]: e for e in scenes["/scene"][k]["entities"]}
+    for cube, f in zip(entities["footprints"]["cubes"], p.footsteps):
+        o = cube["pose"]["orientation"]
+        assert abs(o["x"]) < 1e-15 and abs(o["y"]) < 1e-15
+        assert 2.0 * math.atan2(o["z"], o["w"]) == pytest.approx(f.yaw, abs=1e-12)
+    # At the end both feet stand at 90 degrees: the polygon's edges are turned too.
+    pts = np.array([[q["x"], q["y"]] for q in entities["support_polygon"]["lines"][0]["points"]])
+    length, width = p.sole_size
+    assert np.ptp(pts[:, 1]) == pytest.approx(length, abs=1e-9)
+
+
+def test_bad_turning_commands_are_parameter_errors() -> None:
+    generator = gait.Generator(gait.Robot.load("gaitbot"))
+
+    def walk(turn: float, width: float = 0.19, steps: int = 4) -> gait.WalkCommand:
+        step = gait.Step(length=0.02, width=width, apex_velocity=0.018, turn=turn)
+        return gait.WalkCommand([step] * steps, first_swing="left")
+
+    with pytest.raises(gait.ParameterError, match=r"step 0: turn = 1.3 is invalid: expected a number in \[-1.2, 1.2\]"):
+        generator.generate(walk(1.3))
+    with pytest.raises(gait.ParameterError, match=r"step 0: the swing sole where it lands overlaps the stance sole by"):
+        generator.generate(walk(-1.0, width=0.14, steps=1))
+    with pytest.raises(gait.ParameterError, match="turn = nan is not finite"):
+        gait.Step(length=0.02, width=0.19, apex_velocity=0.018, turn=float("nan"))
+    with pytest.raises(gait.ParameterError, match="length = -0.1 and apex_velocity = 0.018 contradict"):
+        gait.Step(length=-0.1, width=0.19, apex_velocity=0.018, turn=0.1)

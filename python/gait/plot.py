@@ -6,6 +6,7 @@ Every function takes a :class:`gait.Pattern` (or several), returns the matplotli
 """
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -162,6 +163,7 @@ def _draw_top(ax: Any, pat: "Pattern", colour: str, prefix: str, first: bool) ->
         ax.add_patch(
             Rectangle(
                 (x - length / 2, y - width / 2), length, width,
+                angle=math.degrees(float(getattr(step, "yaw", 0.0))), rotation_point="center",
                 facecolor=c, edgecolor=c, alpha=0.16, lw=1.0,
                 label=(f"{step.side} footprint" if first and i < 2 else None),
             )
@@ -283,17 +285,20 @@ def _footprint(ax: Any, step: Any, length: float, width: float, *, colour: str, 
     from matplotlib.patches import Rectangle
 
     x, y = float(step.position[0]), float(step.position[1])
+    # The sole turned by the footstep's yaw about its centre.
+    angle = math.degrees(float(getattr(step, "yaw", 0.0)))
     ax.add_patch(
         Rectangle(
             (x - length / 2, y - width / 2), length, width,
+            angle=angle, rotation_point="center",
             facecolor=colour if fill else "none", edgecolor=colour,
             alpha=0.22 if fill else 0.95, lw=1.0 if fill else 1.4, ls=ls, label=label,
         )
     )
     if fill:  # a crisp outline over the translucent fill
         ax.add_patch(
-            Rectangle((x - length / 2, y - width / 2), length, width, facecolor="none",
-                      edgecolor=colour, lw=0.8, ls=ls)
+            Rectangle((x - length / 2, y - width / 2), length, width, angle=angle,
+                      rotation_point="center", facecolor="none", edgecolor=colour, lw=0.8, ls=ls)
         )
 
 

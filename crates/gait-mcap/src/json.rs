@@ -23,6 +23,12 @@ pub(crate) fn pose(x: f64, y: f64, z: f64) -> Value {
     json!({ "position": point3(x, y, z), "orientation": quaternion(&UnitQuaternion::identity()) })
 }
 
+/// A pose at `(x, y, z)` turned by `yaw` (rad) about world z.
+pub(crate) fn pose_yawed(x: f64, y: f64, z: f64, yaw: f64) -> Value {
+    let q = UnitQuaternion::from_euler_angles(0.0, 0.0, yaw);
+    json!({ "position": point3(x, y, z), "orientation": quaternion(&q) })
+}
+
 pub(crate) fn color(r: f64, g: f64, b: f64, a: f64) -> Value {
     json!({ "r": r, "g": g, "b": b, "a": a })
 }

@@ -7,7 +7,7 @@ use gait_core::robot::Robot;
 use gait_core::stage1::Side;
 use serde_json::{json, Value};
 
-use crate::json::{color, point3, pose};
+use crate::json::{color, point3, pose, pose_yawed};
 use crate::WORLD_FRAME;
 
 /// The markers of the `/scene` topic.
@@ -32,7 +32,7 @@ impl Scene {
                     Side::Right => color(0.9, 0.3, 0.25, 0.45),
                 };
                 json!({
-                    "pose": pose(f.position.x, f.position.y, f.position.z + 0.5 * SOLE_THICKNESS),
+                    "pose": pose_yawed(f.position.x, f.position.y, f.position.z + 0.5 * SOLE_THICKNESS, f.yaw),
                     "size": point3(sole.length, sole.width, SOLE_THICKNESS),
                     "color": c,
                 })
@@ -60,11 +60,16 @@ impl Scene {
 
     /// The `foxglove.SceneUpdate` message of sample `k`.
     pub(crate) fn update(&self, pattern: &Pattern, k: usize, stamp: &Value) -> Value {
+        let sole_pose = |p: &gait_core::math::Vec3, yaw: &[f64; 3]| SolePose {
+            x: p.x,
+            y: p.y,
+            yaw: yaw[0],
+        };
         let support = support_polygon(
             &self.sole,
             pattern.phase()[k],
-            &SolePose::at(&pattern.left_foot()[k]),
-            &SolePose::at(&pattern.right_foot()[k]),
+            &sole_pose(&pattern.left_foot()[k], &pattern.left_foot_yaw()[k]),
+            &sole_pose(&pattern.right_foot()[k], &pattern.right_foot_yaw()[k]),
         );
         let points: Vec<Value> = support
             .vertices()
