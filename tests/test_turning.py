@@ -134,6 +134,12 @@ def test_pattern_orientations(patterns) -> None:
     assert p.footsteps[-1].yaw == pytest.approx(math.pi / 4)
     for a in (p.left_foot_yaw, p.right_foot_yaw, p.waist_yaw):
         assert a.shape == (len(p), 3) and not a.flags.writeable
+    # Quaternions x y z w: the waist's is the base's in q; the feet's turn the sole frames.
+    np.testing.assert_allclose(p.waist_orientation, quat, atol=1e-12)
+    for o, yaw in ((p.left_foot_orientation, p.left_foot_yaw), (p.right_foot_orientation, p.right_foot_yaw)):
+        assert o.shape == (len(p), 4)
+        np.testing.assert_allclose(np.linalg.norm(o, axis=1), 1.0, atol=1e-15)
+        np.testing.assert_allclose(2.0 * np.arctan2(o[:, 2], o[:, 3]), yaw[:, 0], atol=1e-12)
 
 
 @pytest.mark.parametrize("name", TURNING)

@@ -448,6 +448,15 @@ class Pattern:
     def right_foot_yaw(self) -> _F64:
         """Right sole yaw, rate, acceleration ``(N, 3)``."""
     @property
+    def left_foot_orientation(self) -> _F64:
+        """Left sole orientation ``(N, 4)``, unit quaternions ``x y z w`` (a new array per call)."""
+    @property
+    def right_foot_orientation(self) -> _F64:
+        """Right sole orientation ``(N, 4)``, ``x y z w``."""
+    @property
+    def waist_orientation(self) -> _F64:
+        """Waist orientation ``(N, 4)``, ``x y z w``: the base's quaternion of ``q``."""
+    @property
     def waist_yaw(self) -> _F64:
         """Waist (and trunk) yaw, rate, acceleration ``(N, 3)``: the mean of the feet yaws."""
     @property

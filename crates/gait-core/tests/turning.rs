@@ -279,3 +279,29 @@ fn bad_turns_are_typed_errors() {
     let e = g.generate(&turning(4, 0.2, 0.19).into()).unwrap_err();
     assert!(e.to_string().contains("[-0.1, 0.1]"), "{e}");
 }
+
+/// A regeneration from a turned support foot is not planned yet: a typed refusal naming the
+/// yaw, not a wrong walk (walk_and_turn stands at 45 degrees after its step 9).
+#[test]
+fn regenerating_from_a_turned_foot_is_refused() {
+    let g = generator(GeneratorConfig::default());
+    let base = &run("walk_and_turn")[0].1;
+    let at = gait_core::regen::Connection::BeforeTouchdown {
+        step: 11,
+        seconds: 0.14,
+    };
+    let cp = g.connection_point(base, at).expect("connection");
+    let command = WalkCommand {
+        first_swing: cp.swing,
+        ..WalkCommand::uniform(3, 0.15, 0.19, 0.082)
+    };
+    let e = g.regenerate(base, at, &command.into()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::Regen(gait_core::regen::RegenError::Plan(PlanError::TurnedOrigin { yaw }))
+                if (yaw - std::f64::consts::FRAC_PI_4).abs() < 1e-12
+        ),
+        "{e:?}"
+    );
+}

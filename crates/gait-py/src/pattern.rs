@@ -54,6 +54,22 @@ const FIELDS: usize = 20;
 /// The numpy arrays of one contents, made on first access, so that `p.q is p.q`.
 type Arrays = [Option<Py<PyAny>>; FIELDS];
 
+/// The unit quaternions `(N, 4)`, `x y z w`, of yaws `[yaw, yaw', yaw'']` about world z.
+fn yaw_quaternions<'py>(py: Python<'py>, yaws: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>> {
+    use numpy::PyArrayMethods;
+    let flat: Vec<f64> = yaws
+        .iter()
+        .flat_map(|y| {
+            let (s, c) = (0.5 * y[0]).sin_cos();
+            [0.0, 0.0, s, c]
+        })
+        .collect();
+    let n = yaws.len();
+    numpy::PyArray1::from_vec(py, flat)
+        .reshape([n, 4])
+        .map(|a| a.into_any())
+}
+
 fn phase_name(p: Phase) -> &'static str {
     match p {
         Phase::LeftSupport => "left",
@@ -401,6 +417,28 @@ impl Pattern {
             })?
             .into_any())
         })
+    }
+
+    /// Left sole orientation, unit quaternions `(N, 4)` in `x y z w` order like the base's in
+    /// `q` (a yaw about world z: `(0, 0, sin(yaw / 2), cos(yaw / 2))`); a new array per call.
+    #[getter]
+    fn left_foot_orientation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let core = self.core("Pattern.left_foot_orientation")?;
+        yaw_quaternions(py, core.left_foot_yaw())
+    }
+
+    /// Right sole orientation `(N, 4)`, `x y z w`.
+    #[getter]
+    fn right_foot_orientation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let core = self.core("Pattern.right_foot_orientation")?;
+        yaw_quaternions(py, core.right_foot_yaw())
+    }
+
+    /// Waist orientation `(N, 4)`, `x y z w`: the base's quaternion of `q`.
+    #[getter]
+    fn waist_orientation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let core = self.core("Pattern.waist_orientation")?;
+        yaw_quaternions(py, core.waist_yaw())
     }
 
     /// The footsteps, the two standing feet first.

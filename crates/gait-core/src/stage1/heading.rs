@@ -113,13 +113,7 @@ impl Planner {
         origin: Origin<'_>,
         plan: &mut Stage1Plan,
     ) -> Result<(), PlanError> {
-        if let Origin::Moving { state, .. } = origin {
-            for yaw in [state.support.yaw, state.swing_origin.yaw] {
-                if yaw != 0.0 {
-                    return Err(PlanError::TurnedOrigin { yaw });
-                }
-            }
-        }
+        check_origin(origin)?;
         let n = command.steps.len();
         let sup = &mut plan.supports;
         sup[0].yaw = 0.0;
@@ -144,6 +138,19 @@ impl Planner {
         }
         Ok(())
     }
+}
+
+/// [`PlanError::TurnedOrigin`] for a regeneration from a turned support or swing foot, whose
+/// state (in world coordinates) the path coordinates would have to be turned with.
+pub(super) fn check_origin(origin: Origin<'_>) -> Result<(), PlanError> {
+    if let Origin::Moving { state, .. } = origin {
+        for yaw in [state.support.yaw, state.swing_origin.yaw] {
+            if yaw != 0.0 {
+                return Err(PlanError::TurnedOrigin { yaw });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Whether any support of the plan is turned (else the path coordinates are the world's).

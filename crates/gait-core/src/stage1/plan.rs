@@ -206,6 +206,7 @@ impl Planner {
         plan: &mut Stage1Plan,
     ) -> Result<(), PlanError> {
         let n = command.steps.len();
+        super::heading::check_origin(origin)?;
         self.plan_sagittal(command, origin, plan)?;
         let rest = self.plan_coronal(command, origin, plan)?;
         self.set_duration(n, rest, plan)?;
