@@ -43,6 +43,15 @@ pub(super) struct SupportScratch {
     pub(super) w: f64,
     /// Lateral CoM velocity at the exchange.
     pub(super) v: f64,
+    /// The map from the plan's path coordinates (the walk unrolled along `x`, in which the
+    /// fields above are) to the world while this foot supports: `world = R(yaw) p + shift`,
+    /// with `yaw` the foot's heading (rad, [`super::heading`]).
+    pub(super) yaw: f64,
+    /// The map's translation (m).
+    pub(super) shift: [f64; 2],
+    /// The sole centre in the world (m): the step from the previous support placed by
+    /// [`crate::footprint::world_from_step`] of that support.
+    pub(super) world: [f64; 2],
 }
 
 /// The stage-1 planner: a validated configuration. Immutable and `Sync`; one planner can fill
@@ -147,8 +156,15 @@ impl Planner {
                 j,
                 "length",
                 s.length,
-                Interval::new(0.0, lim.max_stride),
-                " (0 to the robot's max_stride)",
+                Interval::new(-lim.max_stride, lim.max_stride),
+                " (the robot's max_stride either way)",
+            )?;
+            step_check(
+                j,
+                "turn",
+                s.turn,
+                Interval::new(-lim.max_turn, lim.max_turn),
+                " (the robot's max_turn either way: limits.max_turn, or twice its smaller hip-yaw limit)",
             )?;
             step_check(
                 j,
@@ -190,11 +206,13 @@ impl Planner {
         plan: &mut Stage1Plan,
     ) -> Result<(), PlanError> {
         let n = command.steps.len();
+        super::heading::check_origin(origin)?;
         self.plan_sagittal(command, origin, plan)?;
         let rest = self.plan_coronal(command, origin, plan)?;
         self.set_duration(n, rest, plan)?;
         self.sagittal_pivots(n, origin, plan);
+        self.headings(command, origin, plan)?;
         self.footsteps(command, origin, plan);
-        Ok(())
+        self.check_soles_apart(command, plan)
     }
 }
