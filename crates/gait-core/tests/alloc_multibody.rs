@@ -13,8 +13,9 @@ use counting_alloc::allocations as count;
 use gait_core::math::Iso3;
 use gait_core::multibody::{
     center_of_mass, centroidal_momentum, centroidal_momentum_rate, forward_kinematics,
-    forward_kinematics_motion, frame_placement, frame_placements, multibody_zmp, whole_body_state,
-    whole_body_trajectory, BodyReference, Side, WholeBodyData, WholeBodyReference,
+    forward_kinematics_motion, frame_placement, frame_placements, inverse_dynamics, multibody_zmp,
+    whole_body_state, whole_body_trajectory, BodyReference, Side, Soles, Support, WholeBodyData,
+    WholeBodyReference,
 };
 use gait_core::robot::Robot;
 
@@ -78,6 +79,16 @@ fn multibody_hot_paths_do_not_allocate() {
         assert_eq!((n, r), (0, Ok(())), "centroidal_momentum_rate");
         let (n, r) = count(|| multibody_zmp(model, d, &q, &v, &a).map(|_| ()));
         assert_eq!((n, r), (0, Ok(())), "multibody_zmp");
+        let soles = Soles {
+            frames: [sole, robot.right_sole_frame()],
+            length: 0.2,
+            width: 0.1,
+        };
+        for support in [Support::Left, Support::Right, Support::Double] {
+            let (n, r) =
+                count(|| inverse_dynamics(model, d, &q, &v, &a, &soles, support).map(|_| ()));
+            assert_eq!((n, r), (0, Ok(())), "inverse_dynamics {support:?}");
+        }
         // Errors are Copy: refusing bad input allocates nothing either.
         let (n, r) = count(|| multibody_zmp(model, d, &q[1..], &v, &a).is_err());
         assert_eq!((n, r), (0, true), "multibody_zmp error");

@@ -27,6 +27,7 @@
 //! single point mass at height `z` with `z'' = 0` this is the cart-table ZMP
 //! `p_x = x - (z / g) x''` (Kajita 2003, eq. 3).
 
+use super::contact::Wrench;
 use super::data::Data;
 use super::kinematics::{check_configuration, check_vector, motions};
 use super::model::Model;
@@ -78,23 +79,24 @@ pub struct Zmp {
 
 /// Sums of the bodies' contributions, world frame about the world origin.
 #[derive(Debug, Clone, Copy)]
-struct Totals {
+pub(crate) struct Totals {
     /// `sum m_i c_i` (kg m).
-    mass_com: Vec3,
+    pub(crate) mass_com: Vec3,
     /// `P` (kg m/s).
     momentum: Vec3,
     /// `L_O` (kg m^2/s).
     angular_momentum: Vec3,
     /// `dP/dt` (N).
-    momentum_rate: Vec3,
+    pub(crate) momentum_rate: Vec3,
     /// `dL_O/dt` (N m).
-    angular_momentum_rate: Vec3,
+    pub(crate) angular_momentum_rate: Vec3,
 }
 
 /// Runs the forward pass and sums the bodies' momentum rates (and, with `MOMENTUM`, their
-/// momenta). Inputs are checked here.
+/// momenta; with `STORE`, each body's rate in world axes about the world origin in
+/// `Data::body_rate`, for [`super::inverse_dynamics`]). Inputs are checked here.
 #[inline]
-fn totals<const MOMENTUM: bool>(
+pub(crate) fn totals<const MOMENTUM: bool, const STORE: bool>(
     model: &Model,
     data: &mut Data,
     q: &[f64],
@@ -133,8 +135,15 @@ fn totals<const MOMENTUM: bool>(
         let r = world_from_body.rotation.matrix();
         let p = world_from_body.translation.vector;
         let f_world = r * f_lin;
+        let moment_world = r * f_ang + p.cross(&f_world);
         t.momentum_rate += f_world;
-        t.angular_momentum_rate += r * f_ang + p.cross(&f_world);
+        t.angular_momentum_rate += moment_world;
+        if STORE {
+            data.body_rate[i] = Wrench {
+                force: f_world,
+                moment: moment_world,
+            };
+        }
         t.mass_com += (p + r * c) * m;
         if MOMENTUM {
             let h_world = r * h_lin;
@@ -215,7 +224,7 @@ pub fn center_of_mass<'d>(
     v: &[f64],
     a: &[f64],
 ) -> Result<&'d Com, MultibodyError> {
-    let t = totals::<true>(model, data, q, v, a)?;
+    let t = totals::<true, false>(model, data, q, v, a)?;
     store_centroidal(data, &t, &[("q", q), ("v", v), ("a", a)])?;
     Ok(&data.com)
 }
@@ -231,7 +240,7 @@ pub fn centroidal_momentum<'d>(
     check_vector("v", v, model.nv())?;
     // Accelerations zero: a zero-length slice would fail the size check, so run the pass with
     // `v` as `a` and discard the rate; the momentum does not depend on `a`.
-    let t = totals::<true>(model, data, q, v, v)?;
+    let t = totals::<true, false>(model, data, q, v, v)?;
     store_centroidal(data, &t, &[("q", q), ("v", v)])?;
     data.centroidal.rate = Momentum::default();
     Ok(&data.centroidal.momentum)
@@ -246,7 +255,7 @@ pub fn centroidal_momentum_rate<'d>(
     v: &[f64],
     a: &[f64],
 ) -> Result<&'d Centroidal, MultibodyError> {
-    let t = totals::<true>(model, data, q, v, a)?;
+    let t = totals::<true, false>(model, data, q, v, a)?;
     store_centroidal(data, &t, &[("q", q), ("v", v), ("a", a)])?;
     Ok(&data.centroidal)
 }
@@ -263,7 +272,7 @@ pub fn multibody_zmp<'d>(
     v: &[f64],
     a: &[f64],
 ) -> Result<&'d Zmp, MultibodyError> {
-    let t = totals::<false>(model, data, q, v, a)?;
+    let t = totals::<false, false>(model, data, q, v, a)?;
     let com = t.mass_com / data.mass;
     data.com.position = com;
     let zmp = zmp_from_momentum_rate(

@@ -1,6 +1,7 @@
 //! [`Data`]: every buffer the multibody algorithms write, sized once from a [`Model`].
 
 use super::centroidal::{Centroidal, Com, Momentum, Zmp};
+use super::contact::{ContactWrenches, Wrench};
 use super::kinematics::{FastJoint, Motion};
 use super::{Model, Pose3};
 use crate::math::Vec3;
@@ -34,6 +35,13 @@ pub struct Data {
     pub(crate) body_from_frame: Vec<Pose3>,
     /// Each body's joint classified for the forward pass's fast path.
     pub(crate) fast_joints: Vec<FastJoint>,
+    /// Inverse dynamics: each body's momentum rate (world axes, about the world origin), then
+    /// in the backward pass the wrench its joint transmits.
+    pub(crate) body_rate: Vec<Wrench>,
+    /// Inverse dynamics: the joint torques.
+    pub(crate) tau: Vec<f64>,
+    /// Inverse dynamics: the total contact wrench and its split between the soles.
+    pub(crate) contact: ContactWrenches,
 }
 
 impl Data {
@@ -78,6 +86,9 @@ impl Data {
             mass: model.mass(),
             parent_from_joint,
             fast_joints,
+            body_rate: vec![Wrench::default(); nb],
+            tau: vec![0.0; model.njoints()],
+            contact: ContactWrenches::default(),
             body_from_frame: model
                 .frames
                 .iter()
@@ -125,6 +136,16 @@ impl Data {
     /// The last multibody ZMP.
     pub fn zmp(&self) -> &Zmp {
         &self.zmp
+    }
+
+    /// Joint torques from the last [`super::inverse_dynamics`].
+    pub fn tau(&self) -> &[f64] {
+        &self.tau
+    }
+
+    /// Contact wrenches from the last [`super::inverse_dynamics`].
+    pub fn contact(&self) -> &ContactWrenches {
+        &self.contact
     }
 
     /// Whether this data was sized for `model` (used by debug assertions).

@@ -12,6 +12,7 @@
 //! | [`center_of_mass`] | CoM position, velocity, acceleration |
 //! | [`centroidal_momentum`], [`centroidal_momentum_rate`] | momentum about the CoM and its rate |
 //! | [`multibody_zmp`] | the ZMP on the ground plane `z = 0` from the total contact wrench |
+//! | [`inverse_dynamics`] | joint torques and sole wrenches of a state in contact (RNEA) |
 //! | [`ReducedModel::new`] | a model with joints locked and their bodies merged |
 //!
 //! [`LegChain`] solves the six-joint leg inverse kinematics and [`WholeBody`] turns waist and
@@ -29,11 +30,14 @@
 //! ## Limitations
 //! Revolute and prismatic joints only (besides the free-flyer). Contacts are not modelled: the
 //! ZMP is that of the total external wrench needed to produce the given motion, assumed to act
-//! on the ground plane `z = 0`.
+//! on the ground plane `z = 0`; [`inverse_dynamics`] splits that wrench between the two soles
+//! by a rule ([`contact`]), not by a contact model.
 
 pub mod centroidal;
+pub mod contact;
 pub mod data;
 pub mod ik;
+pub mod inverse_dynamics;
 pub mod kinematics;
 mod leg_dynamics;
 pub mod model;
@@ -44,8 +48,12 @@ pub use centroidal::{
     center_of_mass, centroidal_momentum, centroidal_momentum_rate, multibody_zmp,
     zmp_from_momentum_rate, Centroidal, Com, Momentum, Zmp,
 };
+pub use contact::{
+    cop_margin, split_contact_wrench, ContactWrenches, FootWrench, Soles, Support, Wrench,
+};
 pub use data::Data;
 pub use ik::{IkError, JointName, LegChain, Side};
+pub use inverse_dynamics::{inverse_dynamics, InverseDynamics};
 pub use kinematics::{
     forward_kinematics, forward_kinematics_motion, frame_placement, frame_placements, BodyMotions,
     Motion,
