@@ -33,6 +33,7 @@ __all__ = [
     "Pattern",
     "Footstep",
     "PassStats",
+    "EffortExcess",
     "Connection",
     "ConnectionPoint",
     "Scenario",
@@ -369,6 +370,36 @@ class PassStats:
     def rms_error(self) -> float: ...
 
 @final
+class EffortExcess:
+    """A joint whose torque exceeds its URDF effort limit somewhere in a pattern."""
+
+    @property
+    def joint(self) -> int:
+        """Index in ``Pattern.joint_names`` (a column of ``Pattern.tau``)."""
+    @property
+    def joint_name(self) -> str: ...
+    @property
+    def peak_sample(self) -> int: ...
+    @property
+    def peak_time(self) -> float:
+        """Time of the largest excess (s)."""
+    @property
+    def torque(self) -> float:
+        """Torque at the peak (N m)."""
+    @property
+    def limit(self) -> float:
+        """The effort limit (N m)."""
+    @property
+    def excess(self) -> float:
+        """``abs(torque) - limit`` at the peak (N m)."""
+    @property
+    def samples(self) -> Tuple[int, int]:
+        """First and last sample over the limit."""
+    @property
+    def count(self) -> int:
+        """Number of samples over the limit."""
+
+@final
 class Footstep:
     """One foot placement."""
 
@@ -448,6 +479,27 @@ class Pattern:
     @property
     def phase(self) -> npt.NDArray[np.str_]:
         """``(N,)`` support phase: ``'left'``, ``'right'`` or ``'double'``."""
+    @property
+    def tau(self) -> _F64:
+        """``(N, nj)`` joint torques (N m), ``joint_names`` order: inverse dynamics with the
+        sole wrenches below."""
+    @property
+    def left_wrench(self) -> _F64:
+        """``(N, 6)`` left sole wrench: force (N), then moment (N m) about the sole frame's
+        origin, world axes; zero while the foot swings."""
+    @property
+    def right_wrench(self) -> _F64: ...
+    @property
+    def left_cop(self) -> _F64:
+        """``(N, 3)`` left foot's centre of pressure on the ground (m); its sole centre while
+        it swings."""
+    @property
+    def right_cop(self) -> _F64: ...
+    @property
+    def effort_exceeded(self) -> bool:
+        """Whether a torque exceeds its effort limit somewhere (see ``effort_excesses``)."""
+    @property
+    def effort_excesses(self) -> List[EffortExcess]: ...
     @property
     def footsteps(self) -> List[Footstep]:
         """The footsteps in order, the two standing feet first."""

@@ -59,6 +59,15 @@ fn check(config: GeneratorConfig, label: &str) {
     g.generate_into(&mut ws, &regular, &mut old)
         .expect("regular walk");
     assert_eq!(calls() - before, 0, "{label}: first generate_into");
+    // The counted call filled the pattern's inverse dynamics (torques, sole wrenches, CoPs,
+    // the effort check): they are part of what allocates nothing.
+    let nj = old.dynamics.nj;
+    assert_eq!(old.dynamics.tau.len(), old.len() * nj);
+    assert!(
+        old.dynamics.tau.iter().any(|t| t.abs() > 1.0),
+        "{label}: no torques"
+    );
+    assert!(old.dynamics.left_wrench.iter().any(|&f| f > 100.0));
 
     let before = calls();
     g.regenerate_into(&mut ws, &old, at, &stop, &mut new)
@@ -94,6 +103,8 @@ fn check(config: GeneratorConfig, label: &str) {
         }
     }
     assert_eq!(calls() - before, 0, "{label}: repeated calls");
+    assert_eq!(new.dynamics.tau.len(), new.len() * new.dynamics.nj);
+    assert!(new.dynamics.right_wrench.iter().any(|&f| f > 100.0));
 }
 
 /// A walk longer than the buffers (`max_duration`) is refused by stage 1 before it samples the

@@ -82,6 +82,14 @@ fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usiz
             dq < 1e-9,
             "{name}: q of the final samples ..{ready} differ by {dq}"
         );
+        // The torques of the final samples are there too (1e-9 in q and a moves them by
+        // far less than 1e-6 N m).
+        let nj = whole.dynamics.nj;
+        let dtau = worst(
+            &streamed.dynamics.tau[..ready * nj],
+            &whole.dynamics.tau[..ready * nj],
+        );
+        assert!(dtau < 1e-6, "{name}: tau ..{ready} differ by {dtau}");
         if ready == n {
             break;
         }

@@ -25,6 +25,7 @@ fn _gait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<pattern::Pattern>()?;
     m.add_class::<pattern::Footstep>()?;
     m.add_class::<pattern::PassStats>()?;
+    m.add_class::<pattern::EffortExcess>()?;
     m.add_class::<regen::Connection>()?;
     m.add_class::<regen::ConnectionPoint>()?;
     m.add_class::<scenario::Scenario>()?;

@@ -13,7 +13,9 @@ use crate::errors::{error, parameter_error};
 use crate::regen::ConnectionPoint;
 use crate::robot::Robot;
 
+mod dynamics;
 mod records;
+pub use dynamics::EffortExcess;
 pub use records::{Footstep, PassStats};
 
 /// What a `gait.Pattern` holds: its core pattern, or nothing while a call generates into it.
@@ -47,8 +49,9 @@ pub struct Pattern {
 
 /// The arrays of a pattern, in the order of the getters' indices: `t`, `q`, `v`, `a`, `com`,
 /// `com_lipm`, `waist`, `waist_velocity`, `waist_acceleration`, `left_foot`, `right_foot`,
-/// `left_hand`, `right_hand`, `zmp_reference`, `zmp_multibody`, `zmp_passes`, `phase`.
-const FIELDS: usize = 17;
+/// `left_hand`, `right_hand`, `zmp_reference`, `zmp_multibody`, `zmp_passes`, `phase`, `tau`,
+/// `left_wrench`, `right_wrench`, `left_cop`, `right_cop`.
+const FIELDS: usize = 22;
 
 /// The numpy arrays of one contents, made on first access, so that `p.q is p.q`.
 type Arrays = [Option<Py<PyAny>>; FIELDS];
@@ -162,6 +165,26 @@ impl Pattern {
         } else {
             Contents::Failed(core)
         };
+    }
+}
+
+impl Pattern {
+    /// The view of inverse-dynamics array `which` ([`dynamics::dynamics_rows`]), cached at
+    /// `index`.
+    fn dynamics_view(
+        &self,
+        py: Python<'_>,
+        index: usize,
+        context: &str,
+        which: usize,
+    ) -> PyResult<Py<PyAny>> {
+        self.cached(py, index, context, |core| {
+            let width = dynamics::dynamics_rows(core, which).1;
+            Ok(view(py, core, (core.len(), width), move |p: &CorePattern| {
+                dynamics::dynamics_rows(p, which).0
+            })?
+            .into_any())
+        })
     }
 }
 
@@ -367,6 +390,72 @@ impl Pattern {
             // the array every reader shares stays as made.
             read_only(phase)?.call_method0("view")
         })
+    }
+
+    /// Joint torques `(N, nj)` (N m) in `joint_names` order: the inverse dynamics of the
+    /// pattern with the sole wrenches below (the feed-forward of a torque-controlled robot).
+    #[getter]
+    fn tau(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.dynamics_view(py, 17, "Pattern.tau", 0)
+    }
+
+    /// Left sole contact wrench `(N, 6)`: force (N) then moment (N m) about the sole frame's
+    /// origin, world axes; zero while the foot swings.
+    #[getter]
+    fn left_wrench(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.dynamics_view(py, 18, "Pattern.left_wrench", 1)
+    }
+
+    /// Right sole contact wrench `(N, 6)`, as `left_wrench`.
+    #[getter]
+    fn right_wrench(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.dynamics_view(py, 19, "Pattern.right_wrench", 2)
+    }
+
+    /// Left foot's centre of pressure `(N, 3)` on the ground (m, world); its sole centre
+    /// while it swings.
+    #[getter]
+    fn left_cop(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 20, "Pattern.left_cop", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                flat3(&p.dynamics.left_cop)
+            })?
+            .into_any())
+        })
+    }
+
+    /// Right foot's centre of pressure `(N, 3)` (m, world).
+    #[getter]
+    fn right_cop(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 21, "Pattern.right_cop", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                flat3(&p.dynamics.right_cop)
+            })?
+            .into_any())
+        })
+    }
+
+    /// Whether a joint torque exceeds its URDF effort limit somewhere (`effort_excesses`
+    /// says which, when and by how much); the pattern is generated all the same.
+    #[getter]
+    fn effort_exceeded(&self) -> PyResult<bool> {
+        Ok(self
+            .core("Pattern.effort_exceeded")?
+            .dynamics
+            .effort_exceeded())
+    }
+
+    /// The joints over their effort limit, one record per joint (empty when none is).
+    #[getter]
+    fn effort_excesses(&self) -> PyResult<Vec<EffortExcess>> {
+        let core = self.core("Pattern.effort_excesses")?;
+        let names = &self.robot.get().inner.model().joint_names;
+        Ok(core
+            .dynamics
+            .effort_excesses
+            .iter()
+            .map(|&e| EffortExcess::new(e, names))
+            .collect())
     }
 
     /// The footsteps, the two standing feet first.

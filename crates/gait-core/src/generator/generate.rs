@@ -111,6 +111,7 @@ impl Generator {
             &mut ws.out,
             |k, wd| record.record(k, wd),
         )?;
+        self.fill_dynamics(&mut ws.dynamics, pattern, k0..k0 + plan.len())?;
         self.finish_pattern(ws, plan, pattern, prefix)
     }
 
@@ -163,6 +164,10 @@ impl Generator {
         pattern.com.resize(total, Vec3::zeros());
         pattern.left_hand.resize(total, Vec3::zeros());
         pattern.right_hand.resize(total, Vec3::zeros());
+        let old_dynamics = prefix.map(|(old, k0)| (&old.dynamics, k0));
+        pattern
+            .dynamics
+            .prepare(total, model.njoints(), old_dynamics);
         if let Some((old, k0)) = prefix {
             pattern.q[..k0 * nq].copy_from_slice(&old.q[..k0 * nq]);
             pattern.v[..k0 * nv].copy_from_slice(&old.v[..k0 * nv]);
@@ -270,6 +275,7 @@ impl Generator {
         states
             .correction_gains
             .extend_from_slice(&out.correction_gains);
+        self.check_efforts(pattern);
         pattern.connection = None;
         pattern.ready = k0 + n;
         if self.config.strict && !out.converged {

@@ -33,7 +33,7 @@ use crate::filter::{
 };
 use crate::math::{Iso3, Vec3};
 use crate::multibody::{
-    center_of_mass, BodyReference, Data, LegChain, Side, WholeBody, WholeBodyData,
+    center_of_mass, BodyReference, Data, LegChain, Side, Soles, WholeBody, WholeBodyData,
 };
 use crate::regen::ConnectionPoint;
 use crate::robot::{ModelError, Robot};
@@ -42,12 +42,14 @@ use crate::Error;
 use nalgebra::{Translation3, UnitQuaternion};
 
 mod config;
+mod dynamics;
 mod generate;
 mod identity;
 mod pattern;
 mod regenerate;
 
 pub use config::{GeneratorConfig, LimitError};
+pub use dynamics::{EffortExcess, PatternDynamics};
 pub use identity::GeneratorId;
 pub use pattern::Pattern;
 
@@ -63,6 +65,8 @@ pub struct Generator {
     whole_body: WholeBody,
     /// Hand frames (left, right), if any.
     hands: Option<[usize; 2]>,
+    /// The soles the contact wrenches act on (the pattern's inverse dynamics).
+    soles: Soles,
     capacity: usize,
     identity: GeneratorId,
 }
@@ -84,6 +88,8 @@ pub struct Workspace {
     out: FilterOutput,
     /// Starts of the correction passes of a regeneration.
     corrections: Vec<CorrectionStart>,
+    /// Multibody buffers of the full model for the pattern's inverse dynamics.
+    dynamics: Data,
     /// The streamed regeneration under way ([`Generator::regenerate_start`]).
     streaming: Option<Streaming>,
     /// The generator it was sized for.
@@ -186,6 +192,11 @@ impl Generator {
             response,
         )?;
         let hands = robot.hand_frames();
+        let soles = Soles {
+            frames: [robot.left_sole_frame(), robot.right_sole_frame()],
+            length: desc.feet.sole_length,
+            width: desc.feet.sole_width,
+        };
         let identity = GeneratorId::of(&robot, &config);
         Ok(Generator {
             config,
@@ -193,6 +204,7 @@ impl Generator {
             filter,
             whole_body,
             hands,
+            soles,
             capacity,
             identity,
             robot,
@@ -213,6 +225,7 @@ impl Generator {
             filter: self.filter.new_workspace(),
             out: FilterOutput::new(capacity, passes),
             corrections: Vec::with_capacity(passes),
+            dynamics: Data::new(model),
             streaming: None,
             generator: self.identity,
         }

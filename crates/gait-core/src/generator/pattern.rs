@@ -5,7 +5,7 @@ use crate::math::Vec3;
 use crate::regen::{ConnectionPoint, FilterStates};
 use crate::stage1::{Footstep, Phase, Stage1Plan};
 
-use super::GeneratorId;
+use super::{GeneratorId, PatternDynamics};
 
 /// A walking pattern: the references and joint trajectories of every sample, with what the
 /// filter did. Buffers are sized once ([`super::Generator::new_pattern`]) and refilled.
@@ -67,6 +67,9 @@ pub struct Pattern {
     /// pattern's, and [`Pattern::passes`] are the statistics of the regenerated samples only.
     /// `None` for a pattern generated from standing.
     pub connection: Option<ConnectionPoint>,
+    /// Joint torques, the soles' wrenches and CoPs, and the effort check
+    /// ([`PatternDynamics`]).
+    pub dynamics: PatternDynamics,
 }
 
 impl Pattern {
@@ -161,6 +164,7 @@ impl Pattern {
             generator,
             ready: 0,
             connection: None,
+            dynamics: PatternDynamics::with_capacity(capacity, nv - 6),
         }
     }
 
@@ -193,5 +197,6 @@ impl Pattern {
             && !self.passes.is_empty()
             && self.zmp_passes.len() == n * self.passes.len()
             && self.filter_states.fits(n)
+            && self.dynamics.fits(n)
     }
 }

@@ -224,6 +224,7 @@ impl Generator {
             .into());
         }
         let input = filter_input(&ws.plan, &ws.soles);
+        let before = pattern.ready;
         let mut record = Recorder::new(pattern, k0, self.hands, self.whole_body.reduced_model());
         let advanced = self.filter.stream_advance(
             &mut ws.filter,
@@ -242,6 +243,10 @@ impl Generator {
                 return Err(e.into());
             }
         };
+        if let Err(e) = self.fill_dynamics(&mut ws.dynamics, pattern, before..k0 + done) {
+            ws.streaming = None;
+            return Err(e);
+        }
         pattern.ready = k0 + done;
         if done < n {
             return Ok(pattern.ready);
