@@ -21,6 +21,9 @@ PER_SAMPLE = {
     "/com": "gait.Point3",
     "/zmp": "gait.Point3",
     "/zmp_reference": "gait.Point3",
+    "/joint_torques": "gait.JointTorques",
+    "/left_wrench": "gait.Wrench",
+    "/right_wrench": "gait.Wrench",
 }
 
 
@@ -198,3 +201,21 @@ def test_gait_command_errors_are_one_line(tmp_path, capsys) -> None:
     assert "ParameterError" in capsys.readouterr().err
     assert cli.main(["scenarios"]) == 0
     assert capsys.readouterr().out.startswith("regular")
+
+
+def test_torques_and_wrenches_equal_the_pattern(recording, pattern, robot) -> None:
+    _, messages, _, _ = recording
+    names = pattern.joint_names
+    for k, (_, _, _, m) in enumerate(messages["/joint_torques"]):
+        assert [j["name"] for j in m["joints"]] == names
+        assert np.array([j["effort"] for j in m["joints"]]).tolist() == pattern.tau[k].tolist()
+        assert all(j["limit"] > 0 for j in m["joints"])
+    for topic, wrench, cop, frame in (
+        ("/left_wrench", pattern.left_wrench, pattern.left_cop, "l_sole"),
+        ("/right_wrench", pattern.right_wrench, pattern.right_cop, "r_sole"),
+    ):
+        for k, (_, _, _, m) in enumerate(messages[topic]):
+            assert m["frame_id"] == frame
+            got = [m["force"][a] for a in "xyz"] + [m["torque"][a] for a in "xyz"]
+            assert got == wrench[k].tolist()
+            assert [m["cop"][a] for a in "xyz"] == cop[k].tolist()

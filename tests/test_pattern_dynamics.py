@@ -112,3 +112,17 @@ def test_the_arrays_are_read_only_views(walk) -> None:
         assert array is getattr(pattern, name)
         assert not array.flags.writeable
         assert array.dtype == np.float64
+
+
+def test_the_torque_figure(walk, tmp_path) -> None:
+    pytest.importorskip("matplotlib")
+    import gait.plot
+
+    name, pattern, _ = walk
+    path = tmp_path / f"{name}.png"
+    fig = gait.plot.torques(pattern, path=str(path))
+    top, bottom = fig.axes
+    # Twelve leg joints against their limits; the two normal forces, their sum and m g.
+    assert len(top.lines) == 12 + 2 and len(bottom.lines) == 4
+    assert "no effort limit exceeded" in top.get_title()
+    assert path.stat().st_size > 10_000

@@ -131,6 +131,13 @@ class Robot:
     def joint_names(self) -> List[str]:
         """Actuated joint names in configuration order (``q[7:]``, Pinocchio's order)."""
     @property
+    def effort_limits(self) -> List[float]:
+        """URDF effort limits of the actuated joints (N m; ``inf`` for none), in
+        ``joint_names`` order."""
+    @property
+    def leg_joint_indices(self) -> List[int]:
+        """Indices into ``joint_names`` of the left then the right leg's six joints."""
+    @property
     def nq(self) -> int:
         """Configuration size: 7 (free-flyer base, quaternion) plus one per joint."""
     @property

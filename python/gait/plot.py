@@ -15,6 +15,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from . import Pattern
 
+from .plot_torques import torques
+
 #: One pattern, a sequence of them, or a scenario's patterns by label.
 Patterns = Union["Pattern", Sequence["Pattern"], Mapping[str, "Pattern"]]
 
@@ -27,6 +29,7 @@ __all__ = [
     "walk_top_view",
     "scenario_top_view",
     "scenario_figure",
+    "torques",
 ]
 
 

@@ -19,6 +19,8 @@
 //! | `/com` | `gait.Point3` | sample | multibody CoM `x, y, z` (m) |
 //! | `/zmp` | `gait.Point3` | sample | multibody ZMP `x, y, 0` (m) |
 //! | `/zmp_reference` | `gait.Point3` | sample | ZMP reference `x, y, 0` (m) |
+//! | `/joint_torques` | `gait.JointTorques` | sample | every joint's torque (N m) and URDF effort limit |
+//! | `/left_wrench`, `/right_wrench` | `gait.Wrench` | sample | the sole's contact force (N), moment about the sole frame (N m), CoP (m), world axes |
 //! | `/robot_description` | `foxglove.RobotDescription` | once | the URDF (base64), at the first sample |
 //!
 //! The URDF is also stored as an attachment (`<robot>.urdf`, `application/xml`), and a
@@ -59,6 +61,7 @@ use mcap::write::WriteOptions;
 use serde_json::{json, Value};
 use thiserror::Error;
 
+mod dynamics;
 mod json;
 mod links;
 mod scene;
@@ -84,8 +87,24 @@ pub mod topics {
     pub const ZMP_REFERENCE: &str = "/zmp_reference";
     /// The URDF (`foxglove.RobotDescription`), one message.
     pub const ROBOT_DESCRIPTION: &str = "/robot_description";
+    /// Joint torques and effort limits (`gait.JointTorques`).
+    pub const JOINT_TORQUES: &str = "/joint_torques";
+    /// Left sole wrench and CoP (`gait.Wrench`).
+    pub const LEFT_WRENCH: &str = "/left_wrench";
+    /// Right sole wrench and CoP (`gait.Wrench`).
+    pub const RIGHT_WRENCH: &str = "/right_wrench";
     /// The topics with one message per sample.
-    pub const PER_SAMPLE: [&str; 6] = [TF, JOINT_STATES, SCENE, COM, ZMP, ZMP_REFERENCE];
+    pub const PER_SAMPLE: [&str; 9] = [
+        TF,
+        JOINT_STATES,
+        SCENE,
+        COM,
+        ZMP,
+        ZMP_REFERENCE,
+        JOINT_TORQUES,
+        LEFT_WRENCH,
+        RIGHT_WRENCH,
+    ];
 }
 
 /// The fixed frame every marker and the root link are expressed in.
@@ -168,6 +187,9 @@ pub fn write_pattern_to<W: Write + Seek>(
         (topics::ZMP, "gait.Point3"),
         (topics::ZMP_REFERENCE, "gait.Point3"),
         (topics::ROBOT_DESCRIPTION, "foxglove.RobotDescription"),
+        (topics::JOINT_TORQUES, "gait.JointTorques"),
+        (topics::LEFT_WRENCH, "gait.Wrench"),
+        (topics::RIGHT_WRENCH, "gait.Wrench"),
     ] {
         let schema = schemas::schema(schema_name)
             .ok_or_else(|| Error::Pattern(format!("no schema named {schema_name}")))?;
@@ -193,6 +215,8 @@ pub fn write_pattern_to<W: Write + Seek>(
     })?;
 
     let scene = Scene::new(pattern, robot);
+    let feet = &robot.description().feet;
+    let sole_names = [feet.left_sole.clone(), feet.right_sole.clone()];
     let mut data = Data::new(model);
     let mut write = |topic: &str, k: usize, log_time: u64, value: &Value| -> Result<(), Error> {
         let channel_id = channel
@@ -244,6 +268,12 @@ pub fn write_pattern_to<W: Write + Seek>(
         write(topics::ZMP, k, ns, &point3(zx, zy, 0.0))?;
         let [rx, ry] = pattern.zmp_reference()[k];
         write(topics::ZMP_REFERENCE, k, ns, &point3(rx, ry, 0.0))?;
+        let torques = dynamics::joint_torques(pattern, robot, k, &stamp);
+        write(topics::JOINT_TORQUES, k, ns, &torques)?;
+        for (side, topic) in [(0, topics::LEFT_WRENCH), (1, topics::RIGHT_WRENCH)] {
+            let message = dynamics::wrench(pattern, side, &sole_names[side], k, &stamp);
+            write(topic, k, ns, &message)?;
+        }
     }
     mcap.finish()?;
     Ok(())
@@ -273,6 +303,11 @@ fn check_pattern(pattern: &Pattern, robot: &Robot) -> Result<(), Error> {
         ("left_foot", pattern.left_foot().len(), n),
         ("right_foot", pattern.right_foot().len(), n),
         ("phase", pattern.phase().len(), n),
+        ("tau", pattern.dynamics.tau.len(), n * model.njoints()),
+        ("left_wrench", pattern.dynamics.left_wrench.len(), 6 * n),
+        ("right_wrench", pattern.dynamics.right_wrench.len(), 6 * n),
+        ("left_cop", pattern.dynamics.left_cop.len(), n),
+        ("right_cop", pattern.dynamics.right_cop.len(), n),
     ];
     for (name, got, expected) in sizes {
         if got != expected {
@@ -295,7 +330,8 @@ fn check_pattern(pattern: &Pattern, robot: &Robot) -> Result<(), Error> {
             .zmp_multibody
             .iter()
             .flatten()
-            .all(|x| x.is_finite());
+            .all(|x| x.is_finite())
+        && pattern.dynamics.tau.iter().all(|x| x.is_finite());
     if !finite {
         return Err(Error::Pattern(
             "the pattern holds non-finite values; JSON cannot carry them".into(),

@@ -217,6 +217,46 @@ fn joint_states() -> Value {
     })
 }
 
+fn joint_torques() -> Value {
+    json!({
+        "title": "gait.JointTorques",
+        "description": "The feed-forward torques of the pattern (inverse dynamics with the sole wrenches)",
+        "type": "object",
+        "properties": {
+            "timestamp": time("timestamp of the sample"),
+            "joints": {
+                "type": "array",
+                "items": {
+                    "type": "object",
+                    "properties": {
+                        "name": { "type": "string" },
+                        "effort": number("N m (revolute) or N (prismatic)"),
+                        "limit": number("the URDF effort limit; absent when unlimited"),
+                    },
+                    "required": ["name", "effort"],
+                },
+            },
+        },
+        "required": ["timestamp", "joints"],
+    })
+}
+
+fn wrench() -> Value {
+    json!({
+        "title": "gait.Wrench",
+        "description": "A sole's contact wrench: world axes, moment about the sole frame's origin",
+        "type": "object",
+        "properties": {
+            "timestamp": time("timestamp of the sample"),
+            "frame_id": { "type": "string" },
+            "force": xyz("gait.Point3", "force (N)"),
+            "torque": xyz("gait.Point3", "moment about the sole frame's origin (N m)"),
+            "cop": xyz("gait.Point3", "centre of pressure on the ground (m, world)"),
+        },
+        "required": ["timestamp", "frame_id", "force", "torque", "cop"],
+    })
+}
+
 fn robot_description() -> Value {
     json!({
         "title": "foxglove.RobotDescription",
@@ -239,6 +279,8 @@ pub(crate) fn schema(name: &str) -> Option<Value> {
         "foxglove.SceneUpdate" => scene_update(),
         "foxglove.RobotDescription" => robot_description(),
         "gait.Point3" => xyz("gait.Point3", "a point in the world frame (m)"),
+        "gait.JointTorques" => joint_torques(),
+        "gait.Wrench" => wrench(),
         _ => return None,
     })
 }

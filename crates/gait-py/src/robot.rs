@@ -216,6 +216,20 @@ impl Robot {
         self.inner.model().joint_names.clone()
     }
 
+    /// Effort limits of the actuated joints (URDF `<limit effort>`, N m or N; `inf` for none),
+    /// in `joint_names` order.
+    #[getter]
+    fn effort_limits(&self) -> Vec<f64> {
+        self.inner.model().limits.iter().map(|l| l.effort).collect()
+    }
+
+    /// Indices (into `joint_names`) of the left then the right leg's joints, hip first.
+    #[getter]
+    fn leg_joint_indices(&self) -> Vec<usize> {
+        let (l, r) = (self.inner.left_leg_joints(), self.inner.right_leg_joints());
+        l.iter().chain(r.iter()).copied().collect()
+    }
+
     /// Length of the configuration vector.
     #[getter]
     fn nq(&self) -> usize {
