@@ -126,3 +126,29 @@ def test_the_torque_figure(walk, tmp_path) -> None:
     assert len(top.lines) == 12 + 2 and len(bottom.lines) == 4
     assert "no effort limit exceeded" in top.get_title()
     assert path.stat().st_size > 10_000
+
+
+def test_torques_equal_mujoco_inverse_dynamics_with_the_same_split() -> None:
+    """MuJoCo (another independent implementation) agrees: ``gait.sim``'s own inverse dynamics
+    in contact (``mj_inverse``, the sole wrenches as the weighted least-norm solution with the
+    same shares) gives the pattern's torques on the gaitbot walk, single and double support
+    (1e-9 N m as above). This is the feed-forward the servo playback used before it read
+    ``pattern.tau``, so the playback is unchanged (``docs/sim.md``)."""
+    pytest.importorskip("mujoco")
+    from gait import sim
+    from gait.sim import contact, drive, files, model as smodel, plan as splan
+    from gait.sim.playback import _planned_support
+
+    robot = gait.Robot.load("gaitbot")
+    p = gait.Generator(robot).generate(
+        gait.WalkCommand.uniform(steps=4, step_length=0.15, step_width=0.19, apex_velocity=0.082)
+    )
+    urdf, desc = files.resolve_robot(p, None, None, None)
+    m = smodel.build_model(urdf, desc)
+    plan = splan._check_pattern(p, list(p.joint_names), p.robot_name)
+    soles = (str(files._get(desc, "feet.left_sole")), str(files._get(desc, "feet.right_sole")))
+    r = contact._Robot(m, plan.joint_names, soles)
+    support, _, _ = _planned_support(m, plan, r, sim.DEFAULT)
+    reference = drive._planned_torques(m, plan, r, support)
+    assert (np.asarray(support) == p.phase).all()
+    assert np.abs(reference - p.tau).max() < TOLERANCE

@@ -25,7 +25,9 @@ def _servo_gains(m: Any, d: Any, robot: _Robot, settings: SimSettings) -> Tuple[
 
 
 def _planned_torques(m: Any, plan: _Plan, robot: _Robot, support: List[str]) -> np.ndarray:
-    """Joint torques of the plan by inverse dynamics in contact (servo feed-forward).
+    """Joint torques of the plan by inverse dynamics in contact, for a pattern that does not
+    carry ``tau`` (a ``gait.Pattern`` does: the servo reads ``pattern.tau``; the two agree to
+    1e-9 N m, ``tests/test_pattern_dynamics.py``).
 
     Per sample: qfrc = M(q) a + c(q, v) (``mj_inverse`` with constraints disabled), then the
     sole wrenches w (force and moment at each sole frame, world axes) are the weighted

@@ -50,8 +50,11 @@ def simulate(
 
     ``mode="servo"``: per joint ``tau = clamp(tau_ff + kp (q_ref - q) + kd (v_ref - v),
     +-effort)`` with ``kp = effort / settings.servo_full_effort_error`` and ``kd`` critically
-    damped on the joint's own inertia (implicit in velocity). ``tau_ff`` is ``pattern.tau``
-    if present, else computed by :func:`_planned_torques`; ``feedforward=False`` drops it.
+    damped on the joint's own inertia (implicit in velocity). ``tau_ff`` is ``pattern.tau``,
+    the generator's inverse dynamics in contact (every ``gait.Pattern`` carries it); only an
+    array-only pattern without ``tau`` (an older ``.npz``, a synthetic test pattern) has it
+    computed here by :func:`_planned_torques` (MuJoCo's inverse dynamics with the same sole
+    split, equal to ``pattern.tau`` to 1e-9 N m); ``feedforward=False`` drops it.
     """
     mujoco = _mujoco()
     if mode not in ("ideal", "servo"):

@@ -6,36 +6,49 @@
 //! part, only a free moment `n_p,z` about the vertical.
 //!
 //! ## The split
-//! Each foot `k` gets the share `w_k` of the force and of the free moment, applied at its
-//! centre of pressure `c_k` on the ground, with `w_L + w_R = 1`, `w_k >= 0`:
+//! Single support: all on the stance foot (its CoP the ZMP); the swing foot's wrench is zero
+//! and its CoP reported at its sole centre.
 //!
-//! ```text
-//! f_k = w_k f,    n_k = (c_k - o_k) x f_k + w_k n_p,z e_z    (about the sole origin o_k)
-//! ```
+//! Double support, in two steps.
 //!
-//! The moments sum to `n_O` when `w_L c_L + w_R c_R = p` (both `c_k` and `p` on `z = 0`, so
-//! `sum c_k x w_k f = p x f`, and `p x f + n_p,z e_z = n_O`). The CoPs are the sole centres
-//! `o_k` (on the ground) shifted by one common offset `e`: `c_k = o_k + e` with
-//! `e(w_L) = p - o_R - w_L (o_L - o_R)`, which satisfies that sum for every `w_L`.
+//! 1. **Shares.** The left foot's share `w_L` (and `w_R = 1 - w_L`) follows where the ZMP lies
+//!    between the sole centres `o_k`: with `u` its projection on the segment from `o_R`
+//!    (`u = 0`) to `o_L` (`u = 1`), `w_L = clamp(u, m, 1 - m)`, `m` = [`MIN_SHARE`]. Linear
+//!    between the centres, the load moves as gently as the ZMP and is continuous in `p`
+//!    within a double support. Both feet keep at least the share `m` while both are down, so
+//!    at a lift-off (touchdown) the share of the lifting (landing) foot steps from `m` to zero
+//!    (from zero to `m`): a step of 2 % of the load. The trade-off is measured: in MuJoCo
+//!    servo playback (`docs/sim.md`) the same split with shares reaching zero inside the
+//!    double support (continuous across the phase changes) gave a three times larger CoP
+//!    error (64 against 19 mm RMS), the unloaded foot in contact being free to tilt.
+//! 2. **Wrenches: the weighted least-norm split.** Minimise
+//!    `sum_k (|f_k|^2 + |n_k|^2 / s^2) / w_k` (`s` = [`MOMENT_SCALE`], moments about `o_k`)
+//!    subject to the two wrenches summing to the total. With `c` the weighted centroid
+//!    `w_L o_L + w_R o_R`, `o'_k = o_k - c` and `n_c = n_O - c x f`, the Lagrange conditions
+//!    give the closed form
 //!
-//! - Single support: all on the stance foot (`w = 1`, its CoP the ZMP); the swing foot's
-//!   wrench is zero and its CoP reported at its sole centre.
-//! - Double support: the target share follows where the ZMP lies between the two soles,
-//!   measured from their edges: `w_L* = d_R / (d_L + d_R)`, `d_k` the distance from `p` to sole
-//!   `k`'s rectangle (zero inside it). It is continuous in `p`, equals one while the ZMP is
-//!   inside the left sole and zero inside the right one, so the share of a foot about to lift
-//!   off has already reached zero when the ZMP has moved onto the other sole (the reference
-//!   ZMP does before lift-off) and that of a foot that has just landed starts at zero: the
-//!   wrenches are continuous across the phase changes. The share is then clamped to the
-//!   interval of shares for which `e(w_L)` lies inside both sole rectangles centred at the
-//!   origin (the exact condition for both CoPs to be inside their soles when the soles have
-//!   the same yaw, a sufficient one otherwise): eight linear inequalities in `w_L`, solved in
-//!   closed form. When that interval is empty (the ZMP outside the support polygon), the
-//!   target share is kept and a CoP leaves its sole, which the sole check reports.
+//!    ```text
+//!    f_k = w_k (f + l x o'_k),   n_k = w_k s^2 l,
+//!    (s^2 I + sum_k w_k (|o'_k|^2 I - o'_k o'_k^T)) l = n_c
+//!    ```
 //!
-//! Normal forces are `w_k f_z >= 0` since `f_z > 0` (a state with `f_z <= 0` has no ZMP:
-//! [`super::MultibodyError::NoZmp`]). Tangential forces are split in the same ratio, so each
-//! foot needs the friction coefficient the whole robot needs.
+//!    (a 3x3 SPD solve; substitute into the two sums to check). A foot of share zero carries
+//!    nothing. The small `s` makes it prefer forces to moments, so each CoP stays near its sole
+//!    centre. Shares and split are those of the feed-forward `gait.sim` computed with MuJoCo
+//!    before the generator gave torques (equal to 2e-12 N m over the regular walk).
+//!
+//!    Its normal forces and CoPs are not bounded by construction, so it is kept only when both
+//!    normal forces are non-negative and each loaded foot's CoP is inside its sole; otherwise
+//!    the **offset split**, which guarantees both, is used: `f_k = w_k f`,
+//!    `n_k = (c_k - o_k) x f_k + w_k n_p,z e_z` with CoPs `c_k = o_k + e`, one common offset
+//!    `e(w_L) = p - o_R - w_L (o_L - o_R)` (so `w_L c_L + w_R c_R = p` and the moments sum to
+//!    `p x f + n_p,z e_z = n_O`), and `w_L` clamped to the interval where `e(w_L)` lies inside
+//!    both sole rectangles centred at the origin (exact for soles of the same yaw, sufficient
+//!    otherwise; eight linear inequalities in `w_L`). When that interval is empty (the ZMP
+//!    outside the support polygon) a CoP leaves its sole, which the sole check reports.
+//!
+//! Normal forces of the offset split are `w_k f_z >= 0` since `f_z > 0` (a state with
+//! `f_z <= 0` has no ZMP: [`super::MultibodyError::NoZmp`]).
 
 use super::centroidal::Zmp;
 use super::Pose3;
@@ -104,14 +117,6 @@ fn local(p: &[f64; 2], o: &[f64; 2], u: &[f64; 2]) -> [f64; 2] {
     [u[0] * dx + u[1] * dy, -u[1] * dx + u[0] * dy]
 }
 
-/// The distance from a point given in sole coordinates to the sole rectangle.
-#[inline(always)]
-fn distance_to_rectangle(x: &[f64; 2], half: &[f64; 2]) -> f64 {
-    let dx = (x[0].abs() - half[0]).max(0.0);
-    let dy = (x[1].abs() - half[1]).max(0.0);
-    dx.hypot(dy)
-}
-
 /// The sole's length axis on the ground: the frame's `x` axis projected, normalised (the
 /// world `x` if the sole stands on its edge).
 #[inline(always)]
@@ -125,6 +130,14 @@ fn ground_axis(world_from_sole: &Pose3) -> [f64; 2] {
         [1.0, 0.0]
     }
 }
+
+/// The smallest share of either foot in double support (module doc): both feet stay loaded.
+pub const MIN_SHARE: f64 = 0.02;
+
+/// The length (m) that weighs moments against forces in the least-norm split (module doc): a
+/// moment of `s` N m costs as much as a force of 1 N. Small, so that the split prefers forces
+/// and each sole's CoP stays near its centre.
+pub const MOMENT_SCALE: f64 = 0.1;
 
 /// Narrows `[lo, hi]` to the shares `w` with `|a - w b| <= h`.
 #[inline(always)]
@@ -140,21 +153,25 @@ fn narrow(lo: &mut f64, hi: &mut f64, a: f64, b: f64, h: f64) {
     *hi = hi.min(w1.max(w2));
 }
 
-/// The left foot's share in double support (module doc): the edge-distance target, clamped
-/// to the shares that keep both CoPs in their soles when there are any.
+/// The left foot's share in double support (module doc): the projection target, clamped to
+/// the shares that keep both CoPs in their soles when there are any.
 fn double_support_share(
     p: &[f64; 2],
     centres: &[[f64; 2]; 2],
     axes: &[[f64; 2]; 2],
     half: &[f64; 2],
 ) -> f64 {
-    let d_left = distance_to_rectangle(&local(p, &centres[0], &axes[0]), half);
-    let d_right = distance_to_rectangle(&local(p, &centres[1], &axes[1]), half);
-    let sum = d_left + d_right;
-    let target = if sum > 0.0 { d_right / sum } else { 0.5 };
     // e(w) = (p - o_R) - w (o_L - o_R) inside both centred rectangles.
     let a = [p[0] - centres[1][0], p[1] - centres[1][1]];
     let b = [centres[0][0] - centres[1][0], centres[0][1] - centres[1][1]];
+    let gap2 = b[0] * b[0] + b[1] * b[1];
+    let target = if gap2 > 1e-12 {
+        // u: the ZMP's projection between the centres, 0 at the right sole's, 1 at the left's.
+        let u = (a[0] * b[0] + a[1] * b[1]) / gap2;
+        u.clamp(MIN_SHARE, 1.0 - MIN_SHARE)
+    } else {
+        0.5
+    };
     let (mut lo, mut hi) = (0.0f64, 1.0f64);
     for u in axes {
         let n = [-u[1], u[0]];
@@ -226,10 +243,72 @@ pub fn split_contact_wrench(
             share: shares[k],
         };
     }
+    if support == Support::Double {
+        if let Some(least) = least_norm_split(total, &origins, &shares) {
+            let inside = least.iter().zip(world_from_sole).all(|(f, x)| {
+                f.wrench.force.z >= 0.0
+                    && (f.wrench.force.z == 0.0 || cop_margin(&f.cop, x, soles) <= 0.0)
+            });
+            if inside {
+                feet = least;
+            }
+        }
+    }
     ContactWrenches {
         total: *total,
         feet,
     }
+}
+
+/// The weighted least-norm split of `total` between soles at `origins` with weights
+/// `shares` (module doc): `f_k = w_k (f + l x o'_k)`, `n_k = w_k s^2 l` about `o_k`, with `o'_k`
+/// the sole origins about their weighted centroid and `l` solving
+/// `(s^2 I + sum_k w_k (|o'_k|^2 I - o'_k o'_k^T)) l = n_c` (`n_c` the total moment about the
+/// centroid). `None` if the 3x3 system is singular (never for `s > 0`).
+fn least_norm_split(
+    total: &Zmp,
+    origins: &[Vec3; 2],
+    shares: &[f64; 2],
+) -> Option<[FootWrench; 2]> {
+    let s2 = MOMENT_SCALE * MOMENT_SCALE;
+    let centroid = origins[0] * shares[0] + origins[1] * shares[1];
+    let moment = total.moment - centroid.cross(&total.force);
+    let mut a = crate::math::Mat3::identity() * s2;
+    let rel = origins.map(|o| o - centroid);
+    for (o, w) in rel.iter().zip(shares) {
+        a += (crate::math::Mat3::identity() * o.norm_squared() - o * o.transpose()) * *w;
+    }
+    let l = a.cholesky()?.solve(&moment);
+    let mut feet = [FootWrench::default(); 2];
+    for k in 0..2 {
+        let w = shares[k];
+        let force = (total.force + l.cross(&rel[k])) * w;
+        let torque = l * (w * s2);
+        let o = origins[k];
+        let cop = if force.z > 0.0 {
+            Vec3::new(
+                o.x - (torque.y + o.z * force.x) / force.z,
+                o.y + (torque.x - o.z * force.y) / force.z,
+                0.0,
+            )
+        } else {
+            Vec3::new(o.x, o.y, 0.0)
+        };
+        let share = if total.force.z > 0.0 {
+            force.z / total.force.z
+        } else {
+            w
+        };
+        feet[k] = FootWrench {
+            wrench: Wrench {
+                force,
+                moment: torque,
+            },
+            cop,
+            share,
+        };
+    }
+    Some(feet)
 }
 
 /// Whether `cop` (world) lies inside the sole rectangle at `world_from_sole`, within `slack`
@@ -312,18 +391,18 @@ mod tests {
     }
 
     /// Single support: everything on the stance foot at the ZMP, nothing on the other; in
-    /// double support with the ZMP inside one sole, all on that sole (continuity at the
-    /// phase changes).
+    /// double support with the ZMP at one sole, about `MIN_SHARE` on the other.
     #[test]
     fn a_zmp_inside_one_sole_puts_everything_on_it() {
         let (l, r) = (sole(0.15, 0.1, 0.0), sole(0.0, -0.1, 0.0));
         let total = total_at(0.17, 0.11);
-        for support in [Support::Left, Support::Double] {
-            let c = split_contact_wrench(&total, [&l, &r], &SOLES, support);
-            assert_eq!(c.feet[0].share, 1.0);
-            assert_eq!(c.feet[1].wrench, Wrench::default());
-            assert!((c.feet[0].cop - total.point).norm() < 1e-15);
-        }
+        let c = split_contact_wrench(&total, [&l, &r], &SOLES, Support::Left);
+        assert_eq!(c.feet[0].share, 1.0);
+        assert_eq!(c.feet[1].wrench, Wrench::default());
+        assert!((c.feet[0].cop - total.point).norm() < 1e-15);
+        // Double support: the far foot keeps the smallest share.
+        let c = split_contact_wrench(&total, [&l, &r], &SOLES, Support::Double);
+        assert!((c.feet[1].wrench.force.z / total.force.z - MIN_SHARE).abs() < 0.02);
         let c = split_contact_wrench(&total, [&l, &r], &SOLES, Support::Right);
         assert_eq!(c.feet[0].wrench, Wrench::default());
         assert_eq!(c.feet[1].wrench.force, total.force);
@@ -333,18 +412,23 @@ mod tests {
     /// 1 mm change it by at most a bounded amount (no jumps).
     #[test]
     fn the_share_is_continuous() {
-        let (l, r) = (sole(0.15, 0.1, 0.0), sole(0.0, -0.1, 0.0));
         let mut last = None;
         for i in 0..=1000 {
             let s = i as f64 / 1000.0;
             let total = total_at(0.15 * (1.0 - s) + 0.02, 0.1 - 0.2 * s);
-            let w = split_contact_wrench(&total, [&l, &r], &SOLES, Support::Double).feet[0].share;
+            let w = double_support_share(
+                &[total.point.x, total.point.y],
+                &[[0.15, 0.1], [0.0, -0.1]],
+                &[[1.0, 0.0], [1.0, 0.0]],
+                &[0.1, 0.05],
+            );
             if let Some(prev) = last {
                 let dw: f64 = w - prev;
                 assert!(dw.abs() < 0.02, "jump {dw} at {s}");
             }
             last = Some(w);
         }
-        assert_eq!(last, Some(0.0));
+        // The line ends near the right centre: the left foot keeps little.
+        assert!(last.is_some_and(|w| (MIN_SHARE..0.05).contains(&w)));
     }
 }
