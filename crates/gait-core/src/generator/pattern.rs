@@ -59,8 +59,9 @@ pub struct Pattern {
     pub generator: GeneratorId,
     /// Samples final: all of them ([`Pattern::len`]) except while a streamed regeneration
     /// ([`super::Generator::regenerate_start`]) is under way, when only [`Pattern::stage1`]
-    /// and `connection` are whole and `q`, `v`, `a`, `com` and the hands are final for
-    /// samples `..ready`.
+    /// and `connection` are whole and `q`, `v`, `a`, `com`, the hands and the per-sample
+    /// arrays of [`Pattern::dynamics`] are final for samples `..ready` (its effort check once
+    /// all are).
     pub ready: usize,
     /// For a regenerated pattern ([`super::Generator::regenerate_into`]), where it joins the
     /// pattern it was regenerated from: samples before `connection.sample` are that

@@ -94,7 +94,7 @@ pub(crate) struct Totals {
 
 /// Runs the forward pass and sums the bodies' momentum rates (and, with `MOMENTUM`, their
 /// momenta; with `STORE`, each body's rate in world axes about the world origin in
-/// `Data::body_rate`, for [`super::inverse_dynamics`]). Inputs are checked here.
+/// `Data::body_rate`, for [`super::inverse_dynamics()`]). Inputs are checked here.
 #[inline]
 pub(crate) fn totals<const MOMENTUM: bool, const STORE: bool>(
     model: &Model,

@@ -138,12 +138,12 @@ impl Data {
         &self.zmp
     }
 
-    /// Joint torques from the last [`super::inverse_dynamics`].
+    /// Joint torques from the last [`super::inverse_dynamics()`].
     pub fn tau(&self) -> &[f64] {
         &self.tau
     }
 
-    /// Contact wrenches from the last [`super::inverse_dynamics`].
+    /// Contact wrenches from the last [`super::inverse_dynamics()`].
     pub fn contact(&self) -> &ContactWrenches {
         &self.contact
     }

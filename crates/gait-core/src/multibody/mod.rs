@@ -12,7 +12,7 @@
 //! | [`center_of_mass`] | CoM position, velocity, acceleration |
 //! | [`centroidal_momentum`], [`centroidal_momentum_rate`] | momentum about the CoM and its rate |
 //! | [`multibody_zmp`] | the ZMP on the ground plane `z = 0` from the total contact wrench |
-//! | [`inverse_dynamics`] | joint torques and sole wrenches of a state in contact (RNEA) |
+//! | [`inverse_dynamics()`] | joint torques and sole wrenches of a state in contact (RNEA) |
 //! | [`ReducedModel::new`] | a model with joints locked and their bodies merged |
 //!
 //! [`LegChain`] solves the six-joint leg inverse kinematics and [`WholeBody`] turns waist and
@@ -30,7 +30,7 @@
 //! ## Limitations
 //! Revolute and prismatic joints only (besides the free-flyer). Contacts are not modelled: the
 //! ZMP is that of the total external wrench needed to produce the given motion, assumed to act
-//! on the ground plane `z = 0`; [`inverse_dynamics`] splits that wrench between the two soles
+//! on the ground plane `z = 0`; [`inverse_dynamics()`] splits that wrench between the two soles
 //! by a rule ([`contact`]), not by a contact model.
 
 pub mod centroidal;
