@@ -13,7 +13,9 @@ use crate::errors::{error, parameter_error};
 use crate::regen::ConnectionPoint;
 use crate::robot::Robot;
 
+mod dynamics;
 mod records;
+pub use dynamics::EffortExcess;
 pub use records::{Footstep, PassStats};
 
 /// What a `gait.Pattern` holds: its core pattern, or nothing while a call generates into it.
@@ -48,8 +50,9 @@ pub struct Pattern {
 /// The arrays of a pattern, in the order of the getters' indices: `t`, `q`, `v`, `a`, `com`,
 /// `com_lipm`, `waist`, `waist_velocity`, `waist_acceleration`, `left_foot`, `right_foot`,
 /// `left_hand`, `right_hand`, `zmp_reference`, `zmp_multibody`, `zmp_passes`, `phase`,
-/// `left_foot_yaw`, `right_foot_yaw`, `waist_yaw`.
-const FIELDS: usize = 20;
+/// `left_foot_yaw`, `right_foot_yaw`, `waist_yaw`, `tau`, `left_wrench`, `right_wrench`,
+/// `left_cop`, `right_cop`.
+const FIELDS: usize = 25;
 
 /// The numpy arrays of one contents, made on first access, so that `p.q is p.q`.
 type Arrays = [Option<Py<PyAny>>; FIELDS];
@@ -179,6 +182,26 @@ impl Pattern {
         } else {
             Contents::Failed(core)
         };
+    }
+}
+
+impl Pattern {
+    /// The view of inverse-dynamics array `which` ([`dynamics::dynamics_rows`]), cached at
+    /// `index`.
+    fn dynamics_view(
+        &self,
+        py: Python<'_>,
+        index: usize,
+        context: &str,
+        which: usize,
+    ) -> PyResult<Py<PyAny>> {
+        self.cached(py, index, context, |core| {
+            let width = dynamics::dynamics_rows(core, which).1;
+            Ok(view(py, core, (core.len(), width), move |p: &CorePattern| {
+                dynamics::dynamics_rows(p, which).0
+            })?
+            .into_any())
+        })
     }
 }
 
@@ -439,6 +462,72 @@ impl Pattern {
     fn waist_orientation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let core = self.core("Pattern.waist_orientation")?;
         yaw_quaternions(py, core.waist_yaw())
+    }
+
+    /// Joint torques `(N, nj)` (N m) in `joint_names` order: the inverse dynamics of the
+    /// pattern with the sole wrenches below (the feed-forward of a torque-controlled robot).
+    #[getter]
+    fn tau(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.dynamics_view(py, 20, "Pattern.tau", 0)
+    }
+
+    /// Left sole contact wrench `(N, 6)`: force (N) then moment (N m) about the sole frame's
+    /// origin, world axes; zero while the foot swings.
+    #[getter]
+    fn left_wrench(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.dynamics_view(py, 21, "Pattern.left_wrench", 1)
+    }
+
+    /// Right sole contact wrench `(N, 6)`, as `left_wrench`.
+    #[getter]
+    fn right_wrench(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.dynamics_view(py, 22, "Pattern.right_wrench", 2)
+    }
+
+    /// Left foot's centre of pressure `(N, 3)` on the ground (m, world); its sole centre
+    /// while it swings.
+    #[getter]
+    fn left_cop(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 23, "Pattern.left_cop", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                flat3(&p.dynamics.left_cop)
+            })?
+            .into_any())
+        })
+    }
+
+    /// Right foot's centre of pressure `(N, 3)` (m, world).
+    #[getter]
+    fn right_cop(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.cached(py, 24, "Pattern.right_cop", |core| {
+            Ok(view(py, core, (core.len(), 3), |p: &CorePattern| {
+                flat3(&p.dynamics.right_cop)
+            })?
+            .into_any())
+        })
+    }
+
+    /// Whether a joint torque exceeds its URDF effort limit somewhere (`effort_excesses`
+    /// says which, when and by how much); the pattern is generated all the same.
+    #[getter]
+    fn effort_exceeded(&self) -> PyResult<bool> {
+        Ok(self
+            .core("Pattern.effort_exceeded")?
+            .dynamics
+            .effort_exceeded())
+    }
+
+    /// The joints over their effort limit, one record per joint (empty when none is).
+    #[getter]
+    fn effort_excesses(&self) -> PyResult<Vec<EffortExcess>> {
+        let core = self.core("Pattern.effort_excesses")?;
+        let names = &self.robot.get().inner.model().joint_names;
+        Ok(core
+            .dynamics
+            .effort_excesses
+            .iter()
+            .map(|&e| EffortExcess::new(e, names))
+            .collect())
     }
 
     /// The footsteps, the two standing feet first.

@@ -5,7 +5,7 @@ use crate::math::Vec3;
 use crate::regen::{ConnectionPoint, FilterStates};
 use crate::stage1::{Footstep, Phase, Stage1Plan};
 
-use super::GeneratorId;
+use super::{GeneratorId, PatternDynamics};
 
 /// A walking pattern: the references and joint trajectories of every sample, with what the
 /// filter did. Buffers are sized once ([`super::Generator::new_pattern`]) and refilled.
@@ -60,14 +60,18 @@ pub struct Pattern {
     pub generator: GeneratorId,
     /// Samples final: all of them ([`Pattern::len`]) except while a streamed regeneration
     /// ([`super::Generator::regenerate_start`]) is under way, when only [`Pattern::stage1`]
-    /// and `connection` are whole and `q`, `v`, `a`, `com` and the hands are final for
-    /// samples `..ready`.
+    /// and `connection` are whole and `q`, `v`, `a`, `com`, the hands and the per-sample
+    /// arrays of [`Pattern::dynamics`] are final for samples `..ready` (its effort check once
+    /// all are).
     pub ready: usize,
     /// For a regenerated pattern ([`super::Generator::regenerate_into`]), where it joins the
     /// pattern it was regenerated from: samples before `connection.sample` are that
     /// pattern's, and [`Pattern::passes`] are the statistics of the regenerated samples only.
     /// `None` for a pattern generated from standing.
     pub connection: Option<ConnectionPoint>,
+    /// Joint torques, the soles' wrenches and CoPs, and the effort check
+    /// ([`PatternDynamics`]).
+    pub dynamics: PatternDynamics,
 }
 
 impl Pattern {
@@ -177,6 +181,7 @@ impl Pattern {
             generator,
             ready: 0,
             connection: None,
+            dynamics: PatternDynamics::with_capacity(capacity, nv - 6),
         }
     }
 
@@ -209,5 +214,6 @@ impl Pattern {
             && !self.passes.is_empty()
             && self.zmp_passes.len() == n * self.passes.len()
             && self.filter_states.fits(n)
+            && self.dynamics.fits(n)
     }
 }
