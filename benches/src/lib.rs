@@ -1,5 +1,6 @@
 //! Shared helpers of the criterion benches (seeded inputs).
 
+pub mod convergence;
 pub mod multibody;
 
 use gait_core::stage1::{Side, StepCommand, WalkCommand};
