@@ -54,7 +54,8 @@ def test_generate_help_explains_converged(capsys: pytest.CaptureFixture[str]) ->
     with pytest.raises(SystemExit):
         cli.main(["generate", "--help"])
     text = " ".join(capsys.readouterr().out.split())
-    assert "converged: the last pass's maximum multibody ZMP error is within" in text
+    assert "converged: the returned pass's maximum multibody ZMP error is within" in text
+    assert "returned: the pass the pattern is" in text
     assert "1 mm by default" in text and "right after the join" in text
 
 
@@ -128,7 +129,7 @@ def test_converged_is_explained(capsys: pytest.CaptureFixture[str]) -> None:
     status, out, _ = run(capsys, "generate", "sudden_stop")
     assert status == 0
     text = " ".join(out.split())
-    assert "converged: the last pass's maximum multibody ZMP error is within the generator's " \
+    assert "converged: the returned pass's maximum multibody ZMP error is within the generator's " \
         "tolerance (1 mm)" in text
     assert "regenerated samples, the first ones right after the join included" in text
     assert "after the filter's passes (at most 5)" in text

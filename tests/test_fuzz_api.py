@@ -158,15 +158,20 @@ def check_pattern(pattern: gait.Pattern, robot: gait.Robot, config: Dict[str, An
     assert zr[:, 0].min() >= xs.min() - half and zr[:, 0].max() <= xs.max() + half
     assert zr[:, 1].min() >= ys.min() - half and zr[:, 1].max() <= ys.max() + half
     passes = pattern.passes
-    assert len(passes) == config["max_passes"] + 1 or (len(passes) >= 1 and pattern.converged)
+    best = pattern.returned_pass
+    # All passes run, or stopped converged, or after two passes not better than the best.
+    assert (len(passes) == config["max_passes"] + 1 or (len(passes) >= 1 and pattern.converged)
+            or len(passes) - 1 >= best + 2)
     for k, p in enumerate(passes):
         if k == 0 and not config["evaluate_unfiltered"] and config["max_passes"] > 0:
             assert math.isnan(p.max_error)  # documented: pass 0 not computed
             continue
+        if k > best and math.isinf(p.max_error):
+            continue  # documented: a pass that failed at a sample, the best earlier returned
         assert math.isfinite(p.max_error) and math.isfinite(p.rms_error)
         assert 0.0 <= p.rms_error <= p.max_error + 1e-15
     if pattern.converged:
-        assert passes[-1].max_error <= config["tolerance"]
+        assert passes[best].max_error <= config["tolerance"]
 
 
 # ---- strategies ----

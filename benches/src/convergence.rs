@@ -83,21 +83,26 @@ pub struct Outcome {
     pub error: f64,
     /// Filter passes run.
     pub passes: usize,
-    /// The smallest largest error over the exact passes run (m).
+    /// The smallest largest error over the passes that could be returned (m).
     pub best: f64,
 }
 
 impl Outcome {
-    /// The summary of pattern `p`.
-    pub fn of(p: &Pattern) -> Self {
-        let error = p.passes.last().map_or(f64::NAN, |s| s.max_error);
-        // Pass 0 is not a filter pass; every other pass's statistics are exact but a
-        // thinned pass's (with a spacing, every pass but the last).
-        let best = p
-            .passes
+    /// The summary of pattern `p` made by `g`; `first` is the first pass it could return
+    /// (0 for a walk from rest, the old pattern's returned pass for a regeneration, which
+    /// continues every correction of it); with a spacing only the last pass is exact.
+    pub fn of(g: &Generator, p: &Pattern, first: usize) -> Self {
+        let error = p.returned_stats().max_error;
+        let last = p.passes.len() - 1;
+        let first = if g.filter().intermediate_stride() > 1 {
+            first.max(last)
+        } else {
+            first
+        };
+        let best = p.passes[first.min(last)..]
             .iter()
-            .skip(1)
             .map(|s| s.max_error)
+            .filter(|e| !e.is_nan())
             .fold(f64::INFINITY, f64::min);
         Outcome {
             converged: p.converged,
@@ -171,7 +176,7 @@ pub fn walks(g: &Generator, kind: Kind, count: usize, seed: u64) -> SetResult {
         let label = label(&command);
         let r = g
             .generate_into(&mut ws, &command.into(), &mut p)
-            .map(|()| Outcome::of(&p));
+            .map(|()| Outcome::of(g, &p, 0));
         set.push(label, r);
     }
     set
@@ -215,7 +220,7 @@ pub fn regenerations(g: &Generator, count: usize, seed: u64) -> Result<SetResult
         let label = format!("{at:?} {}", label(&command));
         let r = g
             .regenerate_into(&mut ws, &old, at, &command.into(), &mut p)
-            .map(|()| Outcome::of(&p));
+            .map(|()| Outcome::of(g, &p, old.returned_pass));
         set.push(label, r);
     }
     Ok(set)

@@ -102,7 +102,7 @@ pub fn stage1_config(robot: &Robot, config: &GeneratorConfig) -> Stage1Config {
         swing_height: config.swing_height,
         double_support: config.double_support,
         zmp_filter_window: config.zmp_filter_window,
-        rest_time: config.rest_time,
+        rest_time: config.planned_rest_time(),
         limits: StepLimits {
             max_stride: desc.limits.max_stride,
             min_step_width: desc.limits.min_step_width,

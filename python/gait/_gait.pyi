@@ -460,6 +460,10 @@ class Pattern:
         """Where a regenerated pattern joins the pattern it came from (samples before
         ``connection.sample`` are that pattern's); None for a pattern from standing."""
     @property
+    def returned_pass(self) -> int:
+        """The pass the pattern is: the best exact pass, never one worse than an earlier
+        (``passes[returned_pass]`` are its errors)."""
+    @property
     def converged(self) -> bool: ...
     @property
     def sole_size(self) -> Tuple[float, float]: ...

@@ -26,7 +26,10 @@ DESCRIPTION = (
 )
 
 CONVERGED_NOTE = (
-    "converged: the last pass's maximum multibody ZMP error is within the generator's "
+    "returned: the pass the pattern is, the one with the smallest maximum error (never a "
+    "pass worse than an earlier one; for a regenerated pattern, among the passes that "
+    "continue every correction of the pattern it joins). "
+    "converged: the returned pass's maximum multibody ZMP error is within the generator's "
     "tolerance ({tolerance}); for a regenerated pattern the error is taken over the "
     "regenerated samples, the first ones right after the join included. "
     "NO: still above it after the filter's passes (at most {max_passes}); the pattern is "
@@ -68,7 +71,7 @@ def summary(
     and pass limit; the note is left out without a config)."""
     lines = [f"scenario {name}: {len(patterns)} pattern(s) in {1e3 * seconds:.1f} ms"]
     rows = [["pattern", "steps", "footsteps", "duration", "samples", "regenerated from",
-             "passes", "max ZMP error", "converged"]]
+             "passes", "returned", "max ZMP error", "converged"]]
     for label, pat in patterns.items():
         cp = pat.connection
         rows.append(
@@ -80,11 +83,12 @@ def summary(
                 f"{len(pat)} x {1e3 * pat.dt:g} ms",
                 "-" if cp is None else f"t = {cp.time:.2f} s (step {cp.step}, {cp.swing} foot up)",
                 str(len(pat.passes) - 1),
-                f"{1e3 * pat.passes[-1].max_error:.3f} mm",
+                str(pat.returned_pass),
+                f"{1e3 * pat.passes[pat.returned_pass].max_error:.3f} mm",
                 "yes" if pat.converged else "NO",
             ]
         )
-    lines += _table(rows, [False, True, True, True, True, False, True, True, False])
+    lines += _table(rows, [False, True, True, True, True, False, True, True, True, False])
     for label, pat in patterns.items():
         lines.append("")
         scope = " (regenerated samples)" if pat.connection is not None else ""
@@ -96,7 +100,8 @@ def summary(
                     str(k),
                     f"{1e3 * p.max_error:.3f} mm",
                     f"{1e3 * p.rms_error:.3f} mm",
-                    "unfiltered (LIPM waist)" if k == 0 else "",
+                    ("unfiltered (LIPM waist)" if k == 0 else "")
+                    + (" <- returned" if k == pat.returned_pass else ""),
                 ]
             )
         lines += _table(rows, [True, True, True, False])

@@ -230,7 +230,7 @@ def overview(
     ax_top.grid(True, lw=0.3)
     ax_top.legend(loc="upper left", fontsize=8, ncol=5, framealpha=0.9)
     duration = float(last.t[-1] - last.t[0])
-    first_err, last_err = 1e3 * last.passes[0].max_error, 1e3 * last.passes[-1].max_error
+    first_err, last_err = 1e3 * last.passes[0].max_error, 1e3 * last.passes[last.returned_pass].max_error
     # Pass 0 is NaN when the generator did not evaluate it (evaluate_unfiltered=False).
     unfiltered = "unfiltered not evaluated" if np.isnan(first_err) else f"{first_err:.1f} mm unfiltered"
     ax_top.set_title(

@@ -445,13 +445,15 @@ proptest! {
                 let (m, i) = support::zmp_margin(&cfg, &plan);
                 prop_assert!(m > -1e-9, "ZMP outside by {} at sample {}", m, i);
             }
-            // Large accelerations over short steps are legitimately infeasible. About 0.1 % of
-            // these walks end in a lateral state the two-phase stop cannot bring to rest (a
-            // known limitation of the stop, see the report); they are errors, not bad plans.
+            // Large accelerations over short steps are legitimately infeasible, and so are
+            // swings too short for the swing foot's limits. About 0.1 % of these walks end in
+            // a lateral state the two-phase stop cannot bring to rest (a known limitation of
+            // the stop, see the report); they are errors, not bad plans.
             Err(
                 PlanError::RatioOutOfRange { .. }
                 | PlanError::CoMCrossesFoot { .. }
-                | PlanError::StartStop { .. },
+                | PlanError::StartStop { .. }
+                | PlanError::SwingTooShort { .. },
             ) => {}
             Err(e) => prop_assert!(false, "unexpected error {:?}", e),
         }

@@ -349,9 +349,15 @@ fn a_missed_tolerance_returns_the_pattern_or_an_error_when_strict() {
 #[test]
 fn an_unreachable_leg_pose_names_the_time_and_the_leg() {
     let robot = gaitbot();
-    // A swing apex of 0.9 m lifts the foot above the hip: no leg reaches it.
+    // A swing apex of 0.9 m lifts the foot above the hip: no leg reaches it (with swing
+    // limits loose enough for the planner to admit so high a swing).
     let config = GeneratorConfig {
         swing_height: 0.9,
+        swing_limits: gait_core::stage1::SwingLimits {
+            max_speed: 1e3,
+            max_acceleration: 1e4,
+            ..Default::default()
+        },
         ..GeneratorConfig::default()
     };
     let generator = Generator::new(&robot, config).expect("generator");

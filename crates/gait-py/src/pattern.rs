@@ -403,7 +403,14 @@ impl Pattern {
         Ok(core.connection.map(|inner| ConnectionPoint { inner }))
     }
 
-    /// Whether the last pass met the filter's tolerance.
+    /// The pass the pattern is: the best one, never a pass worse than an earlier one
+    /// (`passes[returned_pass]` are its errors; the last pass of a streamed regeneration).
+    #[getter]
+    fn returned_pass(&self) -> PyResult<usize> {
+        Ok(self.core("Pattern.returned_pass")?.returned_pass)
+    }
+
+    /// Whether the returned pass met the filter's tolerance.
     #[getter]
     fn converged(&self) -> PyResult<bool> {
         Ok(self.core("Pattern.converged")?.converged)
@@ -506,7 +513,7 @@ impl Pattern {
             (Some(a), Some(b)) => b - a,
             _ => 0.0,
         };
-        let errors = match (p.passes.first(), p.passes.last()) {
+        let errors = match (p.passes.first(), p.passes.get(p.returned_pass)) {
             // Pass 0 is NaN when the generator did not evaluate it.
             (Some(first), Some(last)) if p.passes.len() > 1 && first.max_error.is_nan() => {
                 format!(

@@ -20,8 +20,14 @@
 //!   iterated; it converges while the cart-table model predicts the direction and size of the
 //!   multibody ZMP's response to a waist shift.
 //!
-//! The passes stop at the first whose largest error is below [`FilterConfig::tolerance`] or
-//! after [`FilterConfig::max_passes`]. Every pass's largest and RMS error are kept.
+//! The passes stop at the first whose largest error is below [`FilterConfig::tolerance`],
+//! after [`FilterConfig::max_passes`], or when two passes in a row were not better than the
+//! best. Every pass's largest and RMS error are kept, and the pattern is the **best** exact
+//! pass ([`FilterOutput::returned`]; pass 0 among them for a walk from rest, and for a
+//! continued run only the passes that continue every correction of the old pattern, which
+//! the join's continuity needs), never a worse one: when the last pass is not the best, the best pass's waist is evaluated once more for
+//! the whole-body states. A correction pass whose sample fails (an unreachable leg pose, no
+//! ZMP) ends the passes with infinite errors and the best earlier pass is returned.
 //!
 //! A run starts from a [`FilterStart`]: at rest for a new walk, or (regeneration, paper 5.2)
 //! from the states every pass of an earlier pattern had at the connection sample, which
@@ -73,6 +79,52 @@ pub struct PassStats {
     pub rms_error: f64,
 }
 
+/// The best exact pass of a run so far ([`DynamicsFilter::run_into`]): the one returned.
+#[derive(Debug, Clone, Copy, Default)]
+struct Best {
+    /// The pass, once one was offered.
+    pass: Option<usize>,
+    /// Its largest error (m).
+    max_error: f64,
+    /// Passes offered since the best one that were not better.
+    not_better: usize,
+}
+
+impl Best {
+    /// Passes in a row that may fail to improve on the best before the run stops: one worse
+    /// pass may precede a better one (the secant gain of the next pass corrects its step),
+    /// two in a row have not been seen to.
+    const PATIENCE: usize = 2;
+
+    /// Offers exact pass `pass` with `stats`: kept (its waist copied into the scratch) when
+    /// its largest error is below the best's.
+    fn offer(&mut self, pass: usize, stats: PassStats, out: &FilterOutput, sc: &mut Scratch) {
+        let better = self.pass.is_none() || stats.max_error < self.max_error;
+        if better && stats.max_error.is_finite() {
+            *self = Best {
+                pass: Some(pass),
+                max_error: stats.max_error,
+                not_better: 0,
+            };
+            let n = out.len;
+            sc.best_x[..n].copy_from_slice(&out.cart_x[..n]);
+            sc.best_y[..n].copy_from_slice(&out.cart_y[..n]);
+        } else if self.pass.is_some() {
+            self.not_better += 1;
+        }
+    }
+
+    /// Whether the best pass met `tolerance` (m).
+    fn met(&self, tolerance: f64) -> bool {
+        self.pass.is_some() && self.max_error <= tolerance
+    }
+
+    /// Whether the last [`Best::PATIENCE`] passes did not improve on the best.
+    fn stalled(&self) -> bool {
+        self.not_better >= Self::PATIENCE
+    }
+}
+
 /// The filter failed.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 #[non_exhaustive]
@@ -100,7 +152,7 @@ pub enum FilterError {
     NotConverged {
         /// Filter passes run.
         passes: usize,
-        /// Largest ZMP error of the last pass (m).
+        /// Largest ZMP error of the returned pass (m).
         max_error: f64,
         /// The tolerance (m).
         tolerance: f64,
@@ -208,6 +260,10 @@ struct Scratch {
     correction_x: Vec<CartState>,
     /// Same, y axis.
     correction_y: Vec<CartState>,
+    /// Waist cart states of the best exact pass so far, x axis (the one returned).
+    best_x: Vec<Vector3<f64>>,
+    /// Same, y axis.
+    best_y: Vec<Vector3<f64>>,
 }
 
 fn waist_reference(cart_x: &Vector3<f64>, cart_y: &Vector3<f64>, offset: &Vec3) -> BodyReference {
@@ -283,6 +339,8 @@ impl DynamicsFilter {
             dzmp_cart_y: vec![0.0; capacity],
             correction_x: vec![CartState::default(); capacity],
             correction_y: vec![CartState::default(); capacity],
+            best_x: vec![Vector3::zeros(); capacity],
+            best_y: vec![Vector3::zeros(); capacity],
         };
         FilterWorkspace {
             scratch,
@@ -386,6 +444,7 @@ impl DynamicsFilter {
             }
         };
         out.passes.push(stats);
+        out.returned = 0;
         if self.config.max_passes == 0 {
             // Stage 1 only: the pattern is pass 0. No pass-1 controller states exist.
             out.start_x[..n].fill(PreviewState::default());
@@ -393,27 +452,87 @@ impl DynamicsFilter {
             out.converged = stats.max_error <= self.config.tolerance;
             return Ok(());
         }
+        // The best exact pass so far: pass 0 of a walk from rest is one (the pattern may be
+        // returned unfiltered), a continued run's must keep the corrections it continues.
+        let mut best = Best::default();
+        if start.from_rest {
+            best.offer(0, stats, out, &mut ws.scratch);
+        }
 
         // Pass 1 (eq. 13): the multibody ZMP error of the current sample in the integral.
-        let stats = self.pass1(ws, run, out, &start, &mut on_state)?;
+        let result = self.pass1(ws, run, out, &start, &mut on_state);
+        let stats = self.pass_result(result, best.pass.is_some())?;
         out.passes.push(stats);
-        if stats.max_error <= self.config.tolerance && min_passes <= 1 && self.stride == 1 {
-            out.converged = true;
-            return Ok(());
+        if !stats.max_error.is_finite() {
+            let base = out.capacity();
+            out.zmp_passes[base..base + n].fill([f64::NAN; 2]);
+        }
+        let exact = self.stride == 1 || self.config.max_passes == 1;
+        if exact && min_passes <= 1 {
+            best.offer(1, stats, out, &mut ws.scratch);
         }
 
         // Passes >= 2 (eq. 14): a cart-table correction of the previous pass's error. With a
         // spacing, every pass but the last is thinned and none ends the passes early.
-        for pass in 2..=self.config.max_passes {
-            let stats = self.correction_pass(ws, run, out, &start, pass, &mut on_state)?;
+        let mut pass = 2;
+        while pass <= self.config.max_passes && stats.max_error.is_finite() {
+            if best.met(self.config.tolerance) || best.stalled() {
+                break;
+            }
+            let result = self.correction_pass(ws, run, out, &start, pass, &mut on_state);
+            let stats = self.pass_result(result, best.pass.is_some())?;
             out.passes.push(stats);
-            if stats.max_error <= self.config.tolerance && pass >= min_passes && !self.thinned(pass)
-            {
-                out.converged = true;
-                return Ok(());
+            if !stats.max_error.is_finite() {
+                let base = pass * out.capacity();
+                out.zmp_passes[base..base + n].fill([f64::NAN; 2]);
+            }
+            if pass >= min_passes && !self.thinned(pass) {
+                best.offer(pass, stats, out, &mut ws.scratch);
+            }
+            if !stats.max_error.is_finite() {
+                break;
+            }
+            pass += 1;
+        }
+        let last = out.passes.len() - 1;
+        let Some(returned) = best.pass else {
+            // No exact pass at or beyond min_passes (cannot happen: the last pass is exact).
+            out.returned = last;
+            return Ok(());
+        };
+        out.returned = returned;
+        out.converged = best.met(self.config.tolerance);
+        if returned != last || !out.passes[last].max_error.is_finite() {
+            // The last pass is worse than the best: the pattern is the best pass's waist,
+            // evaluated once more so that `on_state` records its whole-body states.
+            out.cart_x[..n].copy_from_slice(&ws.scratch.best_x[..n]);
+            out.cart_y[..n].copy_from_slice(&ws.scratch.best_y[..n]);
+            self.evaluate(run, out, returned, &mut on_state)?;
+            if returned == 0 {
+                // Returned unfiltered: a regeneration's pass 1 continues the LIPM waist.
+                for k in 0..n {
+                    out.start_x[k] = PreviewState::new(out.cart_x[k], 0.0);
+                    out.start_y[k] = PreviewState::new(out.cart_y[k], 0.0);
+                }
             }
         }
         Ok(())
+    }
+
+    /// A pass's statistics from its run: a failed sample (an unreachable leg pose, no ZMP) is
+    /// the error, unless an earlier pass can be returned; then the pass's errors are infinite.
+    fn pass_result(
+        &self,
+        result: Result<PassStats, FilterError>,
+        fallback: bool,
+    ) -> Result<PassStats, FilterError> {
+        match result {
+            Err(FilterError::AtSample { .. }) if fallback => Ok(PassStats {
+                max_error: f64::INFINITY,
+                rms_error: f64::INFINITY,
+            }),
+            other => other,
+        }
     }
 
     /// Whether pass `pass` is thinned ([`FilterConfig::intermediate_spacing`]): every pass

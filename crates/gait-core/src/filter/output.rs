@@ -28,8 +28,11 @@ pub struct FilterOutput {
     pub zmp_passes: Vec<[f64; 2]>,
     /// Statistics of every pass run (pass 0 first).
     pub passes: Vec<PassStats>,
-    /// Whether the last pass met the tolerance.
+    /// Whether the returned pass met the tolerance.
     pub converged: bool,
+    /// The pass the pattern is (its waist, ZMP and whole-body states): the exact pass with
+    /// the smallest largest error (module docs of [`super`]); the last pass of a streamed run.
+    pub returned: usize,
     /// Samples filled.
     pub len: usize,
     capacity: usize,
@@ -51,6 +54,7 @@ impl FilterOutput {
             zmp_passes: vec![[0.0; 2]; capacity * (max_passes + 1)],
             passes: Vec::with_capacity(max_passes + 1),
             converged: false,
+            returned: 0,
             len: 0,
             capacity,
             max_passes,
@@ -73,9 +77,9 @@ impl FilterOutput {
         &self.zmp_passes[start..start + self.len]
     }
 
-    /// The multibody ZMP of the last pass.
+    /// The multibody ZMP of the returned pass ([`FilterOutput::returned`]).
     pub fn zmp_final(&self) -> &[[f64; 2]] {
-        self.zmp_of_pass(self.passes.len().saturating_sub(1))
+        self.zmp_of_pass(self.returned)
     }
 
     /// The controller states `(x, y)` of correction pass `pass >= 2` (`len` samples).

@@ -382,6 +382,8 @@ impl DynamicsFilter {
         }
         let last = out.passes.last().map_or(f64::NAN, |p| p.max_error);
         out.converged = last <= self.config.tolerance;
+        // Samples are final as the last pass reaches them: a streamed run returns its last.
+        out.returned = out.passes.len() - 1;
         st.active = false;
     }
 }

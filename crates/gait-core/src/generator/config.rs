@@ -22,7 +22,9 @@ pub struct GeneratorConfig {
     /// Standing time before the first and after the last step (s). Default 1.6, the preview
     /// horizon: a filter pass starts at rest, and whatever of the walk lies within its horizon
     /// of sample 0 it would start to answer with a jerk at sample 0, which no later pass can
-    /// undo (docs/method.md measures a shorter rest).
+    /// undo (docs/method.md measures a shorter rest). With filter passes, a shorter rest is
+    /// raised to the preview horizon ([`GeneratorConfig::planned_rest_time`]): the pattern
+    /// then stands that long (the walk itself is unchanged).
     pub rest_time: f64,
     /// The dynamics filter.
     pub filter: FilterConfig,
@@ -88,6 +90,19 @@ impl GeneratorConfig {
     /// for a CoM at 0.8 m.
     pub fn max_dt(com_height: f64) -> f64 {
         (com_height / GRAVITY).sqrt() / Self::SAMPLES_PER_TIME_CONSTANT
+    }
+
+    /// The standing time stage 1 plans (s): `rest_time`, at least the preview horizon
+    /// (`filter.horizon`) when the filter runs (`filter.max_passes >= 1`; a negative or NaN
+    /// `rest_time` is kept, for stage 1 to refuse). A filter pass
+    /// starts at rest and its preview must see the walk's start no sooner than a horizon
+    /// later; with less, every pass is worse than the one before (docs/method.md).
+    pub fn planned_rest_time(&self) -> f64 {
+        if self.filter.max_passes >= 1 && (0.0..self.filter.horizon).contains(&self.rest_time) {
+            self.filter.horizon
+        } else {
+            self.rest_time
+        }
     }
 
     /// Checks the generator's own parameters for a robot of LIPM height `com_height` (m)

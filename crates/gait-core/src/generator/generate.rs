@@ -206,6 +206,7 @@ impl Generator {
         }
         pattern.passes.clear();
         pattern.passes.extend_from_slice(&out.passes);
+        pattern.returned_pass = out.returned;
         pattern.converged = out.converged;
         let offset = *self.filter.waist_offset();
         pattern.waist.clear();
@@ -246,7 +247,12 @@ impl Generator {
         states.pass1_y.extend_from_slice(&out.start_y[..n]);
         states.corrections_x.clear();
         states.corrections_y.clear();
-        for q in 0..out.correction_gains.len() {
+        // The returned pass's correction states: what a regeneration continues.
+        let corrections = out
+            .returned
+            .saturating_sub(1)
+            .min(out.correction_gains.len());
+        for q in 0..corrections {
             if let Some(o) = old {
                 // Before the connection: the old pass of this rank, zero if it had none.
                 let (m, os) = (o.len(), &o.filter_states);
@@ -269,11 +275,11 @@ impl Generator {
         states.correction_gains.clear();
         states
             .correction_gains
-            .extend_from_slice(&out.correction_gains);
+            .extend_from_slice(&out.correction_gains[..corrections]);
         pattern.connection = None;
         pattern.ready = k0 + n;
         if self.config.strict && !out.converged {
-            let last = out.passes.last().copied().unwrap_or_default();
+            let last = out.passes[out.returned];
             return Err(FilterError::NotConverged {
                 passes: out.passes.len() - 1,
                 max_error: last.max_error,

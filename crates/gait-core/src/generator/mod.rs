@@ -136,7 +136,7 @@ impl Generator {
             swing_height: config.swing_height,
             double_support: config.double_support,
             zmp_filter_window: config.zmp_filter_window,
-            rest_time: config.rest_time,
+            rest_time: config.planned_rest_time(),
             swing_limits: config.swing_limits,
             limits: StepLimits {
                 max_stride: desc.limits.max_stride,

@@ -47,7 +47,10 @@ pub struct Pattern {
     pub zmp_passes: Vec<[f64; 2]>,
     /// Largest and RMS ZMP error of every pass, pass 0 the unfiltered pattern.
     pub passes: Vec<PassStats>,
-    /// Whether the last pass met the filter's tolerance.
+    /// The pass the pattern is: the best exact pass, never one worse than an earlier
+    /// ([`crate::filter::FilterOutput::returned`]); the last one of a streamed regeneration.
+    pub returned_pass: usize,
+    /// Whether the returned pass met the filter's tolerance.
     pub converged: bool,
     /// The stage-1 plan: times, footsteps, phases, ZMP reference, feet, CoM of the pendulum.
     pub stage1: Stage1Plan,
@@ -125,6 +128,14 @@ impl Pattern {
         &self.a[k * self.nv..(k + 1) * self.nv]
     }
 
+    /// The statistics of the returned pass ([`Pattern::returned_pass`]).
+    pub fn returned_stats(&self) -> PassStats {
+        self.passes
+            .get(self.returned_pass)
+            .copied()
+            .unwrap_or_default()
+    }
+
     /// The multibody ZMP of pass `pass`.
     pub fn zmp_of_pass(&self, pass: usize) -> &[[f64; 2]] {
         let n = self.len();
@@ -155,6 +166,7 @@ impl Pattern {
             zmp_multibody: Vec::with_capacity(capacity),
             zmp_passes: Vec::with_capacity(capacity * (passes + 1)),
             passes: Vec::with_capacity(passes + 1),
+            returned_pass: 0,
             converged: false,
             stage1: Stage1Plan::with_capacity(capacity, steps),
             filter_states: FilterStates::with_capacity(capacity, passes),

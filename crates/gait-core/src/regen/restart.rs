@@ -119,6 +119,8 @@ impl Planner {
             landing.touchdown,
             &landing.position,
         )?;
+        // The swings after the regenerated one, held to the same limits.
+        self.check_swings(origin, plan)?;
         let k0 = (state.time / self.config().dt - 1e-9).ceil().max(0.0) as usize;
         let first_swing = |t: f64| polynomial.at(t);
         Ok(self.sample(plan, k0, Some(&first_swing))?)

@@ -109,6 +109,24 @@ pub enum PlanError {
         /// The configured double-support time (s).
         double_support: f64,
     },
+    /// A swing too short for the swing foot: its rest-to-rest quintics would exceed
+    /// [`super::SwingLimits`] (the time, the speed or the acceleration a regenerated swing
+    /// is held to), which the dynamics filter cannot follow.
+    #[error("step {step}: swing of {swing} s is too short: expected at least {min_swing} s (swing_limits: min_remaining = {min_remaining} s, the foot's speed at most max_speed, its acceleration at most max_acceleration over {travel} m and swing_height {height} m); lower this step's apex_velocity or lengthen the steps around it")]
+    SwingTooShort {
+        /// The step index of the swing.
+        step: usize,
+        /// The swing's duration, lift-off to touchdown (s).
+        swing: f64,
+        /// The shortest swing the limits admit for this travel and height (s).
+        min_swing: f64,
+        /// [`super::SwingLimits::min_remaining`] (s).
+        min_remaining: f64,
+        /// The horizontal travel of the swing foot (m).
+        travel: f64,
+        /// The swing height (m).
+        height: f64,
+    },
     /// The lateral CoM would cross the support foot.
     #[error("step {step}: the lateral CoM crosses the support foot: ramp lateral_target changes over several steps (a few cm a step) or change the step widths")]
     CoMCrossesFoot {

@@ -7,6 +7,7 @@ use super::origin::Origin;
 use super::output::{Footstep, Stage1Plan, StepInfo, StepKind};
 use super::plan::Planner;
 use super::references;
+use super::PlanError;
 use crate::command::WalkCommand;
 use crate::math::Vec3;
 
@@ -71,6 +72,60 @@ impl Planner {
             let info = step_info(n, s, plan);
             plan.steps.push(info);
         }
+    }
+}
+
+/// Peak second derivative of the rest-to-rest quintic `10 s^3 - 15 s^4 + 6 s^5` over
+/// `s in [0, 1]`: `10 / sqrt(3)` (at `s = 1/2 -+ sqrt(3)/6`).
+const QUINTIC_PEAK_ACCELERATION: f64 = 5.773_502_691_896_258;
+/// Its peak first derivative, `15 / 8` (at `s = 1/2`).
+const QUINTIC_PEAK_SPEED: f64 = 1.875;
+
+impl Planner {
+    /// Refuses a swing that the swing limits ([`super::SwingLimits`], which a regenerated
+    /// swing is held to) do not admit: shorter than `min_remaining`, or with a foot speed or
+    /// acceleration beyond `max_speed` or `max_acceleration` on the horizontal quintic over
+    /// its travel or the vertical ones (up and down in half the swing each, paper 3.4). A
+    /// swing in progress at a regeneration's origin is checked by the regeneration.
+    pub(crate) fn check_swings(
+        &self,
+        origin: Origin<'_>,
+        plan: &Stage1Plan,
+    ) -> Result<(), PlanError> {
+        let cfg = self.config();
+        let limits = &cfg.swing_limits;
+        let h = cfg.swing_height;
+        let first = match origin {
+            Origin::Standing => 2,
+            Origin::Moving { .. } => 3,
+        };
+        let fs = &plan.footsteps;
+        for i in first..fs.len() {
+            let (from, to) = (&fs[i - 2], &fs[i]);
+            let swing = to.touchdown - from.liftoff;
+            let travel = (to.position - from.position).xy().norm();
+            // Each bound in seconds: the swing at which the peak equals the limit.
+            let by_acceleration =
+                |d: f64| (QUINTIC_PEAK_ACCELERATION * d / limits.max_acceleration).sqrt();
+            let by_speed = |d: f64| QUINTIC_PEAK_SPEED * d / limits.max_speed;
+            let min_swing = limits
+                .min_remaining
+                .max(by_acceleration(travel))
+                .max(by_speed(travel))
+                .max(2.0 * by_acceleration(h))
+                .max(2.0 * by_speed(h));
+            if swing.is_nan() || swing < min_swing {
+                return Err(PlanError::SwingTooShort {
+                    step: i - 2,
+                    swing,
+                    min_swing,
+                    min_remaining: limits.min_remaining,
+                    travel,
+                    height: h,
+                });
+            }
+        }
+        Ok(())
     }
 }
 

@@ -133,6 +133,7 @@ impl Planner {
         plan.clear();
         self.check_command(command)?;
         self.plan_steps(command, Origin::Standing, plan)?;
+        self.check_swings(Origin::Standing, plan)?;
         self.sample::<fn(f64) -> super::feet::FootState>(plan, 0, None)
     }
 
