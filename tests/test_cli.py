@@ -56,7 +56,7 @@ def test_generate_help_explains_converged(capsys: pytest.CaptureFixture[str]) ->
     text = " ".join(capsys.readouterr().out.split())
     assert "converged: the returned pass's maximum multibody ZMP error is within" in text
     assert "returned: the pass the pattern is" in text
-    assert "1 mm by default" in text and "right after the join" in text
+    assert "1 mm by default" in text and "outside the join window" in text
 
 
 def test_empty_output_refused_up_front(capsys: pytest.CaptureFixture[str]) -> None:
@@ -131,7 +131,10 @@ def test_converged_is_explained(capsys: pytest.CaptureFixture[str]) -> None:
     text = " ".join(out.split())
     assert "converged: the returned pass's maximum multibody ZMP error is within the generator's " \
         "tolerance (1 mm)" in text
-    assert "regenerated samples, the first ones right after the join included" in text
+    assert "outside the join window (the first 0.4 s after the join" in text
+    assert "within 3 mm in that window" in text
+    # The regenerated pattern's passes show the join window apart, and the returned pass.
+    assert "join (0.4 s)" in out and "<- returned" in out
     assert "after the filter's passes (at most 5)" in text
 
 

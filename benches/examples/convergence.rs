@@ -7,7 +7,8 @@
 //! ```text
 //! cargo run --release -p gait-benches --example convergence [-- SCALE]
 //! ```
-//! `SCALE` (default 1) multiplies the set sizes (0.1 for a quick look).
+//! `SCALE` (default 1) multiplies the set sizes (0.1 for a quick look); `GAIT_MAX_PASSES`
+//! overrides the default setting's `max_passes`, `GAIT_LIST=1` lists every miss.
 
 use gait_benches::convergence::{regenerations, walks, Kind, SetResult, HEADER};
 use gait_benches::multibody::{gaitbot_toml, talos_robot};
@@ -47,10 +48,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let gaitbot = Robot::load(gaitbot_toml())?;
     let talos = talos_robot().transpose()?;
     let verbose = std::env::var_os("GAIT_LIST").is_some();
-    for (setting, config) in [
-        ("default", GeneratorConfig::default()),
-        ("real time", realtime()),
-    ] {
+    let mut default = GeneratorConfig::default();
+    if let Some(p) = std::env::var_os("GAIT_MAX_PASSES") {
+        default.filter.max_passes = p.to_string_lossy().parse()?;
+    }
+    for (setting, config) in [("default", default), ("real time", realtime())] {
         println!("\n{setting}\n{HEADER}");
         let g = Generator::new(&gaitbot, config)?;
         let mut sets = vec![

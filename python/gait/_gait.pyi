@@ -367,6 +367,12 @@ class PassStats:
     def max_error(self) -> float: ...
     @property
     def rms_error(self) -> float: ...
+    @property
+    def join_max_error(self) -> float:
+        """Largest error in the first 0.4 s after a regeneration's join (NaN without one)."""
+    @property
+    def outside_max_error(self) -> float:
+        """Largest error outside that window (``max_error`` without a join)."""
 
 @final
 class Footstep:

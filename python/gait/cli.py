@@ -30,8 +30,9 @@ CONVERGED_NOTE = (
     "pass worse than an earlier one; for a regenerated pattern, among the passes that "
     "continue every correction of the pattern it joins). "
     "converged: the returned pass's maximum multibody ZMP error is within the generator's "
-    "tolerance ({tolerance}); for a regenerated pattern the error is taken over the "
-    "regenerated samples, the first ones right after the join included. "
+    "tolerance ({tolerance}); for a regenerated pattern outside the join window (the first "
+    "0.4 s after the join, where the old pattern fixes the waist's state), and within 3 mm "
+    "in that window (the 'join' column). "
     "NO: still above it after the filter's passes (at most {max_passes}); the pattern is "
     "written all the same."
 )
@@ -93,18 +94,22 @@ def summary(
         lines.append("")
         scope = " (regenerated samples)" if pat.connection is not None else ""
         lines.append(f"  {label}: multibody ZMP error per pass{scope}")
-        rows = [["pass", "max", "rms", ""]]
+        joined = pat.connection is not None
+        rows = [["pass", "max", "rms"] + (["outside join", "join (0.4 s)"] if joined else []) + [""]]
         for k, p in enumerate(pat.passes):
+            split = [f"{1e3 * p.outside_max_error:.3f} mm",
+                     f"{1e3 * p.join_max_error:.3f} mm"] if joined else []
             rows.append(
                 [
                     str(k),
                     f"{1e3 * p.max_error:.3f} mm",
                     f"{1e3 * p.rms_error:.3f} mm",
+                    *split,
                     ("unfiltered (LIPM waist)" if k == 0 else "")
                     + (" <- returned" if k == pat.returned_pass else ""),
                 ]
             )
-        lines += _table(rows, [True, True, True, False])
+        lines += _table(rows, [True] * (len(rows[0]) - 1) + [False])
     if config is not None:
         lines.append("")
         lines.append("  " + CONVERGED_NOTE.format(

@@ -30,6 +30,15 @@ __all__ = [
 ]
 
 
+
+def _join(pattern: Any, k: int) -> str:
+    """The pass's join window apart (a regenerated pattern), and the returned pass marked."""
+    s = pattern.passes[k]
+    text = ""
+    if not np.isnan(s.join_max_error):
+        text = f"; outside join {1e3 * s.outside_max_error:.2f} mm, join {1e3 * s.join_max_error:.2f} mm"
+    return text + (", returned" if k == pattern.returned_pass else "")
+
 def _pyplot() -> Any:
     try:
         import matplotlib
@@ -117,7 +126,7 @@ def zmp_passes(
     ax.plot(t[sel], ref[sel], "k-", lw=1.8, label="reference")
     for k in range(per_pass.shape[0]):
         stats = pattern.passes[k]
-        lab = f"pass {k} (max {1e3 * stats.max_error:.2f} mm, rms {1e3 * stats.rms_error:.2f} mm)"
+        lab = f"pass {k} (max {1e3 * stats.max_error:.2f} mm, rms {1e3 * stats.rms_error:.2f} mm{_join(pattern, k)})"
         ax.plot(t[sel], per_pass[k, :, i][sel], lw=0.9, label=lab)
         ax_err.plot(t[sel], 1e3 * (per_pass[k, :, i] - ref)[sel], lw=0.9, label=f"pass {k}")
     ax.set_ylabel(f"ZMP {axis} (m)")
@@ -496,7 +505,7 @@ def _draw_passes(axes: Any, pattern: "Pattern", sel: np.ndarray, *, legend: bool
         s = pattern.passes[k]
         scope = " (regenerated samples)" if regen and k == 0 else ""
         label = (f"pass {k}{' unfiltered' if k == 0 else ''}: max {1e3 * s.max_error:.1f} mm, "
-                 f"RMS {1e3 * s.rms_error:.2f} mm{scope}")
+                 f"RMS {1e3 * s.rms_error:.2f} mm{_join(pattern, k)}{scope}")
         for i, ax in enumerate(axes[:2]):
             ax.plot(t[sel], per_pass[k, sel, i], color=colour, lw=1.0 if k else 0.9,
                     alpha=0.95, label=label if i == 0 else None)

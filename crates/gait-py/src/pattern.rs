@@ -390,6 +390,8 @@ impl Pattern {
             .map(|p| PassStats {
                 max_error: p.max_error,
                 rms_error: p.rms_error,
+                join_max_error: p.join_max_error,
+                outside_max_error: p.outside_max_error,
             })
             .collect())
     }

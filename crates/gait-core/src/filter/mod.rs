@@ -47,7 +47,7 @@ use crate::multibody::{BodyReference, Model, StateError, WholeBody, WholeBodyDat
 use crate::preview::{
     CartState, PreviewConfig, PreviewError, PreviewGains, PreviewState, PreviewSum,
 };
-use crate::regen::join::{join_window, JoinFix, JoinScratch, JOIN_WINDOW_MAX};
+use crate::regen::join::{dense_after_join, join_window, JoinFix, JoinScratch, JOIN_WINDOW_MAX};
 use crate::SizeError;
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
 use thiserror::Error;
@@ -69,14 +69,60 @@ use pass1::{lipm_cart, Pass1};
 use thinning::Evaluations;
 
 /// The largest and RMS multibody ZMP error of one pass (m), over both horizontal axes
-/// (the error of a sample is the distance between the multibody ZMP and the reference). Both
-/// NaN for pass 0 when it is not evaluated ([`FilterConfig::evaluate_unfiltered`]).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// (the error of a sample is the distance between the multibody ZMP and the reference). All
+/// NaN for pass 0 when it is not evaluated ([`FilterConfig::evaluate_unfiltered`]); infinite
+/// for a pass that failed at a sample.
+///
+/// A regenerated pattern's first [`JOIN_WINDOW`] seconds after the join are reported apart:
+/// there the waist's state is fixed by the old pattern and the new swing disturbs the ZMP at
+/// once, so the tolerance is not reachable; the window is held to [`JOIN_BOUND`] instead.
+#[derive(Debug, Clone, Copy, Default)]
 pub struct PassStats {
-    /// Largest error (m).
+    /// Largest error over every sample (m).
     pub max_error: f64,
     /// Root mean square of the error (m).
     pub rms_error: f64,
+    /// Largest error over the join window of a regenerated pattern (m); NaN without a join.
+    pub join_max_error: f64,
+    /// Largest error outside the join window (m): `max_error` without a join.
+    pub outside_max_error: f64,
+}
+
+/// The join window (s): the samples of a regenerated pattern this long after the join,
+/// where the thinned passes are evaluated at every sample too.
+pub const JOIN_WINDOW: f64 = crate::regen::join::JOIN_DENSE;
+
+/// The bound (m) on the largest error in the join window ([`PassStats::join_max_error`]) for
+/// a pattern to count as converged: the 3 mm the paper reports right after a regeneration.
+pub const JOIN_BOUND: f64 = 3e-3;
+
+/// Equal when every statistic is, NaN (not evaluated, no join) equal to NaN.
+impl PartialEq for PassStats {
+    fn eq(&self, other: &Self) -> bool {
+        let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+        same(self.max_error, other.max_error)
+            && same(self.rms_error, other.rms_error)
+            && same(self.join_max_error, other.join_max_error)
+            && same(self.outside_max_error, other.outside_max_error)
+    }
+}
+
+impl PassStats {
+    /// Whether the pass met `tolerance` (m) outside the join window and [`JOIN_BOUND`] in it.
+    pub fn meets(&self, tolerance: f64) -> bool {
+        self.outside_max_error <= tolerance
+            && (self.join_max_error.is_nan() || self.join_max_error <= JOIN_BOUND)
+    }
+
+    /// Every statistic `value` (NaN: not evaluated; infinite: failed).
+    pub const fn all(value: f64) -> Self {
+        PassStats {
+            max_error: value,
+            rms_error: value,
+            join_max_error: value,
+            outside_max_error: value,
+        }
+    }
 }
 
 /// The best exact pass of a run so far ([`DynamicsFilter::run_into`]): the one returned.
@@ -86,6 +132,8 @@ struct Best {
     pass: Option<usize>,
     /// Its largest error (m).
     max_error: f64,
+    /// Its statistics.
+    stats: PassStats,
     /// Passes offered since the best one that were not better.
     not_better: usize,
 }
@@ -104,6 +152,7 @@ impl Best {
             *self = Best {
                 pass: Some(pass),
                 max_error: stats.max_error,
+                stats,
                 not_better: 0,
             };
             let n = out.len;
@@ -114,9 +163,10 @@ impl Best {
         }
     }
 
-    /// Whether the best pass met `tolerance` (m).
+    /// Whether the best pass met `tolerance` (m) outside the join window and the join's
+    /// bound in it ([`PassStats::meets`]).
     fn met(&self, tolerance: f64) -> bool {
-        self.pass.is_some() && self.max_error <= tolerance
+        self.pass.is_some() && self.stats.meets(tolerance)
     }
 
     /// Whether the last [`Best::PATIENCE`] passes did not improve on the best.
@@ -430,18 +480,16 @@ impl DynamicsFilter {
         let min_passes = (start.corrections.len() + 1).min(self.config.max_passes);
         out.converged = false;
 
+        let dense = dense_after_join(&start, self.gains.config().dt, n);
         // Pass 0: the waist on the LIPM CoM.
         for k in 0..n {
             [out.cart_x[k], out.cart_y[k]] = lipm_cart(input, k);
         }
         let stats = if self.config.evaluate_unfiltered || self.config.max_passes == 0 {
-            self.evaluate(run, out, 0, &mut on_state)?
+            self.evaluate(run, out, (0, dense), &mut on_state)?
         } else {
             out.zmp_passes[..n].fill([f64::NAN; 2]);
-            PassStats {
-                max_error: f64::NAN,
-                rms_error: f64::NAN,
-            }
+            PassStats::all(f64::NAN)
         };
         out.passes.push(stats);
         out.returned = 0;
@@ -449,7 +497,7 @@ impl DynamicsFilter {
             // Stage 1 only: the pattern is pass 0. No pass-1 controller states exist.
             out.start_x[..n].fill(PreviewState::default());
             out.start_y[..n].fill(PreviewState::default());
-            out.converged = stats.max_error <= self.config.tolerance;
+            out.converged = stats.meets(self.config.tolerance);
             return Ok(());
         }
         // The best exact pass so far: pass 0 of a walk from rest is one (the pattern may be
@@ -507,7 +555,7 @@ impl DynamicsFilter {
             // evaluated once more so that `on_state` records its whole-body states.
             out.cart_x[..n].copy_from_slice(&ws.scratch.best_x[..n]);
             out.cart_y[..n].copy_from_slice(&ws.scratch.best_y[..n]);
-            self.evaluate(run, out, returned, &mut on_state)?;
+            self.evaluate(run, out, (returned, dense), &mut on_state)?;
             if returned == 0 {
                 // Returned unfiltered: a regeneration's pass 1 continues the LIPM waist.
                 for k in 0..n {
@@ -527,10 +575,7 @@ impl DynamicsFilter {
         fallback: bool,
     ) -> Result<PassStats, FilterError> {
         match result {
-            Err(FilterError::AtSample { .. }) if fallback => Ok(PassStats {
-                max_error: f64::INFINITY,
-                rms_error: f64::INFINITY,
-            }),
+            Err(FilterError::AtSample { .. }) if fallback => Ok(PassStats::all(f64::INFINITY)),
             other => other,
         }
     }

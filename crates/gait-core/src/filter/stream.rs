@@ -259,7 +259,7 @@ impl DynamicsFilter {
             let k = p1.k;
             if let Some(mut ev) = ws.stream.pass0 {
                 [out.cart_x[k], out.cart_y[k]] = lipm_cart(run.input, k);
-                self.pass_zmp(run, out, (0, k), (false, 0), &mut ev, &mut |_, _| {})?;
+                self.pass_zmp(run, out, (0, k), (false, dense), &mut ev, &mut |_, _| {})?;
                 ws.stream.pass0 = Some(ev);
             }
             let mut record = |k: usize, wd: &WholeBodyData| {
@@ -371,17 +371,16 @@ impl DynamicsFilter {
         let st = &mut ws.stream;
         out.passes.push(match st.pass0 {
             Some(ev) => ev.stats(),
-            None => PassStats {
-                max_error: f64::NAN,
-                rms_error: f64::NAN,
-            },
+            None => PassStats::all(f64::NAN),
         });
         out.passes.push(st.pass1.ev.stats());
         for s in &st.servos {
             out.passes.push(s.ev.stats());
         }
-        let last = out.passes.last().map_or(f64::NAN, |p| p.max_error);
-        out.converged = last <= self.config.tolerance;
+        out.converged = out
+            .passes
+            .last()
+            .is_some_and(|p| p.meets(self.config.tolerance));
         // Samples are final as the last pass reaches them: a streamed run returns its last.
         out.returned = out.passes.len() - 1;
         st.active = false;

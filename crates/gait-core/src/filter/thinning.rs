@@ -36,7 +36,12 @@ impl DynamicsFilter {
         let p = self.zmp_at(run, &cx, &cy, pass, k)?;
         ev.evaluated += 1;
         let r = run.input.zmp_reference[k];
-        ev.acc.add(p[0] - r[0], p[1] - r[1]);
+        let e = ev.acc.add(p[0] - r[0], p[1] - r[1]);
+        if k < dense {
+            ev.join_max = Some(ev.join_max.unwrap_or(0.0).max(e));
+        } else {
+            ev.outside_max = ev.outside_max.max(e);
+        }
         on_state(k, run.wd);
         ev.held = [p[0] - modelled[0], p[1] - modelled[1]];
         out.zmp_passes[base + k] = p;
@@ -94,13 +99,13 @@ impl DynamicsFilter {
         &self,
         run: &mut Run<'_, '_>,
         out: &mut FilterOutput,
-        pass: usize,
+        (pass, dense): (usize, usize),
         on_state: &mut impl FnMut(usize, &WholeBodyData),
     ) -> Result<PassStats, FilterError> {
         run.wd.reset_seeds(run.whole_body);
         let mut ev = Evaluations::default();
         for k in 0..out.len {
-            self.pass_zmp(run, out, (pass, k), (false, 0), &mut ev, on_state)?;
+            self.pass_zmp(run, out, (pass, k), (false, dense), &mut ev, on_state)?;
         }
         Ok(ev.stats())
     }
@@ -190,6 +195,10 @@ pub(super) struct Evaluations {
     held: [f64; 2],
     gap: GapFill,
     acc: ErrorAccumulator,
+    /// Largest error over the join window (the first `dense` samples of a continued run).
+    join_max: Option<f64>,
+    /// Largest error outside it.
+    outside_max: f64,
     /// Samples evaluated on the multibody model.
     evaluated: usize,
     /// Samples whose multibody ZMP is final in the output.
@@ -199,7 +208,11 @@ pub(super) struct Evaluations {
 impl Evaluations {
     /// The pass's statistics, over its evaluated samples.
     pub(super) fn stats(&self) -> PassStats {
-        self.acc.stats(self.evaluated)
+        PassStats {
+            join_max_error: self.join_max.unwrap_or(f64::NAN),
+            outside_max_error: self.outside_max,
+            ..self.acc.stats(self.evaluated)
+        }
     }
 }
 
@@ -211,17 +224,22 @@ struct ErrorAccumulator {
 }
 
 impl ErrorAccumulator {
+    /// Adds a sample's error; returns its size.
     #[inline]
-    fn add(&mut self, ex: f64, ey: f64) {
+    fn add(&mut self, ex: f64, ey: f64) -> f64 {
         let e2 = ex * ex + ey * ey;
         self.sum_sq += e2;
-        self.max = self.max.max(e2.sqrt());
+        let e = e2.sqrt();
+        self.max = self.max.max(e);
+        e
     }
 
     fn stats(&self, n: usize) -> PassStats {
         PassStats {
             max_error: self.max,
             rms_error: (self.sum_sq / n.max(1) as f64).sqrt(),
+            join_max_error: f64::NAN,
+            outside_max_error: self.max,
         }
     }
 }

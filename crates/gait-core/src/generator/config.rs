@@ -22,8 +22,8 @@ pub struct GeneratorConfig {
     /// Standing time before the first and after the last step (s). Default 1.6, the preview
     /// horizon: a filter pass starts at rest, and whatever of the walk lies within its horizon
     /// of sample 0 it would start to answer with a jerk at sample 0, which no later pass can
-    /// undo (docs/method.md measures a shorter rest). With filter passes, a shorter rest is
-    /// raised to the preview horizon ([`GeneratorConfig::planned_rest_time`]): the pattern
+    /// undo (docs/method.md measures a shorter rest). A shorter rest is raised to the
+    /// preview horizon ([`GeneratorConfig::planned_rest_time`]): the pattern
     /// then stands that long (the walk itself is unchanged).
     pub rest_time: f64,
     /// The dynamics filter.
@@ -93,12 +93,12 @@ impl GeneratorConfig {
     }
 
     /// The standing time stage 1 plans (s): `rest_time`, at least the preview horizon
-    /// (`filter.horizon`) when the filter runs (`filter.max_passes >= 1`; a negative or NaN
-    /// `rest_time` is kept, for stage 1 to refuse). A filter pass
+    /// (`filter.horizon`; a negative or NaN `rest_time` is kept, for stage 1 to refuse), with
+    /// or without filter passes, so that pass 0 is the same plan either way. A filter pass
     /// starts at rest and its preview must see the walk's start no sooner than a horizon
     /// later; with less, every pass is worse than the one before (docs/method.md).
     pub fn planned_rest_time(&self) -> f64 {
-        if self.filter.max_passes >= 1 && (0.0..self.filter.horizon).contains(&self.rest_time) {
+        if (0.0..self.filter.horizon).contains(&self.rest_time) {
             self.filter.horizon
         } else {
             self.rest_time

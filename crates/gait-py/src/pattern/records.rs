@@ -8,7 +8,7 @@ use crate::convert::side_name;
 
 /// The largest and RMS multibody ZMP error of one filter pass (m).
 #[pyclass(frozen, eq, module = "gait", name = "PassStats")]
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy)]
 pub struct PassStats {
     /// Largest error (m).
     #[pyo3(get)]
@@ -16,14 +16,31 @@ pub struct PassStats {
     /// Root mean square of the error (m).
     #[pyo3(get)]
     pub(super) rms_error: f64,
+    /// Largest error in the join window of a regenerated pattern (m); NaN without a join.
+    #[pyo3(get)]
+    pub(super) join_max_error: f64,
+    /// Largest error outside the join window (m).
+    #[pyo3(get)]
+    pub(super) outside_max_error: f64,
+}
+
+/// Equal when every statistic is, NaN (not evaluated, no join) equal to NaN.
+impl PartialEq for PassStats {
+    fn eq(&self, other: &Self) -> bool {
+        let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+        same(self.max_error, other.max_error)
+            && same(self.rms_error, other.rms_error)
+            && same(self.join_max_error, other.join_max_error)
+            && same(self.outside_max_error, other.outside_max_error)
+    }
 }
 
 #[pymethods]
 impl PassStats {
     fn __repr__(&self) -> String {
         format!(
-            "PassStats(max_error={:.3e}, rms_error={:.3e})",
-            self.max_error, self.rms_error
+            "PassStats(max_error={:.3e}, rms_error={:.3e}, join_max_error={:.3e})",
+            self.max_error, self.rms_error, self.join_max_error
         )
     }
 }
