@@ -35,6 +35,7 @@ pub(crate) fn pattern_metadata(pattern: &Pattern, robot: &str) -> BTreeMap<Strin
     m.insert("samples".into(), pattern.len().to_string());
     m.insert("footsteps".into(), pattern.footsteps().len().to_string());
     m.insert("converged".into(), pattern.converged.to_string());
+    m.insert("returned_pass".into(), pattern.returned_pass.to_string());
     for (k, p) in pattern.passes.iter().enumerate() {
         m.insert(format!("pass{k}.max_error"), p.max_error.to_string());
         m.insert(format!("pass{k}.rms_error"), p.rms_error.to_string());
