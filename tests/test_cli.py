@@ -54,8 +54,9 @@ def test_generate_help_explains_converged(capsys: pytest.CaptureFixture[str]) ->
     with pytest.raises(SystemExit):
         cli.main(["generate", "--help"])
     text = " ".join(capsys.readouterr().out.split())
-    assert "converged: the last pass's maximum multibody ZMP error is within" in text
-    assert "1 mm by default" in text and "right after the join" in text
+    assert "converged: the returned pass's maximum multibody ZMP error is within" in text
+    assert "returned: the pass the pattern is" in text
+    assert "1 mm by default" in text and "outside the join window" in text
 
 
 def test_empty_output_refused_up_front(capsys: pytest.CaptureFixture[str]) -> None:
@@ -128,9 +129,12 @@ def test_converged_is_explained(capsys: pytest.CaptureFixture[str]) -> None:
     status, out, _ = run(capsys, "generate", "sudden_stop")
     assert status == 0
     text = " ".join(out.split())
-    assert "converged: the last pass's maximum multibody ZMP error is within the generator's " \
+    assert "converged: the returned pass's maximum multibody ZMP error is within the generator's " \
         "tolerance (1 mm)" in text
-    assert "regenerated samples, the first ones right after the join included" in text
+    assert "outside the join window (the first 0.4 s after the join" in text
+    assert "within 3 mm in that window" in text
+    # The regenerated pattern's passes show the join window apart, and the returned pass.
+    assert "join (0.4 s)" in out and "<- returned" in out
     assert "after the filter's passes (at most 5)" in text
 
 

@@ -383,6 +383,12 @@ class PassStats:
     def max_error(self) -> float: ...
     @property
     def rms_error(self) -> float: ...
+    @property
+    def join_max_error(self) -> float:
+        """Largest error in the first 0.4 s after a regeneration's join (NaN without one)."""
+    @property
+    def outside_max_error(self) -> float:
+        """Largest error outside that window (``max_error`` without a join)."""
 
 @final
 class EffortExcess:
@@ -547,6 +553,10 @@ class Pattern:
     def connection(self) -> Optional["ConnectionPoint"]:
         """Where a regenerated pattern joins the pattern it came from (samples before
         ``connection.sample`` are that pattern's); None for a pattern from standing."""
+    @property
+    def returned_pass(self) -> int:
+        """The pass the pattern is: the best exact pass, never one worse than an earlier
+        (``passes[returned_pass]`` are its errors)."""
     @property
     def converged(self) -> bool: ...
     @property

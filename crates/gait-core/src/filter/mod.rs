@@ -20,8 +20,14 @@
 //!   iterated; it converges while the cart-table model predicts the direction and size of the
 //!   multibody ZMP's response to a waist shift.
 //!
-//! The passes stop at the first whose largest error is below [`FilterConfig::tolerance`] or
-//! after [`FilterConfig::max_passes`]. Every pass's largest and RMS error are kept.
+//! The passes stop at the first whose largest error is below [`FilterConfig::tolerance`],
+//! after [`FilterConfig::max_passes`], or when two passes in a row were not better than the
+//! best. Every pass's largest and RMS error are kept, and the pattern is the **best** exact
+//! pass ([`FilterOutput::returned`]; pass 0 among them for a walk from rest, and for a
+//! continued run only the passes that continue every correction of the old pattern, which
+//! the join's continuity needs), never a worse one: when the last pass is not the best, the best pass's waist is evaluated once more for
+//! the whole-body states. A correction pass whose sample fails (an unreachable leg pose, no
+//! ZMP) ends the passes with infinite errors and the best earlier pass is returned.
 //!
 //! A run starts from a [`FilterStart`]: at rest for a new walk, or (regeneration, paper 5.2)
 //! from the states every pass of an earlier pattern had at the connection sample, which
@@ -41,7 +47,7 @@ use crate::multibody::{BodyReference, Model, StateError, WholeBody, WholeBodyDat
 use crate::preview::{
     CartState, PreviewConfig, PreviewError, PreviewGains, PreviewState, PreviewSum,
 };
-use crate::regen::join::{join_window, JoinFix, JoinScratch, JOIN_WINDOW_MAX};
+use crate::regen::join::{dense_after_join, join_window, JoinFix, JoinScratch, JOIN_WINDOW_MAX};
 use crate::SizeError;
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
 use thiserror::Error;
@@ -63,14 +69,110 @@ use pass1::{lipm_cart, Pass1};
 use thinning::Evaluations;
 
 /// The largest and RMS multibody ZMP error of one pass (m), over both horizontal axes
-/// (the error of a sample is the distance between the multibody ZMP and the reference). Both
-/// NaN for pass 0 when it is not evaluated ([`FilterConfig::evaluate_unfiltered`]).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// (the error of a sample is the distance between the multibody ZMP and the reference). All
+/// NaN for pass 0 when it is not evaluated ([`FilterConfig::evaluate_unfiltered`]); infinite
+/// for a pass that failed at a sample.
+///
+/// A regenerated pattern's first [`JOIN_WINDOW`] seconds after the join are reported apart:
+/// there the waist's state is fixed by the old pattern and the new swing disturbs the ZMP at
+/// once, so the tolerance is not reachable; the window is held to [`JOIN_BOUND`] instead.
+#[derive(Debug, Clone, Copy, Default)]
 pub struct PassStats {
-    /// Largest error (m).
+    /// Largest error over every sample (m).
     pub max_error: f64,
     /// Root mean square of the error (m).
     pub rms_error: f64,
+    /// Largest error over the join window of a regenerated pattern (m); NaN without a join.
+    pub join_max_error: f64,
+    /// Largest error outside the join window (m): `max_error` without a join.
+    pub outside_max_error: f64,
+}
+
+/// The join window (s): the samples of a regenerated pattern this long after the join,
+/// where the thinned passes are evaluated at every sample too.
+pub const JOIN_WINDOW: f64 = crate::regen::join::JOIN_DENSE;
+
+/// The bound (m) on the largest error in the join window ([`PassStats::join_max_error`]) for
+/// a pattern to count as converged: the 3 mm the paper reports right after a regeneration.
+pub const JOIN_BOUND: f64 = 3e-3;
+
+/// Equal when every statistic is, NaN (not evaluated, no join) equal to NaN.
+impl PartialEq for PassStats {
+    fn eq(&self, other: &Self) -> bool {
+        let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+        same(self.max_error, other.max_error)
+            && same(self.rms_error, other.rms_error)
+            && same(self.join_max_error, other.join_max_error)
+            && same(self.outside_max_error, other.outside_max_error)
+    }
+}
+
+impl PassStats {
+    /// Whether the pass met `tolerance` (m) outside the join window and [`JOIN_BOUND`] in it.
+    pub fn meets(&self, tolerance: f64) -> bool {
+        self.outside_max_error <= tolerance
+            && (self.join_max_error.is_nan() || self.join_max_error <= JOIN_BOUND)
+    }
+
+    /// Every statistic `value` (NaN: not evaluated; infinite: failed).
+    pub const fn all(value: f64) -> Self {
+        PassStats {
+            max_error: value,
+            rms_error: value,
+            join_max_error: value,
+            outside_max_error: value,
+        }
+    }
+}
+
+/// The best exact pass of a run so far ([`DynamicsFilter::run_into`]): the one returned.
+#[derive(Debug, Clone, Copy, Default)]
+struct Best {
+    /// The pass, once one was offered.
+    pass: Option<usize>,
+    /// Its largest error (m).
+    max_error: f64,
+    /// Its statistics.
+    stats: PassStats,
+    /// Passes offered since the best one that were not better.
+    not_better: usize,
+}
+
+impl Best {
+    /// Passes in a row that may fail to improve on the best before the run stops: one worse
+    /// pass may precede a better one (the secant gain of the next pass corrects its step),
+    /// two in a row have not been seen to.
+    const PATIENCE: usize = 2;
+
+    /// Offers exact pass `pass` with `stats`: kept (its waist copied into the scratch) when
+    /// its largest error is below the best's.
+    fn offer(&mut self, pass: usize, stats: PassStats, out: &FilterOutput, sc: &mut Scratch) {
+        let better = self.pass.is_none() || stats.max_error < self.max_error;
+        if better && stats.max_error.is_finite() {
+            *self = Best {
+                pass: Some(pass),
+                max_error: stats.max_error,
+                stats,
+                not_better: 0,
+            };
+            let n = out.len;
+            sc.best_x[..n].copy_from_slice(&out.cart_x[..n]);
+            sc.best_y[..n].copy_from_slice(&out.cart_y[..n]);
+        } else if self.pass.is_some() {
+            self.not_better += 1;
+        }
+    }
+
+    /// Whether the best pass met `tolerance` (m) outside the join window and the join's
+    /// bound in it ([`PassStats::meets`]).
+    fn met(&self, tolerance: f64) -> bool {
+        self.pass.is_some() && self.stats.meets(tolerance)
+    }
+
+    /// Whether the last [`Best::PATIENCE`] passes did not improve on the best.
+    fn stalled(&self) -> bool {
+        self.not_better >= Self::PATIENCE
+    }
 }
 
 /// The filter failed.
@@ -100,7 +202,7 @@ pub enum FilterError {
     NotConverged {
         /// Filter passes run.
         passes: usize,
-        /// Largest ZMP error of the last pass (m).
+        /// Largest ZMP error of the returned pass (m).
         max_error: f64,
         /// The tolerance (m).
         tolerance: f64,
@@ -211,6 +313,10 @@ struct Scratch {
     correction_x: Vec<CartState>,
     /// Same, y axis.
     correction_y: Vec<CartState>,
+    /// Waist cart states of the best exact pass so far, x axis (the one returned).
+    best_x: Vec<Vector3<f64>>,
+    /// Same, y axis.
+    best_y: Vec<Vector3<f64>>,
 }
 
 fn waist_reference(cart_x: &Vector3<f64>, cart_y: &Vector3<f64>, offset: &Vec3) -> BodyReference {
@@ -327,6 +433,8 @@ impl DynamicsFilter {
             dzmp_cart_y: vec![0.0; capacity],
             correction_x: vec![CartState::default(); capacity],
             correction_y: vec![CartState::default(); capacity],
+            best_x: vec![Vector3::zeros(); capacity],
+            best_y: vec![Vector3::zeros(); capacity],
         };
         FilterWorkspace {
             scratch,
@@ -416,48 +524,104 @@ impl DynamicsFilter {
         let min_passes = (start.corrections.len() + 1).min(self.config.max_passes);
         out.converged = false;
 
+        let dense = dense_after_join(&start, self.gains.config().dt, n);
         // Pass 0: the waist on the LIPM CoM.
         for k in 0..n {
             [out.cart_x[k], out.cart_y[k]] = lipm_cart(input, k);
         }
         let stats = if self.config.evaluate_unfiltered || self.config.max_passes == 0 {
-            self.evaluate(run, out, 0, &mut on_state)?
+            self.evaluate(run, out, (0, dense), &mut on_state)?
         } else {
             out.zmp_passes[..n].fill([f64::NAN; 2]);
-            PassStats {
-                max_error: f64::NAN,
-                rms_error: f64::NAN,
-            }
+            PassStats::all(f64::NAN)
         };
         out.passes.push(stats);
+        out.returned = 0;
         if self.config.max_passes == 0 {
             // Stage 1 only: the pattern is pass 0. No pass-1 controller states exist.
             out.start_x[..n].fill(PreviewState::default());
             out.start_y[..n].fill(PreviewState::default());
-            out.converged = stats.max_error <= self.config.tolerance;
+            out.converged = stats.meets(self.config.tolerance);
             return Ok(());
+        }
+        // The best exact pass so far: pass 0 of a walk from rest is one (the pattern may be
+        // returned unfiltered), a continued run's must keep the corrections it continues.
+        let mut best = Best::default();
+        if start.from_rest {
+            best.offer(0, stats, out, &mut ws.scratch);
         }
 
         // Pass 1 (eq. 13): the multibody ZMP error of the current sample in the integral.
-        let stats = self.pass1(ws, run, out, &start, &mut on_state)?;
+        let result = self.pass1(ws, run, out, &start, &mut on_state);
+        let stats = self.pass_result(result, best.pass.is_some())?;
         out.passes.push(stats);
-        if stats.max_error <= self.config.tolerance && min_passes <= 1 && self.stride == 1 {
-            out.converged = true;
-            return Ok(());
+        if !stats.max_error.is_finite() {
+            let base = out.capacity();
+            out.zmp_passes[base..base + n].fill([f64::NAN; 2]);
+        }
+        let exact = self.stride == 1 || self.config.max_passes == 1;
+        if exact && min_passes <= 1 {
+            best.offer(1, stats, out, &mut ws.scratch);
         }
 
         // Passes >= 2 (eq. 14): a cart-table correction of the previous pass's error. With a
         // spacing, every pass but the last is thinned and none ends the passes early.
-        for pass in 2..=self.config.max_passes {
-            let stats = self.correction_pass(ws, run, out, &start, pass, &mut on_state)?;
+        let mut pass = 2;
+        while pass <= self.config.max_passes && stats.max_error.is_finite() {
+            if best.met(self.config.tolerance) || best.stalled() {
+                break;
+            }
+            let result = self.correction_pass(ws, run, out, &start, pass, &mut on_state);
+            let stats = self.pass_result(result, best.pass.is_some())?;
             out.passes.push(stats);
-            if stats.max_error <= self.config.tolerance && pass >= min_passes && !self.thinned(pass)
-            {
-                out.converged = true;
-                return Ok(());
+            if !stats.max_error.is_finite() {
+                let base = pass * out.capacity();
+                out.zmp_passes[base..base + n].fill([f64::NAN; 2]);
+            }
+            if pass >= min_passes && !self.thinned(pass) {
+                best.offer(pass, stats, out, &mut ws.scratch);
+            }
+            if !stats.max_error.is_finite() {
+                break;
+            }
+            pass += 1;
+        }
+        let last = out.passes.len() - 1;
+        let Some(returned) = best.pass else {
+            // No exact pass at or beyond min_passes (cannot happen: the last pass is exact).
+            out.returned = last;
+            return Ok(());
+        };
+        out.returned = returned;
+        out.converged = best.met(self.config.tolerance);
+        if returned != last || !out.passes[last].max_error.is_finite() {
+            // The last pass is worse than the best: the pattern is the best pass's waist,
+            // evaluated once more so that `on_state` records its whole-body states.
+            out.cart_x[..n].copy_from_slice(&ws.scratch.best_x[..n]);
+            out.cart_y[..n].copy_from_slice(&ws.scratch.best_y[..n]);
+            self.evaluate(run, out, (returned, dense), &mut on_state)?;
+            if returned == 0 {
+                // Returned unfiltered: a regeneration's pass 1 continues the LIPM waist.
+                for k in 0..n {
+                    out.start_x[k] = PreviewState::new(out.cart_x[k], 0.0);
+                    out.start_y[k] = PreviewState::new(out.cart_y[k], 0.0);
+                }
             }
         }
         Ok(())
+    }
+
+    /// A pass's statistics from its run: a failed sample (an unreachable leg pose, no ZMP) is
+    /// the error, unless an earlier pass can be returned; then the pass's errors are infinite.
+    fn pass_result(
+        &self,
+        result: Result<PassStats, FilterError>,
+        fallback: bool,
+    ) -> Result<PassStats, FilterError> {
+        match result {
+            Err(FilterError::AtSample { .. }) if fallback => Ok(PassStats::all(f64::INFINITY)),
+            other => other,
+        }
     }
 
     /// Whether pass `pass` is thinned ([`FilterConfig::intermediate_spacing`]): every pass
