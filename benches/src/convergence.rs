@@ -43,7 +43,8 @@ pub fn random_walk(rng: &mut Rng, kind: Kind) -> WalkCommand {
         let length = rng.uniform(0.0, 0.25);
         let width = rng.uniform(0.15, 0.27);
         let apex = sign * rng.uniform(0.02, 0.16);
-        StepCommand::new(length, width, apex)
+        // A backward walk has negative lengths (the step's sign agrees with the apex's).
+        StepCommand::new(sign * length, width, apex)
     };
     let first_swing = side(rng);
     let steps = match kind {
@@ -217,10 +218,13 @@ pub fn regenerations(g: &Generator, count: usize, seed: u64) -> Result<SetResult
                 let length = rng.uniform(0.05, 0.25);
                 let apex = sign * rng.uniform(0.03, 0.15);
                 let offset = rng.uniform(-0.02, 0.02);
-                StepCommand::new(length, rng.uniform(0.16, 0.24), apex).with_apex_offset(offset)
+                StepCommand::new(sign * length, rng.uniform(0.16, 0.24), apex)
+                    .with_apex_offset(offset)
             })
             .collect();
         if !forward {
+            // The turn-around step: forward, the apex never reached (offset behind it).
+            steps[0].length = steps[0].length.abs();
             steps[0].apex_velocity = 0.0;
             steps[0].apex_offset = -rng.uniform(0.005, 0.04);
         }

@@ -66,8 +66,9 @@ fn a_short_rest_is_raised_to_the_preview_horizon() {
     assert_eq!(long.planned_rest_time(), 2.0);
 }
 
-/// The short walk (one step of 0.015 m, width 0.215 m, apex velocity -0.063 m/s) was
-/// planned with a 0.135 s swing, joint accelerations up to 580 rad/s^2, and its passes
+/// The short walk (one backward step of 0.015 m, written `length = -0.015` since
+/// turning made lengths signed; width 0.215 m, apex velocity -0.063 m/s) was planned with a
+/// 0.135 s swing, joint accelerations up to 580 rad/s^2, and its passes
 /// diverged (0.66, 2.04, 2.18, 0.28, 0.26, 0.21 m). Now refused, naming the step, the
 /// swing and the shortest swing the limits admit.
 #[test]
@@ -76,7 +77,7 @@ fn a_swing_too_short_for_the_foot_is_refused_with_its_numbers() {
     let g = Generator::new(&robot, GeneratorConfig::default()).expect("generator");
     let command = WalkCommand {
         first_swing: Side::Right,
-        steps: vec![StepCommand::new(0.015, 0.215, -0.063)],
+        steps: vec![StepCommand::new(-0.015, 0.215, -0.063)],
     };
     let err = g.generate(&command.into()).expect_err("refused");
     match err {
@@ -103,7 +104,7 @@ fn one_pass_never_returns_worse_than_unfiltered() {
     let (mut unfiltered, mut total) = (0, 0);
     for (l, w, v) in [
         (0.15, 0.19, 0.082),
-        (0.04, 0.17, -0.1),
+        (-0.04, 0.17, -0.1),
         (0.03, 0.16, 0.1),
         (0.05, 0.21, 0.125),
         (0.2, 0.16, 0.03),
