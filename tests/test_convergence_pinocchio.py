@@ -37,11 +37,13 @@ def test_the_returned_pass_is_what_pinocchio_computes_from_q_v_a() -> None:
     cases = 0
     unfiltered = 0
     # Short fast steps: with one pass, pass 1 is worse than pass 0 on these (filter_cases.rs).
-    fixed = [(6, 0.04, 0.17, -0.1), (6, 0.03, 0.16, 0.1)]
+    fixed = [(6, -0.04, 0.17, -0.1), (6, 0.03, 0.16, 0.1)]
     for max_passes in (5, 1):
         g = gait.Generator(robot, max_passes=max_passes)
-        drawn = [(int(rng.integers(1, 5)), rng.uniform(0.03, 0.2), rng.uniform(0.16, 0.24),
-                  rng.uniform(0.04, 0.14) * (1 if rng.uniform() < 0.8 else -1)) for _ in range(4)]
+        # Backward walks (one in five) have negative lengths and apex velocities.
+        signs = [1 if rng.uniform() < 0.8 else -1 for _ in range(4)]
+        drawn = [(int(rng.integers(1, 5)), sign * rng.uniform(0.03, 0.2), rng.uniform(0.16, 0.24),
+                  sign * rng.uniform(0.04, 0.14)) for sign in signs]
         for steps, length, width, speed in drawn + fixed:
             command = gait.WalkCommand.uniform(steps=steps, step_length=length,
                                                step_width=width, apex_velocity=speed)
