@@ -1,7 +1,7 @@
 //! `gait.Pattern`, `gait.Footstep`, `gait.PassStats`: the generator's output as numpy views.
 
 use std::path::PathBuf;
-use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
+use std::sync::{Arc, Mutex};
 
 use gait_core::generator::Pattern as CorePattern;
 use gait_core::stage1::Phase;
@@ -14,24 +14,11 @@ use crate::regen::ConnectionPoint;
 use crate::robot::Robot;
 
 mod dynamics;
+mod memory;
 mod records;
 pub use dynamics::EffortExcess;
+use memory::Contents;
 pub use records::{Footstep, PassStats};
-
-/// What a `gait.Pattern` holds: its core pattern, or nothing while a call generates into it.
-enum Contents {
-    /// A whole pattern (empty, from `Generator.new_pattern`), with its numpy arrays once
-    /// made (in [`FIELDS`] order).
-    Ready {
-        core: Arc<CorePattern>,
-        arrays: Arrays,
-    },
-    /// Taken by a call generating into it (`out=`), which runs with the GIL released.
-    Busy,
-    /// The last call generating into it failed: the buffers are kept for the next `out=`,
-    /// the contents are not a pattern.
-    Failed(Arc<CorePattern>),
-}
 
 /// A walking pattern: every sample's references, joint trajectories and what the filter did.
 ///
@@ -53,9 +40,6 @@ pub struct Pattern {
 /// `left_foot_yaw`, `right_foot_yaw`, `waist_yaw`, `tau`, `left_wrench`, `right_wrench`,
 /// `left_cop`, `right_cop`.
 const FIELDS: usize = 25;
-
-/// The numpy arrays of one contents, made on first access, so that `p.q is p.q`.
-type Arrays = [Option<Py<PyAny>>; FIELDS];
 
 /// The unit quaternions `(N, 4)`, `x y z w`, of yaws `[yaw, yaw', yaw'']` about world z.
 fn yaw_quaternions<'py>(py: Python<'py>, yaws: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>> {
@@ -82,110 +66,6 @@ fn phase_name(p: Phase) -> &'static str {
 }
 
 impl Pattern {
-    /// Wraps `inner` (no copy).
-    pub fn new(_py: Python<'_>, inner: CorePattern, robot: Py<Robot>) -> PyResult<Self> {
-        Ok(Pattern {
-            contents: Mutex::new(Contents::Ready {
-                core: Arc::new(inner),
-                arrays: Arrays::default(),
-            }),
-            robot,
-        })
-    }
-
-    fn lock(&self) -> MutexGuard<'_, Contents> {
-        // A panic while the lock is held (a bug) leaves a valid state: take it as it is.
-        self.contents.lock().unwrap_or_else(PoisonError::into_inner)
-    }
-
-    /// The core pattern, shared; `context` names the caller and argument in the errors for a
-    /// pattern being generated into or whose last generation failed.
-    pub fn core(&self, context: &str) -> PyResult<Arc<CorePattern>> {
-        self.core_as("GaitError", context)
-    }
-
-    /// [`Pattern::core`] for a pattern passed as an argument: the errors are
-    /// `ParameterError`s.
-    pub fn argument(&self, context: &str) -> PyResult<Arc<CorePattern>> {
-        self.core_as("ParameterError", context)
-    }
-
-    fn core_as(&self, class: &str, context: &str) -> PyResult<Arc<CorePattern>> {
-        match &*self.lock() {
-            Contents::Ready { core, .. } => Ok(Arc::clone(core)),
-            Contents::Busy => Err(busy(class, context)),
-            Contents::Failed(_) => Err(failed(class, context)),
-        }
-    }
-
-    /// The array `index` of [`FIELDS`]: the one made before for these contents, or `make`'s
-    /// (made without the lock held, since numpy may run Python code; kept if the contents
-    /// are still those it was made of).
-    fn cached<'py>(
-        &self,
-        py: Python<'py>,
-        index: usize,
-        context: &str,
-        make: impl FnOnce(&Arc<CorePattern>) -> PyResult<Bound<'py, PyAny>>,
-    ) -> PyResult<Py<PyAny>> {
-        let core = match &*self.lock() {
-            Contents::Ready { arrays, core } => match arrays.get(index) {
-                Some(Some(array)) => return Ok(array.clone_ref(py)),
-                _ => Arc::clone(core),
-            },
-            Contents::Busy => return Err(busy("GaitError", context)),
-            Contents::Failed(_) => return Err(failed("GaitError", context)),
-        };
-        let array = make(&core)?.unbind();
-        if let Contents::Ready { core: now, arrays } = &mut *self.lock() {
-            if let Some(slot @ None) = arrays.get_mut(index) {
-                if Arc::ptr_eq(now, &core) {
-                    *slot = Some(array.clone_ref(py));
-                }
-            }
-        }
-        Ok(array)
-    }
-
-    /// Takes the buffers for a call generating into the pattern (`out=`), after `check` on
-    /// them; the pattern is busy until [`Pattern::put`].
-    pub fn take(
-        &self,
-        context: &str,
-        check: impl FnOnce(&CorePattern) -> PyResult<()>,
-    ) -> PyResult<Arc<CorePattern>> {
-        let mut guard = self.lock();
-        let core = match &*guard {
-            Contents::Ready { core, .. } | Contents::Failed(core) => core,
-            Contents::Busy => return Err(busy("ParameterError", context)),
-        };
-        check(core)?;
-        let old = std::mem::replace(&mut *guard, Contents::Busy);
-        drop(guard);
-        // The arrays made (Python objects) are dropped without the lock held, since a
-        // finaliser may run Python code that reads this pattern. Those only this pattern
-        // held die, giving back their share of the buffers; a view someone still holds keeps
-        // its share, so that `writable` gives the pattern fresh buffers.
-        match old {
-            Contents::Ready { core, .. } | Contents::Failed(core) => Ok(core),
-            Contents::Busy => Err(busy("ParameterError", context)),
-        }
-    }
-
-    /// Gives back the buffers [`Pattern::take`] took, whole if `ok`.
-    pub fn put(&self, core: Arc<CorePattern>, ok: bool) {
-        *self.lock() = if ok {
-            Contents::Ready {
-                core,
-                arrays: Arrays::default(),
-            }
-        } else {
-            Contents::Failed(core)
-        };
-    }
-}
-
-impl Pattern {
     /// The view of inverse-dynamics array `which` ([`dynamics::dynamics_rows`]), cached at
     /// `index`.
     fn dynamics_view(
@@ -203,26 +83,6 @@ impl Pattern {
             .into_any())
         })
     }
-}
-
-fn busy(class: &str, context: &str) -> PyErr {
-    error(
-        class,
-        format!(
-            "{context}: the pattern is being generated into (out=) by a call that has not \
-             returned"
-        ),
-    )
-}
-
-fn failed(class: &str, context: &str) -> PyErr {
-    error(
-        class,
-        format!(
-            "{context}: the last call that generated into this pattern (out=) failed, so it \
-             holds no pattern; generate into it again or use another"
-        ),
-    )
 }
 
 #[pymethods]
