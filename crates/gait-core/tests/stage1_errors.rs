@@ -5,6 +5,7 @@
 #[path = "stage1_support.rs"]
 mod support;
 
+use gait_core::command::CommandError;
 use gait_core::stage1::coronal::{self, LateralTarget};
 use gait_core::stage1::{
     Lipm, PlanError, Planner, Side, Stage1Config, Stage1Plan, StepCommand, WalkCommand,
@@ -74,7 +75,10 @@ fn stage1_bad_config() {
 #[test]
 fn stage1_no_steps() {
     let cmd = WalkCommand::uniform(0, 0.15, 0.19, 0.082);
-    assert_eq!(err(Stage1Config::default(), &cmd), PlanError::NoSteps);
+    assert_eq!(
+        err(Stage1Config::default(), &cmd),
+        PlanError::Command(CommandError::NoSteps)
+    );
 }
 
 #[test]
@@ -174,12 +178,12 @@ fn stage1_apex_unreachable_and_direction() {
     assert!(
         matches!(
             e,
-            PlanError::Contradiction {
+            PlanError::Command(CommandError::Contradiction {
                 step: 3,
                 name: "length",
                 other: "apex_offset",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );

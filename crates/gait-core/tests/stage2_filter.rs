@@ -5,6 +5,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
+use gait_core::command::CommandError;
 use gait_core::filter::FilterError;
 use gait_core::generator::{Generator, GeneratorConfig, LimitError, Pattern};
 use gait_core::multibody::StateError;
@@ -426,7 +427,7 @@ fn nan_anywhere_is_refused() {
     let empty = WalkCommand::uniform(0, 0.15, 0.19, 0.082);
     assert!(matches!(
         generator.generate(&empty.clone().into()),
-        Err(Error::Plan(PlanError::NoSteps))
+        Err(Error::Plan(PlanError::Command(CommandError::NoSteps)))
     ));
 }
 

@@ -140,10 +140,8 @@ fn class_of(e: &gait_core::Error) -> &'static str {
             PlanError::NotFinite { .. }
             | PlanError::Parameter { .. }
             | PlanError::StepParameter { .. }
-            | PlanError::Contradiction { .. }
             | PlanError::SolesOverlap { .. }
-            | PlanError::NoSteps
-            | PlanError::TooManySteps { .. }
+            | PlanError::Command(_)
             | PlanError::ParameterRange { .. }
             | PlanError::LateralTargetTooEarly { .. }
             | PlanError::TooManySamples { .. },

@@ -30,17 +30,11 @@ pub enum PlanError {
         /// What was expected.
         expected: &'static str,
     },
-    /// The command has no steps.
-    #[error("the walking command has no steps")]
-    NoSteps,
-    /// The command has more steps than [`crate::command::MAX_STEPS`].
-    #[error("the walking command has {steps} steps, outside the admissible range [1, {max}]")]
-    TooManySteps {
-        /// The steps given.
-        steps: usize,
-        /// [`crate::command::MAX_STEPS`].
-        max: usize,
-    },
+    /// The command's own values are invalid whatever the robot: no steps, too many, two
+    /// fields that contradict each other ([`CommandError`]; a field out of its range is
+    /// [`PlanError::StepParameter`]).
+    #[error(transparent)]
+    Command(CommandError),
     /// A field of a step command is out of its range (or not finite).
     #[error("step {step}: {name} = {value} is invalid: expected {range}{note}")]
     StepParameter {
@@ -54,22 +48,6 @@ pub enum PlanError {
         range: Interval,
         /// Where the range comes from, or what else to change (empty or starting with `" "`).
         note: &'static str,
-    },
-    /// Two fields of a step contradict each other ([`CommandError::Contradiction`]).
-    #[error("step {step}: {name} = {value} and {other} = {other_value} contradict: {rule}")]
-    Contradiction {
-        /// The step index.
-        step: usize,
-        /// The first field.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// The field it contradicts.
-        other: &'static str,
-        /// Its value.
-        other_value: f64,
-        /// The rule, in words.
-        rule: &'static str,
     },
     /// A regeneration from a turned support or swing foot (yaw not 0): its path coordinates
     /// would have to be turned with it, which is not planned yet.
@@ -238,8 +216,6 @@ pub enum PlanError {
 impl From<CommandError> for PlanError {
     fn from(e: CommandError) -> Self {
         match e {
-            CommandError::NoSteps => PlanError::NoSteps,
-            CommandError::TooManySteps { steps, max } => PlanError::TooManySteps { steps, max },
             CommandError::Step {
                 step,
                 name,
@@ -252,21 +228,7 @@ impl From<CommandError> for PlanError {
                 range,
                 note: "",
             },
-            CommandError::Contradiction {
-                step,
-                name,
-                value,
-                other,
-                other_value,
-                rule,
-            } => PlanError::Contradiction {
-                step,
-                name,
-                value,
-                other,
-                other_value,
-                rule,
-            },
+            other => PlanError::Command(other),
         }
     }
 }
