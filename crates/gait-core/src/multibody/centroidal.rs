@@ -273,6 +273,19 @@ pub fn multibody_zmp<'d>(
     a: &[f64],
 ) -> Result<&'d Zmp, MultibodyError> {
     let t = totals::<false, false>(model, data, q, v, a)?;
+    data.zmp = zmp_of_totals(model, data, &t, (q, v, a))?;
+    Ok(&data.zmp)
+}
+
+/// The ZMP of the totals `t` of the state `(q, v, a)` (one forward pass of [`totals`]), with
+/// the CoM position written to [`Data::com`]; [`MultibodyError::Overflow`] naming the largest
+/// input when the point is not finite. Shared by [`multibody_zmp`] and the inverse dynamics.
+pub(crate) fn zmp_of_totals(
+    model: &Model,
+    data: &mut Data,
+    t: &Totals,
+    (q, v, a): (&[f64], &[f64], &[f64]),
+) -> Result<Zmp, MultibodyError> {
     let com = t.mass_com / data.mass;
     data.com.position = com;
     let zmp = zmp_from_momentum_rate(
@@ -285,8 +298,7 @@ pub fn multibody_zmp<'d>(
     if !(zmp.point.x.is_finite() && zmp.point.y.is_finite()) {
         return Err(super::overflow("ZMP", &[("q", q), ("v", v), ("a", a)]));
     }
-    data.zmp = zmp;
-    Ok(&data.zmp)
+    Ok(zmp)
 }
 
 /// The ZMP on `z = 0` from the rate of the total momentum about the world origin (module doc):

@@ -20,7 +20,7 @@
 //! `F_1` is what the free-flyer would have to supply: zero to round-off, because the sole
 //! wrenches sum to the total ([`InverseDynamics::residual`]).
 
-use super::centroidal::{totals, zmp_from_momentum_rate};
+use super::centroidal::{totals, zmp_of_totals};
 use super::contact::{split_contact_wrench, ContactWrenches, Soles, Support, Wrench};
 use super::data::Data;
 use super::model::{JointKind, Model};
@@ -60,19 +60,7 @@ pub fn inverse_dynamics<'d>(
         return Err(MultibodyError::FrameIndex { index, count });
     }
     let t = totals::<false, true>(model, data, q, v, a)?;
-    let mass = data.mass;
-    let com = t.mass_com / mass;
-    data.com.position = com;
-    let zmp = zmp_from_momentum_rate(
-        mass,
-        &model.gravity,
-        &com,
-        &t.momentum_rate,
-        &t.angular_momentum_rate,
-    )?;
-    if !(zmp.point.x.is_finite() && zmp.point.y.is_finite()) {
-        return Err(super::overflow("ZMP", &[("q", q), ("v", v), ("a", a)]));
-    }
+    let zmp = zmp_of_totals(model, data, &t, (q, v, a))?;
     let sole_placement = |k: usize| -> Pose3 {
         let f = soles.frames[k];
         data.world_from_body[model.frames[f].body] * data.body_from_frame[f]
