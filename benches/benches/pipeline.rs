@@ -9,14 +9,14 @@
 //! reading: `BENCHMARKS.md` at the repository root.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use gait_benches::multibody::{gaitbot_toml, stage1_config, talos_robot, Rng};
+use gait_benches::multibody::{gaitbot_toml, talos_robot, Rng};
 use gait_core::command::Command;
 use gait_core::generator::{Generator, GeneratorConfig};
 use gait_core::preview::{
     preview_track_into, CartState, PreviewConfig, PreviewGains, PreviewState, PreviewSum,
 };
 use gait_core::robot::Robot;
-use gait_core::stage1::{Planner, Stage1Plan, WalkCommand};
+use gait_core::stage1::{Stage1Plan, WalkCommand};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -170,7 +170,8 @@ fn parts(c: &mut Criterion) {
     let mut group = c.benchmark_group("parts");
     // Stage 1 alone, 10 ms sampling.
     let gen_config = config(0.01, 1.6);
-    if let Ok(planner) = Planner::new(stage1_config(&robot, &gen_config)) {
+    if let Ok(generator) = Generator::new(&robot, gen_config) {
+        let planner = generator.planner();
         let command = WalkCommand::uniform(14, 0.15, 0.19, 0.082);
         let mut plan = Stage1Plan::with_capacity(8000, 64);
         if planner.plan_into(&command, &mut plan).is_ok() {

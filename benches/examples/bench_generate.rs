@@ -16,12 +16,12 @@ use std::hint::black_box;
 use std::io::Write;
 use std::time::Instant;
 
-use gait_benches::multibody::{gaitbot_toml, stage1_config, talos_robot};
+use gait_benches::multibody::{gaitbot_toml, talos_robot};
 use gait_core::generator::{Generator, GeneratorConfig, Pattern};
 use gait_core::multibody::multibody_zmp;
 use gait_core::preview::{preview_track_into, CartState, PreviewGains, PreviewState};
 use gait_core::robot::Robot;
-use gait_core::stage1::{Planner, Stage1Plan, WalkCommand};
+use gait_core::stage1::{Stage1Plan, WalkCommand};
 
 struct Options {
     robot: String,
@@ -192,7 +192,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     });
     result?;
-    let planner = Planner::new(stage1_config(&robot, &config))?;
+    let planner = generator.planner();
     let mut plan = Stage1Plan::with_capacity(generator.capacity(), o.steps + 8);
     let mut result = Ok(());
     let (stage1_ms, _) = time_ms(o.reps, || {

@@ -2,10 +2,8 @@
 
 use std::path::PathBuf;
 
-use gait_core::generator::GeneratorConfig;
 use gait_core::multibody::Model;
 use gait_core::robot::{Robot, RobotDescription};
-use gait_core::stage1::{Stage1Config, StepLimits};
 
 /// The bundled humanoid's description file.
 pub fn gaitbot_toml() -> PathBuf {
@@ -87,28 +85,4 @@ pub fn talos_robot() -> Option<Result<Robot, gait_core::robot::ModelError>> {
     let urdf = talos_urdf()?;
     let toml = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../models/talos.toml"));
     Some(RobotDescription::from_file(toml).and_then(|d| Robot::from_urdf(urdf, d)))
-}
-
-/// The stage-1 configuration the generator builds for `robot` under `config` (the same
-/// fields as `Generator::with_shared`), for timing stage 1 alone.
-pub fn stage1_config(robot: &Robot, config: &GeneratorConfig) -> Stage1Config {
-    let desc = robot.description();
-    Stage1Config {
-        com_height: desc.nominal.com_height,
-        dt: config.dt,
-        sole_length: desc.feet.sole_length,
-        sole_width: desc.feet.sole_width,
-        foot_separation: desc.nominal.foot_separation,
-        swing_height: config.swing_height,
-        double_support: config.double_support,
-        zmp_filter_window: config.zmp_filter_window,
-        rest_time: config.planned_rest_time(),
-        limits: StepLimits {
-            max_stride: desc.limits.max_stride,
-            min_step_width: desc.limits.min_step_width,
-            max_step_width: desc.limits.max_step_width,
-            ..StepLimits::default()
-        },
-        ..Stage1Config::default()
-    }
 }

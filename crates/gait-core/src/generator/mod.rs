@@ -289,6 +289,13 @@ impl Generator {
         &self.config
     }
 
+    /// The stage-1 planner the generator plans with (its configuration built from the robot
+    /// and this generator's parameters, the turn limit derived from the legs, the sample limit
+    /// the buffers' capacity): stage 1 exactly as [`Generator::generate_into`] runs it.
+    pub fn planner(&self) -> &Planner {
+        &self.planner
+    }
+
     /// The dynamics filter (its gains, response model and waist offset).
     pub fn filter(&self) -> &DynamicsFilter {
         &self.filter
