@@ -408,12 +408,7 @@ impl Pattern {
             .core("Pattern.passes")?
             .passes
             .iter()
-            .map(|p| PassStats {
-                max_error: p.max_error,
-                rms_error: p.rms_error,
-                join_max_error: p.join_max_error,
-                outside_max_error: p.outside_max_error,
-            })
+            .map(|&inner| PassStats { inner })
             .collect())
     }
 

@@ -1,5 +1,6 @@
 //! `gait.Footstep` and `gait.PassStats`: small records of a pattern, copied out of it.
 
+use gait_core::filter::PassStats as CorePassStats;
 use gait_core::stage1::Footstep as CoreFootstep;
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -8,39 +9,43 @@ use crate::convert::side_name;
 
 /// The largest and RMS multibody ZMP error of one filter pass (m).
 #[pyclass(frozen, eq, module = "gait", name = "PassStats")]
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq)]
 pub struct PassStats {
-    /// Largest error (m).
-    #[pyo3(get)]
-    pub(super) max_error: f64,
-    /// Root mean square of the error (m).
-    #[pyo3(get)]
-    pub(super) rms_error: f64,
-    /// Largest error in the join window of a regenerated pattern (m); NaN without a join.
-    #[pyo3(get)]
-    pub(super) join_max_error: f64,
-    /// Largest error outside the join window (m).
-    #[pyo3(get)]
-    pub(super) outside_max_error: f64,
-}
-
-/// Equal when every statistic is, NaN (not evaluated, no join) equal to NaN.
-impl PartialEq for PassStats {
-    fn eq(&self, other: &Self) -> bool {
-        let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
-        same(self.max_error, other.max_error)
-            && same(self.rms_error, other.rms_error)
-            && same(self.join_max_error, other.join_max_error)
-            && same(self.outside_max_error, other.outside_max_error)
-    }
+    /// The core's statistics, whose equality (NaN equal to NaN) is this class's `==`.
+    pub(super) inner: CorePassStats,
 }
 
 #[pymethods]
 impl PassStats {
+    /// Largest error (m).
+    #[getter]
+    fn max_error(&self) -> f64 {
+        self.inner.max_error
+    }
+
+    /// Root mean square of the error (m).
+    #[getter]
+    fn rms_error(&self) -> f64 {
+        self.inner.rms_error
+    }
+
+    /// Largest error in the join window of a regenerated pattern (m); NaN without a join.
+    #[getter]
+    fn join_max_error(&self) -> f64 {
+        self.inner.join_max_error
+    }
+
+    /// Largest error outside the join window (m).
+    #[getter]
+    fn outside_max_error(&self) -> f64 {
+        self.inner.outside_max_error
+    }
+
     fn __repr__(&self) -> String {
+        let p = &self.inner;
         format!(
             "PassStats(max_error={:.3e}, rms_error={:.3e}, join_max_error={:.3e})",
-            self.max_error, self.rms_error, self.join_max_error
+            p.max_error, p.rms_error, p.join_max_error
         )
     }
 }
