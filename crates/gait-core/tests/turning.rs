@@ -280,28 +280,140 @@ fn bad_turns_are_typed_errors() {
     assert!(e.to_string().contains("[-0.1, 0.1]"), "{e}");
 }
 
-/// A regeneration from a turned support foot is not planned yet: a typed refusal naming the
-/// yaw, not a wrong walk (walk_and_turn stands at 45 degrees after its step 9).
+/// The regenerations of a turned walk: at `seconds` before each touchdown of `steps`, with
+/// `command(swing)`. Returns (connection step, seconds, old, new).
+fn regenerate_turned(
+    config: GeneratorConfig,
+    base: &Pattern,
+    steps: std::ops::Range<usize>,
+    seconds: &[f64],
+    command: impl Fn(&Pattern, usize, gait_core::stage1::Side) -> WalkCommand,
+) -> Vec<(usize, f64, Pattern)> {
+    let g = generator(config);
+    let mut out = Vec::new();
+    for step in steps {
+        for &s in seconds {
+            let at = gait_core::regen::Connection::BeforeTouchdown { step, seconds: s };
+            let cp = g.connection_point(base, at).expect("connection");
+            let c = command(base, cp.step, cp.swing);
+            let p = g
+                .regenerate(base, at, &c.into())
+                .unwrap_or_else(|e| panic!("step {step}, {s} s: {e}"));
+            out.push((step, s, p));
+        }
+    }
+    out
+}
+
+/// A regeneration from a turned support foot (walk_and_turn stands at 45 degrees after its
+/// step 9; its steps 4 to 9 turn, so connections there fall inside a turning swing and inside
+/// the CoM's turn window) is planned in that foot's frame: the new steps are measured along
+/// its heading (the first new footstep is `R(yaw) (length, width)` from the support foot,
+/// with the new turn), and everything joins C2 as a straight regeneration does
+/// ([`assert_continuous`]: waist, LIPM CoM, feet and joints equal at the join, finite
+/// differences within the discretisation bound), with the feet yaw, rate and acceleration
+/// equal at the join to 1e-9. The multibody ZMP after the join window stays within the
+/// filter's 1 mm tolerance of the reference, within 3 mm in it (the bound of
+/// `PassStats::converged`). The numbers are printed.
 #[test]
-fn regenerating_from_a_turned_foot_is_refused() {
-    let g = generator(GeneratorConfig::default());
+fn regenerating_from_a_turned_foot_joins_c2_in_its_frame() {
     let base = &run("walk_and_turn")[0].1;
-    let at = gait_core::regen::Connection::BeforeTouchdown {
-        step: 11,
-        seconds: 0.14,
-    };
-    let cp = g.connection_point(base, at).expect("connection");
-    let command = WalkCommand {
-        first_swing: cp.swing,
-        ..WalkCommand::uniform(3, 0.15, 0.19, 0.082)
-    };
-    let e = g.regenerate(base, at, &command.into()).unwrap_err();
-    assert!(
-        matches!(
-            e,
-            Error::Regen(gait_core::regen::RegenError::Plan(PlanError::TurnedOrigin { yaw }))
-                if (yaw - std::f64::consts::FRAC_PI_4).abs() < 1e-12
-        ),
-        "{e:?}"
+    let turn = 0.1;
+    let cases = regenerate_turned(
+        GeneratorConfig::default(),
+        base,
+        5..12,
+        &[0.25, 0.4],
+        |_, _, swing| WalkCommand {
+            first_swing: swing,
+            steps: vec![StepCommand::new(0.13, 0.19, 0.075).with_turn(turn); 4],
+        },
     );
+    let (mut worst_outside, mut worst_join) = (0.0f64, 0.0f64);
+    for (step, s, p) in &cases {
+        let cp = p.connection.expect("regenerated");
+        let k = cp.sample;
+        let jumps = assert_continuous(base, p, k);
+        for (a, b) in [
+            (base.left_foot_yaw(), p.left_foot_yaw()),
+            (base.right_foot_yaw(), p.right_foot_yaw()),
+        ] {
+            for c in 0..3 {
+                assert!(
+                    (a[k][c] - b[k][c]).abs() < 1e-9,
+                    "step {step}, {s} s: yaw {c} {} vs {}",
+                    a[k][c],
+                    b[k][c]
+                );
+            }
+        }
+        // The first new footstep, in the support foot's frame.
+        let fs = &p.stage1.footsteps;
+        let (support, landing) = (fs[cp.support_footstep], fs[cp.support_footstep + 1]);
+        let d = landing.position - support.position;
+        let (sn, cs) = support.yaw.sin_cos();
+        let along = cs * d.x + sn * d.y;
+        let across = -sn * d.x + cs * d.y;
+        assert!((along - 0.13).abs() < 1e-9, "step {step}: along {along}");
+        assert!(
+            (across.abs() - 0.19).abs() < 0.05,
+            "step {step}: across {across}"
+        );
+        assert!((landing.yaw - support.yaw - turn).abs() < 1e-12);
+        let last = p.passes[p.returned_pass];
+        println!(
+            "walk_and_turn from step {step}, {s} s before touchdown (support yaw {:.3}): \
+             outside {:.3} mm, join {:.3} mm, jumps {:.2}/{:.2}",
+            support.yaw,
+            1e3 * last.outside_max_error,
+            1e3 * last.join_max_error,
+            jumps.velocity,
+            jumps.acceleration
+        );
+        worst_outside = worst_outside.max(last.outside_max_error);
+        worst_join = worst_join.max(last.join_max_error);
+    }
+    println!("worst: outside {worst_outside:e}, join {worst_join:e}");
+    assert!(worst_outside < 1e-3, "{worst_outside}");
+    assert!(worst_join < 3e-3, "{worst_join}");
+}
+
+/// Regenerating a turned walk with its own remaining steps from a connection inside its turns
+/// gives the same motion: the ZMP reference and the feet are the same points of the same soles
+/// whatever the path coordinates, so q, v and a are those of the old pattern (the filter
+/// continues every pass from its state) to 1e-9, the sample count the same. The join's
+/// least-squares fix, which changes the first samples after a join on purpose, is off (as in
+/// the straight walk's `regen_with_the_same_command_reproduces_the_old_pattern`).
+#[test]
+fn regenerating_a_turned_walk_with_its_own_steps_reproduces_it() {
+    let sc = scenario("walk_and_turn");
+    let command = sc.base_command().expect("command");
+    let mut config = GeneratorConfig::default();
+    config.filter.join_fix = false;
+    let base = &run_with("walk_and_turn", config)[0].1;
+    let cases = regenerate_turned(config, base, 1..10, &[0.14], |_, step, swing| WalkCommand {
+        first_swing: swing,
+        steps: command.steps[step..].to_vec(),
+    });
+    for (step, _, p) in &cases {
+        assert_eq!(p.len(), base.len(), "step {step}");
+        let worst = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs() / (1.0 + y.abs()))
+                .fold(0.0f64, f64::max)
+        };
+        let (dq, dv, da) = (
+            worst(&p.q, &base.q),
+            worst(&p.v, &base.v),
+            worst(&p.a, &base.a),
+        );
+        println!(
+            "walk_and_turn regenerated as itself from step {step}: q {dq:e}, v {dv:e}, a {da:e}"
+        );
+        assert!(
+            dq < 1e-9 && dv < 1e-9 && da < 1e-8,
+            "step {step}: {dq:e} {dv:e} {da:e}"
+        );
+    }
 }

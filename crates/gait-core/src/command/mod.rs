@@ -1,9 +1,10 @@
 //! Commands: what the robot is asked to do, before any planning.
 //!
-//! A [`Command`] is what the generator, the scenario loader and the bindings take. Today it
-//! has one kind, a [`WalkCommand`] (a list of per-step values); later kinds (a velocity, a goal
-//! pose) join the enum and are expanded into steps by [`Command::walk`], the one place that
-//! turns a command into the step list stage 1 plans.
+//! A [`Command`] is what the generator, the scenario loader and the bindings take: a
+//! [`WalkCommand`] (a list of per-step values) or a [`VelocityCommand`] (a joystick's
+//! velocity, expanded into steps by [`VelocityCommand::expand_into`] with the robot's
+//! limits, [`velocity`]). What the generator changes of a command to make it feasible is
+//! reported as [`Adjustment`]s ([`adjustment`]).
 //!
 //! [`StepCommand`] is the one definition of a step: the scenario loader deserializes it, the
 //! binding converts to and from it, and [`StepCommand::validate`] is the one check of its
@@ -23,11 +24,16 @@
 //! agree with `length` the same way. A contradiction is [`CommandError::Contradiction`],
 //! naming both fields.
 
+pub mod adjustment;
+pub mod velocity;
+
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use thiserror::Error;
 
 pub use crate::side::Side;
+pub use adjustment::{Adjustment, AdjustmentReason};
+pub use velocity::VelocityCommand;
 
 /// Most steps a walking command may have (command steps, without the capture and closing
 /// steps the planner appends). At about 1 s a step this is almost three hours of walking; the
@@ -106,6 +112,18 @@ pub enum CommandError {
         value: f64,
         /// What is admissible.
         range: Interval,
+    },
+    /// A field of a velocity command is not finite or out of its range.
+    #[error("velocity command: {name} = {value} is invalid: expected {range}{note}")]
+    Velocity {
+        /// The field (the keyword of [`VelocityCommand`]).
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is admissible.
+        range: Interval,
+        /// Why, or what else to do (empty or starting with `" "`).
+        note: &'static str,
     },
     /// Two fields of a step contradict each other (the direction of travel of `length` and
     /// of `apex_velocity`, see the [module docs](self)).
@@ -333,27 +351,48 @@ impl WalkCommand {
 }
 
 /// Everything the generator can be asked to do.
-///
-/// Expanded into the step list that stage 1 plans by [`Command::walk`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[non_exhaustive]
 pub enum Command {
     /// A walk given step by step.
     Walk(WalkCommand),
+    /// A walking velocity for [`VelocityCommand::steps`] steps, then a stop; the foot that
+    /// swings first.
+    Velocity(VelocityCommand, Side),
 }
 
 impl Command {
-    /// The steps stage 1 plans for this command.
-    pub fn walk(&self) -> &WalkCommand {
+    /// The steps of a walk given step by step; `None` for a command the generator expands.
+    pub fn walk(&self) -> Option<&WalkCommand> {
         match self {
-            Command::Walk(walk) => walk,
+            Command::Walk(walk) => Some(walk),
+            Command::Velocity(..) => None,
         }
     }
 
     /// Checks the command's values that are wrong whatever the robot
-    /// ([`WalkCommand::validate`]).
+    /// ([`WalkCommand::validate`], [`VelocityCommand::validate`]).
     pub fn validate(&self) -> Result<(), CommandError> {
-        self.walk().validate()
+        match self {
+            Command::Walk(walk) => walk.validate(),
+            Command::Velocity(v, _) => v.validate(),
+        }
+    }
+
+    /// Steps of the walk the command asks for (a velocity command's horizon).
+    pub fn steps(&self) -> usize {
+        match self {
+            Command::Walk(walk) => walk.steps.len(),
+            Command::Velocity(v, _) => v.steps,
+        }
+    }
+
+    /// The foot that swings first.
+    pub fn first_swing(&self) -> Side {
+        match self {
+            Command::Walk(walk) => walk.first_swing,
+            Command::Velocity(_, side) => *side,
+        }
     }
 }
 

@@ -1,12 +1,14 @@
 //! [`Generator::generate_into`]: stage 1, then the dynamics filter, into a pattern; and the
 //! filling of a pattern from the filter's output, shared with the regeneration.
 
+use super::feasible::{Steps, MAX_SLOWDOWNS};
 use super::{sole_reference_yawed, Generator, LimitError, Pattern, Workspace};
 use crate::command::Command;
 use crate::filter::{FilterError, FilterInput, FilterStart};
 use crate::math::Vec3;
 use crate::multibody::{BodyReference, Model, Pose3, WholeBodyData};
 use crate::preview::PreviewState;
+use crate::regen::RegenError;
 use crate::stage1::{PlanError, Stage1Plan};
 use crate::Error;
 
@@ -38,16 +40,31 @@ impl Generator {
     ) -> Result<(), Error> {
         self.check_workspace(ws)?;
         ws.streaming = None;
-        let walk = command.walk();
-        self.check_steps(walk.steps.len())?;
-        let mut plan = std::mem::take(&mut ws.plan);
-        let result = self.planner.plan_into(walk, &mut plan);
-        let result = result.map_err(|e| self.plan_error(e)).and_then(|_| {
+        let steps = self.expand(ws, command, (0.0, 0))?;
+        let mut slowdowns = 0;
+        loop {
+            self.plan_steps(
+                ws,
+                steps,
+                |g, walk, plan| g.planner.plan_into(walk, plan).map_err(RegenError::Plan),
+                |g, e| match e {
+                    RegenError::Plan(p) => g.plan_error(p),
+                    other => other.into(),
+                },
+            )?;
+            let plan = std::mem::take(&mut ws.plan);
             let start = self.filter.start_at_rest(&plan.com[0]);
-            self.filter_plan(ws, &plan, start, pattern, None)
-        });
-        ws.plan = plan;
-        result
+            let result = self.filter_plan(ws, &plan, start, pattern, None);
+            ws.plan = plan;
+            if let (Some(time), Steps::Expanded) = (self.failed_at(&result, pattern), steps) {
+                if slowdowns < MAX_SLOWDOWNS && self.slow_down_at(ws, time) {
+                    slowdowns += 1;
+                    continue;
+                }
+            }
+            pattern.adjustments.clone_from(&ws.adjustments);
+            return result;
+        }
     }
 
     /// A stage-1 error as the generator reports it: a plan longer than the buffers (the

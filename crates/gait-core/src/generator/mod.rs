@@ -28,6 +28,7 @@
 
 use std::sync::Arc;
 
+use crate::command::{Adjustment, WalkCommand};
 use crate::filter::{
     CorrectionStart, DynamicsFilter, FilterOutput, FilterWorkspace, ResponseModel,
 };
@@ -43,6 +44,7 @@ use nalgebra::{Translation3, UnitQuaternion};
 
 mod config;
 mod dynamics;
+pub mod feasible;
 mod generate;
 mod identity;
 mod pattern;
@@ -92,6 +94,10 @@ pub struct Workspace {
     dynamics: Data,
     /// The streamed regeneration under way ([`Generator::regenerate_start`]).
     streaming: Option<Streaming>,
+    /// The steps of an expanded command ([`feasible`]).
+    walk: WalkCommand,
+    /// What the expansion and its repairs changed.
+    adjustments: Vec<Adjustment>,
     /// The generator it was sized for.
     generator: GeneratorId,
 }
@@ -257,6 +263,11 @@ impl Generator {
             corrections: Vec::with_capacity(passes),
             dynamics: Data::new(model),
             streaming: None,
+            walk: WalkCommand {
+                first_swing: crate::command::Side::Right,
+                steps: Vec::with_capacity(self.config.max_steps),
+            },
+            adjustments: Vec::with_capacity(feasible::MAX_ADJUSTMENTS),
             generator: self.identity,
         }
     }

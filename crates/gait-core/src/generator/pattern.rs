@@ -1,5 +1,6 @@
 //! The generator's output: a walking pattern.
 
+use crate::command::Adjustment;
 use crate::filter::PassStats;
 use crate::math::Vec3;
 use crate::regen::{ConnectionPoint, FilterStates};
@@ -75,6 +76,10 @@ pub struct Pattern {
     /// Joint torques, the soles' wrenches and CoPs, and the effort check
     /// ([`PatternDynamics`]).
     pub dynamics: PatternDynamics,
+    /// What the generator changed of the command to make it feasible (a velocity command's
+    /// clamps and repairs, [`super::feasible`]); empty for a walk planned as given. For a
+    /// regenerated pattern, those of the new command.
+    pub adjustments: Vec<Adjustment>,
 }
 
 impl Pattern {
@@ -194,6 +199,7 @@ impl Pattern {
             ready: 0,
             connection: None,
             dynamics: PatternDynamics::with_capacity(capacity, nv - 6),
+            adjustments: Vec::with_capacity(super::feasible::MAX_ADJUSTMENTS),
         }
     }
 

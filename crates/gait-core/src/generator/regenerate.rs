@@ -9,13 +9,22 @@ use crate::regen::{Connection, ConnectionPoint, RegenError};
 use crate::stage1::{Phase, PivotSegment, PlanError, Side, Stage1Plan, Stage1State};
 use crate::Error;
 
-/// The ZMP of the pivot segment running at `t` (the last one starting at or before it).
-fn pivot_at(segments: &[PivotSegment], t: f64) -> Option<f64> {
-    segments
-        .iter()
-        .take_while(|s| s.start <= t)
-        .last()
-        .map(|s| s.zmp)
+/// The mean speed of the step in progress at `cp` (m/s, signed, along its heading): its
+/// length in path coordinates over its single support.
+fn step_speed(p: &Stage1Plan, cp: &ConnectionPoint) -> f64 {
+    let (support, landing) = (
+        p.footsteps[cp.support_footstep],
+        p.footsteps[cp.support_footstep + 1],
+    );
+    match p.steps.get(cp.step) {
+        Some(info) if info.t_ss > 0.0 => (landing.path[0] - support.path[0]) / info.t_ss,
+        _ => 0.0,
+    }
+}
+
+/// The pivot segment running at `t` (the last one starting at or before it).
+fn pivot_at(segments: &[PivotSegment], t: f64) -> Option<PivotSegment> {
+    segments.iter().take_while(|s| s.start <= t).last().copied()
 }
 
 impl Generator {
@@ -271,20 +280,27 @@ impl Generator {
         self.check_workspace(ws)?;
         ws.streaming = None;
         let cp = self.connection_point(old, at)?;
-        let new_command = new_command.walk();
-        self.check_steps(
-            new_command
-                .steps
-                .len()
-                .max(cp.step + new_command.steps.len()),
-        )?;
         let k = cp.sample;
         let p = &old.stage1;
-        let (swing_position, swing_velocity, swing_acceleration) = match cp.swing {
-            Side::Left => (p.left_foot[k], p.left_foot_vel[k], p.left_foot_acc[k]),
-            Side::Right => (p.right_foot[k], p.right_foot_vel[k], p.right_foot_acc[k]),
+        let (swing_position, swing_velocity, swing_acceleration, swing_yaw) = match cp.swing {
+            Side::Left => (
+                p.left_foot[k],
+                p.left_foot_vel[k],
+                p.left_foot_acc[k],
+                p.left_foot_yaw[k],
+            ),
+            Side::Right => (
+                p.right_foot[k],
+                p.right_foot_vel[k],
+                p.right_foot_acc[k],
+                p.right_foot_yaw[k],
+            ),
         };
-        let (Some(px), Some(py)) = (
+        // The pendulum in the path coordinates of the plan (one system over a regenerated
+        // walk, the world's while no foot has turned), from its pivot segments as stage 1
+        // sampled it.
+        let lipm = self.planner.lipm();
+        let (Some(sx), Some(sy)) = (
             pivot_at(&p.pivots_x, cp.time),
             pivot_at(&p.pivots_y, cp.time),
         ) else {
@@ -293,47 +309,58 @@ impl Generator {
             }
             .into());
         };
+        let (x, vx, _) = lipm.sample_about(sx.zmp, sx.position, sx.velocity, cp.time - sx.start);
+        let (y, vy, _) = lipm.sample_about(sy.zmp, sy.position, sy.velocity, cp.time - sy.start);
         let state = Stage1State {
             time: cp.time,
             support: p.footsteps[cp.support_footstep],
             swing_origin: p.footsteps[cp.support_footstep - 1],
-            pivot: [px, py],
-            com: [p.com[k].x, p.com[k].y],
-            com_velocity: [p.com_vel[k].x, p.com_vel[k].y],
+            pivot: [sx.zmp, sy.zmp],
+            com: [x, y],
+            com_velocity: [vx, vy],
+            world_com: [
+                [p.com[k].x, p.com[k].y],
+                [p.com_vel[k].x, p.com_vel[k].y],
+                [p.com_acc[k].x, p.com_acc[k].y],
+            ],
             swing_position,
             swing_velocity,
             swing_acceleration,
+            swing_yaw,
         };
-        let mut plan = std::mem::take(&mut ws.plan);
-        let mut corrections = std::mem::take(&mut ws.corrections);
-        let result = self
-            .planner
-            .plan_from_state_into(&state, new_command, &mut plan)
-            .map_err(|e| match e {
-                RegenError::Plan(p @ PlanError::TooManySamples { .. }) => self.plan_error(p),
+        let steps = self.expand(ws, new_command, (step_speed(p, &cp), cp.step))?;
+        self.plan_steps(
+            ws,
+            steps,
+            |g, walk, plan| g.planner.plan_from_state_into(&state, walk, plan),
+            |g, e| match e {
+                RegenError::Plan(p @ PlanError::TooManySamples { .. }) => g.plan_error(p),
                 other => other.into(),
-            })
-            .and_then(|_| {
-                if plan.t.first() != Some(&cp.time) {
-                    return Err(RegenError::Incompatible {
-                        what: "the connection time is not on the sample grid",
-                    }
-                    .into());
-                }
-                // Paper 5.2: every pass continues the old pass of its rank from its state at
-                // k_c, so the final waist keeps position, velocity and acceleration there.
-                let start = old.filter_states.start_at(k, old.len(), &mut corrections);
-                pattern
-                    .stage1
-                    .join_from(&old.stage1, &plan, k, cp.support_footstep, cp.step);
-                let filtered = if streamed {
-                    self.stream_plan(ws, &plan, start, pattern, old, cp)
-                } else {
-                    self.filter_plan(ws, &plan, start, pattern, Some((old, k)))
-                };
-                pattern.connection = Some(cp);
-                filtered
-            });
+            },
+        )?;
+        let plan = std::mem::take(&mut ws.plan);
+        let mut corrections = std::mem::take(&mut ws.corrections);
+        pattern.adjustments.clone_from(&ws.adjustments);
+        let result = if plan.t.first() != Some(&cp.time) {
+            Err(RegenError::Incompatible {
+                what: "the connection time is not on the sample grid",
+            }
+            .into())
+        } else {
+            // Paper 5.2: every pass continues the old pass of its rank from its state at
+            // k_c, so the final waist keeps position, velocity and acceleration there.
+            let start = old.filter_states.start_at(k, old.len(), &mut corrections);
+            pattern
+                .stage1
+                .join_from(&old.stage1, &plan, k, cp.support_footstep, cp.step);
+            let filtered = if streamed {
+                self.stream_plan(ws, &plan, start, pattern, old, cp)
+            } else {
+                self.filter_plan(ws, &plan, start, pattern, Some((old, k)))
+            };
+            pattern.connection = Some(cp);
+            filtered
+        };
         ws.plan = plan;
         ws.corrections = corrections;
         result

@@ -10,6 +10,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::{RegenError, SwingPolynomial};
+use crate::stage1::references::swing_yaw_from;
 use crate::stage1::{Origin, PlanError, Planner, Stage1Plan, Stage1State, WalkCommand};
 
 /// Checks that `state` is finite and a single support of `command`'s first swing foot.
@@ -22,6 +23,19 @@ fn check_state(state: &Stage1State, command: &WalkCommand) -> Result<(), RegenEr
         state.com[1],
         state.com_velocity[0],
         state.com_velocity[1],
+        state.world_com[0][0],
+        state.world_com[0][1],
+        state.world_com[1][0],
+        state.world_com[1][1],
+        state.world_com[2][0],
+        state.world_com[2][1],
+        state.swing_yaw[0],
+        state.swing_yaw[1],
+        state.swing_yaw[2],
+        state.support.yaw,
+        state.support.path[0],
+        state.support.path[1],
+        state.swing_origin.yaw,
         state.support.touchdown,
         state.swing_origin.liftoff,
     ];
@@ -77,7 +91,12 @@ impl Planner {
     ///   remaining single support, and the placements from it as in a new walk (paper 5.1 B),
     ///   so the first foot's lateral position adapts by itself to the new timing.
     /// * the swing foot follows a [`SwingPolynomial`] from its state to the new landing,
-    ///   refused when it would be too short, fast or abrupt ([`crate::stage1::SwingLimits`]).
+    ///   refused when it would be too short, fast or abrupt ([`crate::stage1::SwingLimits`]);
+    ///   its yaw turns from its state to the landing's yaw (C2).
+    /// * a turned support foot: all of this in the path coordinates of the plan that placed it
+    ///   (the state's pendulum is in them, [`Stage1State::support_map`]), the command's steps
+    ///   measured along its heading, and the world CoM kept C2 when the old walk was turning
+    ///   at the connection ([`crate::stage1::heading::ComBlend`]).
     ///
     /// A CoM that would come to rest over its support point is refused
     /// ([`PlanError::ApexUnreachable`]); one that leaves it in the direction opposite to the
@@ -109,6 +128,7 @@ impl Planner {
             exit_dir: xi.signum(),
         };
         self.plan_steps(command, origin, plan)?;
+        let blend = self.com_blend(state, plan);
         let landing = plan.footsteps[2];
         let polynomial = SwingPolynomial::new(
             &self.config().swing_limits,
@@ -122,7 +142,16 @@ impl Planner {
         // The swings after the regenerated one, held to the same limits.
         self.check_swings(origin, plan)?;
         let k0 = (state.time / self.config().dt - 1e-9).ceil().max(0.0) as usize;
-        let first_swing = |t: f64| polynomial.at(t);
-        Ok(self.sample(plan, k0, Some(&first_swing))?)
+        let first_swing = |t: f64| {
+            let yaw = swing_yaw_from(
+                state.swing_yaw,
+                landing.yaw,
+                state.time,
+                landing.touchdown,
+                t,
+            );
+            (polynomial.at(t), yaw)
+        };
+        Ok(self.sample(plan, k0, Some(&first_swing), blend.as_ref())?)
     }
 }

@@ -32,6 +32,7 @@
 
 use super::RegenError;
 use crate::math::Vec3;
+use crate::stage1::references::{eval_polynomial as eval, quintic_to_rest};
 use crate::stage1::SwingLimits;
 
 /// Points of the grid on which a swing is checked (ground clearance, speed, acceleration).
@@ -50,39 +51,6 @@ pub struct SwingPolynomial {
     pub lift: f64,
     /// `p(σ) = sum_i coeffs[axis][i] σ^i`.
     coeffs: [[f64; 7]; 3],
-}
-
-/// The quintic in `σ` with `p(0) = p0`, `p'(0) = d0`, `p''(0) = dd0`, `p(1) = p1`,
-/// `p'(1) = p''(1) = 0` (derivatives with respect to `σ`).
-fn quintic_to_rest(p0: f64, d0: f64, dd0: f64, p1: f64) -> [f64; 7] {
-    let h = p1 - p0;
-    [
-        p0,
-        d0,
-        0.5 * dd0,
-        10.0 * h - 6.0 * d0 - 1.5 * dd0,
-        -15.0 * h + 8.0 * d0 + 1.5 * dd0,
-        6.0 * h - 3.0 * d0 - 0.5 * dd0,
-        0.0,
-    ]
-}
-
-/// Value and first two derivatives (in `σ`) of a degree-6 polynomial.
-#[inline]
-fn eval(c: &[f64; 7], s: f64) -> (f64, f64, f64) {
-    let mut p = c[6];
-    let mut d = 6.0 * c[6];
-    let mut dd = 30.0 * c[6];
-    for i in (0..6).rev() {
-        p = p * s + c[i];
-        if i >= 1 {
-            d = d * s + i as f64 * c[i];
-        }
-        if i >= 2 {
-            dd = dd * s + (i * (i - 1)) as f64 * c[i];
-        }
-    }
-    (p, d, dd)
 }
 
 /// The bump `64 σ³ (1 - σ)³ = 64 (σ³ - 3σ⁴ + 3σ⁵ - σ⁶)`.

@@ -49,13 +49,6 @@ pub enum PlanError {
         /// Where the range comes from, or what else to change (empty or starting with `" "`).
         note: &'static str,
     },
-    /// A regeneration from a turned support or swing foot (yaw not 0): its path coordinates
-    /// would have to be turned with it, which is not planned yet.
-    #[error("regeneration from a support or swing foot of yaw {yaw} rad is not supported: connect where both feet have yaw 0 (before the first turning step)")]
-    TurnedOrigin {
-        /// The foot's yaw (rad).
-        yaw: f64,
-    },
     /// A step's sole would overlap the stance sole, where it lands or on its way there (the
     /// swing's ground projection, with its yaw, at 17 points): the soles as rotated
     /// rectangles ([`crate::footprint::Sole::gap`]).

@@ -40,6 +40,7 @@ impl Planner {
                 plan.footsteps.push(Footstep {
                     side: swing_first,
                     position: Vec3::new(0.0, -first_support.sign() * c, 0.0),
+                    path: [0.0, -first_support.sign() * c],
                     yaw: 0.0,
                     touchdown: 0.0,
                     liftoff: sup[0].exchange + half_ds,
@@ -47,6 +48,7 @@ impl Planner {
                 plan.footsteps.push(Footstep {
                     side: first_support,
                     position: Vec3::new(0.0, sup[0].y, 0.0),
+                    path: [0.0, sup[0].y],
                     yaw: 0.0,
                     touchdown: 0.0,
                     liftoff: sup[1].exchange + half_ds,
@@ -79,6 +81,7 @@ impl Planner {
             plan.footsteps.push(Footstep {
                 side,
                 position: Vec3::new(x, y, 0.0),
+                path: [sup[s].x, sup[s].y],
                 yaw: sup[s].yaw,
                 touchdown: sup[s].exchange - half_ds,
                 liftoff,
@@ -242,19 +245,19 @@ fn step_info(n: usize, s: usize, plan: &Stage1Plan) -> StepInfo {
 
 /// The foot that stands on footstep `*idx` (same side = same parity) at time `t`: on the
 /// ground, or swinging to footstep `*idx + 2`; `*idx` advances past the footsteps it has left.
-/// `first_swing` replaces the swing from footstep 0 to footstep 2, whose yaw then turns from
-/// `first_swing_start` (s, the regeneration's connection) on. Returns the foot state, its yaw
-/// (the position's quintic from the lift-off yaw to the touchdown yaw) and whether it is on the
+/// `first_swing` replaces the swing from footstep 0 to footstep 2 (the regeneration's swing
+/// from the connection on: its position and its yaw). Returns the foot state, its yaw (the
+/// position's quintic from the lift-off yaw to the touchdown yaw) and whether it is on the
 /// ground.
 pub(super) fn foot_at<F>(
     footsteps: &[Footstep],
     idx: &mut usize,
     t: f64,
     swing_height: f64,
-    (first_swing, first_swing_start): (Option<&F>, f64),
+    first_swing: Option<&F>,
 ) -> (FootState, YawState, bool)
 where
-    F: Fn(f64) -> FootState,
+    F: Fn(f64) -> (FootState, YawState),
 {
     loop {
         let cur = footsteps[*idx];
@@ -267,21 +270,19 @@ where
         }
         let next = footsteps[*idx + 2];
         if t < next.touchdown {
-            let (state, yaw_start) = match first_swing {
-                Some(swing) if *idx == 0 => (swing(t), first_swing_start),
-                _ => (
-                    references::swing(
-                        &cur.position,
-                        &next.position,
-                        swing_height,
-                        cur.liftoff,
-                        next.touchdown,
-                        t,
-                    ),
-                    cur.liftoff,
-                ),
-            };
-            let yaw = references::swing_yaw(cur.yaw, next.yaw, yaw_start, next.touchdown, t);
+            if let (Some(swing), 0) = (first_swing, *idx) {
+                let (state, yaw) = swing(t);
+                return (state, yaw, false);
+            }
+            let state = references::swing(
+                &cur.position,
+                &next.position,
+                swing_height,
+                cur.liftoff,
+                next.touchdown,
+                t,
+            );
+            let yaw = references::swing_yaw(cur.yaw, next.yaw, cur.liftoff, next.touchdown, t);
             return (state, yaw, false);
         }
         *idx += 2;

@@ -25,12 +25,24 @@
 //!
 //! A plan without turns (every `turn` 0, a standing start or a support foot of yaw 0) skips
 //! the mapping, so that a straight walk is exactly what it was before turning existed.
+//!
+//! # From a turned support (a regeneration)
+//! A regenerated plan continues the path coordinates of the plan that placed its support foot
+//! (each [`Footstep`] keeps its path point, [`Footstep::path`], which with its pose gives
+//! that plan's map, [`Stage1State::support_map`]), and the pendulum's state is taken there,
+//! so that the support foot's heading is `x`, the walking line (and every `lateral_target`)
+//! `y = 0` as before, and the steps chain from the support's map as in a new walk; the
+//! pivot segments of a regenerated pattern are then in one system of path coordinates. At the
+//! connection the old plan's CoM may be inside a turn window, under a turning map, where the
+//! new plan's map is still: [`ComBlend`] adds a translation that keeps the world CoM's
+//! position, velocity and acceleration at the connection and is gone, C2, when the first turn
+//! window of the new plan begins. The swing foot's yaw turns from its state at the connection
+//! ([`super::references::swing_yaw_from`]).
 
-use super::origin::Origin;
+use super::origin::{Origin, Stage1State};
 use super::output::Stage1Plan;
 use super::plan::{Planner, SupportScratch};
-use super::references::quintic;
-use super::PlanError;
+use super::references::{eval_polynomial, quintic, quintic_to_rest};
 use crate::command::WalkCommand;
 use crate::footprint::world_from_step;
 
@@ -102,23 +114,29 @@ pub(super) fn turn_window(sup: &[SupportScratch], s: usize) -> (f64, f64) {
 
 impl Planner {
     /// The heading and map of every support (module docs), from support 0's: the identity
-    /// from standing or from a support foot of yaw 0.
-    ///
-    /// # Errors
-    /// [`PlanError::TurnedOrigin`] for a regeneration whose support or swing foot is turned
-    /// (yaw not 0): not planned yet.
+    /// from standing; for a regeneration, the support foot's map in the plan that placed it
+    /// ([`Stage1State::support_map`], in whose path coordinates the state's pendulum is).
     pub(super) fn headings(
         &self,
         command: &WalkCommand,
         origin: Origin<'_>,
         plan: &mut Stage1Plan,
-    ) -> Result<(), PlanError> {
-        check_origin(origin)?;
+    ) {
         let n = command.steps.len();
         let sup = &mut plan.supports;
-        sup[0].yaw = 0.0;
-        sup[0].shift = [0.0; 2];
-        sup[0].world = [sup[0].x, sup[0].y];
+        match origin {
+            Origin::Standing => {
+                sup[0].yaw = 0.0;
+                sup[0].shift = [0.0; 2];
+                sup[0].world = [sup[0].x, sup[0].y];
+            }
+            Origin::Moving { state, .. } => {
+                let (yaw, shift) = state.support_map();
+                sup[0].yaw = yaw;
+                sup[0].world = [state.support.position.x, state.support.position.y];
+                sup[0].shift = shift;
+            }
+        }
         for s in 1..sup.len() {
             let turn = if s <= n {
                 command.steps[s - 1].turn
@@ -136,21 +154,96 @@ impl Planner {
             sup[s].world = [world.x, world.y];
             sup[s].shift = [world.x - r[0], world.y - r[1]];
         }
-        Ok(())
+    }
+
+    /// The CoM blend of a regeneration ([`ComBlend`]): the difference between the CoM in the
+    /// world (`state.world_com`) and the pendulum's path state under the support's map, in
+    /// position, velocity and acceleration, removed by the start of the first turn window
+    /// (half the remaining single support). `None` when the difference is round-off (under
+    /// 1e-9 in every component: a walk that was not turning at the connection), so that such a
+    /// regeneration is what it was before.
+    pub(crate) fn com_blend(&self, state: &Stage1State, plan: &Stage1Plan) -> Option<ComBlend> {
+        let k2 = self.lipm().time_constant().powi(2);
+        let sup = plan.supports.first()?;
+        let own = turning_map(
+            (sup.yaw, 0.0, 0.0),
+            [0.0; 2],
+            to_world(sup, [0.0; 2]),
+            (
+                state.com,
+                state.com_velocity,
+                [
+                    (state.com[0] - state.pivot[0]) / k2,
+                    (state.com[1] - state.pivot[1]) / k2,
+                ],
+            ),
+        );
+        let [p, v, a] = state.world_com;
+        let delta = [
+            [p[0] - own.0[0], v[0] - own.1[0], a[0] - own.2[0]],
+            [p[1] - own.0[1], v[1] - own.1[1], a[1] - own.2[1]],
+        ];
+        if !delta.iter().flatten().any(|d| !(d.abs() < 1e-9)) {
+            return None;
+        }
+        let duration = 0.5 * sup.t_ss;
+        if !(duration > 0.0) {
+            return None;
+        }
+        let d2 = duration * duration;
+        let axis = |d: [f64; 3]| quintic_to_rest(d[0], d[1] * duration, d[2] * d2, 0.0);
+        Some(ComBlend {
+            t0: state.time,
+            duration,
+            coefficients: [axis(delta[0]), axis(delta[1])],
+        })
     }
 }
 
-/// [`PlanError::TurnedOrigin`] for a regeneration from a turned support or swing foot, whose
-/// state (in world coordinates) the path coordinates would have to be turned with.
-pub(super) fn check_origin(origin: Origin<'_>) -> Result<(), PlanError> {
-    if let Origin::Moving { state, .. } = origin {
-        for yaw in [state.support.yaw, state.swing_origin.yaw] {
-            if yaw != 0.0 {
-                return Err(PlanError::TurnedOrigin { yaw });
-            }
-        }
+impl Stage1State {
+    /// The support foot's map from the path coordinates of the plan that placed it to the
+    /// world, `world = R(yaw) p + shift`: its yaw, and the shift that takes its path point
+    /// ([`Footstep::path`]) to its sole. `(0, [0, 0])` exactly for a walk without turns.
+    pub fn support_map(&self) -> (f64, [f64; 2]) {
+        let f = &self.support;
+        let r = rotate(f.yaw, f.path);
+        (f.yaw, [f.position.x - r[0], f.position.y - r[1]])
     }
-    Ok(())
+}
+
+/// A translation added to the CoM of a regenerated plan from the connection on, so that the
+/// world CoM keeps its position, velocity and acceleration there (C2) when the walk being
+/// continued was inside a turn window: the old CoM was the path CoM under a turning map (the
+/// `yaw'` and `yaw''` terms of [`turning_map`]), the new plan's map is still at the
+/// connection. Per axis the quintic from the difference `(dp, dv, da)` at `t0` to rest at 0
+/// after `duration`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComBlend {
+    t0: f64,
+    duration: f64,
+    coefficients: [[f64; 7]; 2],
+}
+
+impl ComBlend {
+    /// `(c, v, a)` with the blend at `t` added.
+    pub(super) fn add(
+        &self,
+        t: f64,
+        (c, v, a): ([f64; 2], [f64; 2], [f64; 2]),
+    ) -> ([f64; 2], [f64; 2], [f64; 2]) {
+        let s = (t - self.t0) / self.duration;
+        if !(0.0..1.0).contains(&s) {
+            return (c, v, a);
+        }
+        let d = self.duration;
+        let (x, vx, ax) = eval_polynomial(&self.coefficients[0], s);
+        let (y, vy, ay) = eval_polynomial(&self.coefficients[1], s);
+        (
+            [c[0] + x, c[1] + y],
+            [v[0] + vx / d, v[1] + vy / d],
+            [a[0] + ax / (d * d), a[1] + ay / (d * d)],
+        )
+    }
 }
 
 /// Whether any support of the plan is turned (else the path coordinates are the world's).

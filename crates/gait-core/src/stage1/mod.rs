@@ -34,7 +34,7 @@
 //! [`heading`]; feet yaw with the swing's quintic, the waist yaw is the feet's mean. The turn
 //! window of the CoM's map is fixed (mid single support to mid single support); the LIPM
 //! does not see the turn (the filter corrects the ZMP of the turning CoM). A regeneration
-//! from a turned foot is refused ([`PlanError::TurnedOrigin`]). Hands are not planned here.
+//! from a turned foot plans in that foot's frame ([`heading`]). Hands are not planned here.
 //!
 //! # Files
 //! [`plan`] is the driver ([`Planner`]); [`sagittal`], [`timing`], [`lateral`] and [`feet`]

@@ -27,6 +27,11 @@ pub struct Footstep {
     /// Heading of the sole about world z (rad; 0 along world x). The turns of the steps
     /// accumulate: it is not wrapped to `(-pi, pi]`.
     pub yaw: f64,
+    /// The sole centre in the path coordinates of the plan that placed it (m,
+    /// [`super::heading`]; `position`'s `x`, `y` for a walk without turns). With `position`
+    /// and `yaw` it gives that plan's map from path coordinates to the world while the foot
+    /// supports, which a regeneration from this foot continues.
+    pub path: [f64; 2],
     /// When the foot lands here (s); 0 for the standing feet.
     pub touchdown: f64,
     /// When it lifts off (s); the pattern's duration for the final feet.
@@ -96,9 +101,10 @@ pub struct StepInfo {
 pub struct PivotSegment {
     /// Start time (s).
     pub start: f64,
-    /// ZMP (support point) of the piece (m, world).
+    /// ZMP (support point) of the piece (m, in the plan's path coordinates, one system over a
+    /// regenerated walk: the world's for a walk without turns, [`super::heading`]).
     pub zmp: f64,
-    /// CoM position at `start` (m, world).
+    /// CoM position at `start` (m, path coordinates).
     pub position: f64,
     /// CoM velocity at `start` (m/s).
     pub velocity: f64,

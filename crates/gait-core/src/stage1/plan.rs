@@ -143,7 +143,9 @@ impl Planner {
         self.check_command(command)?;
         self.plan_steps(command, Origin::Standing, plan)?;
         self.check_swings(Origin::Standing, plan)?;
-        self.sample::<fn(f64) -> super::feet::FootState>(plan, 0, None)
+        self.sample::<fn(f64) -> (super::feet::FootState, super::feet::YawState)>(
+            plan, 0, None, None,
+        )
     }
 
     /// The checks of [`WalkCommand::validate`], then those that depend on the robot (the step
@@ -207,12 +209,11 @@ impl Planner {
         plan: &mut Stage1Plan,
     ) -> Result<(), PlanError> {
         let n = command.steps.len();
-        super::heading::check_origin(origin)?;
         self.plan_sagittal(command, origin, plan)?;
         let rest = self.plan_coronal(command, origin, plan)?;
         self.set_duration(n, rest, plan)?;
         self.sagittal_pivots(n, origin, plan);
-        self.headings(command, origin, plan)?;
+        self.headings(command, origin, plan);
         self.footsteps(command, origin, plan);
         self.check_soles_apart(command, plan)
     }

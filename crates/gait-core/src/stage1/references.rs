@@ -22,7 +22,7 @@
 //! a filtered sample is on the ground at that sample, and a convex combination of points of
 //! soles on the ground lies in their convex hull.
 
-use super::feet::{foot_at, FootState};
+use super::feet::{foot_at, FootState, YawState};
 use super::heading;
 use super::output::{Phase, Stage1Plan};
 use super::plan::Planner;
@@ -79,6 +79,57 @@ pub fn swing_yaw(from: f64, to: f64, t0: f64, t1: f64, t: f64) -> [f64; 3] {
     }
     let (p, dp, ddp) = quintic((t - t0) / d);
     [from + turn * p, turn * dp / d, turn * ddp / (d * d)]
+}
+
+/// The swing yaw of a regenerated swing: from the state `from = [yaw, yaw', yaw'']` at `t0`
+/// (the connection) to rest at `to` at the touchdown `t1`, the unique quintic with those six
+/// end conditions (C2 at the join, as the swing's position). From rest it is [`swing_yaw`]
+/// from `t0` exactly.
+pub fn swing_yaw_from(from: [f64; 3], to: f64, t0: f64, t1: f64, t: f64) -> [f64; 3] {
+    if from[1] == 0.0 && from[2] == 0.0 {
+        return swing_yaw(from[0], to, t0, t1, t);
+    }
+    let d = t1 - t0;
+    if !(d > 0.0) || t >= t1 {
+        return [to, 0.0, 0.0];
+    }
+    let c = quintic_to_rest(from[0], from[1] * d, from[2] * d * d, to);
+    let (p, dp, ddp) = eval_polynomial(&c, ((t - t0) / d).max(0.0));
+    [p, dp / d, ddp / (d * d)]
+}
+
+/// The quintic in `σ` with `p(0) = p0`, `p'(0) = d0`, `p''(0) = dd0`, `p(1) = p1`,
+/// `p'(1) = p''(1) = 0` (derivatives with respect to `σ`), as the coefficients of a degree-6
+/// polynomial (the last 0) for [`eval_polynomial`].
+pub(crate) fn quintic_to_rest(p0: f64, d0: f64, dd0: f64, p1: f64) -> [f64; 7] {
+    let h = p1 - p0;
+    [
+        p0,
+        d0,
+        0.5 * dd0,
+        10.0 * h - 6.0 * d0 - 1.5 * dd0,
+        -15.0 * h + 8.0 * d0 + 1.5 * dd0,
+        6.0 * h - 3.0 * d0 - 0.5 * dd0,
+        0.0,
+    ]
+}
+
+/// Value and first two derivatives (in `σ`) of the degree-6 polynomial `sum_i c[i] σ^i`.
+#[inline]
+pub(crate) fn eval_polynomial(c: &[f64; 7], s: f64) -> (f64, f64, f64) {
+    let mut p = c[6];
+    let mut d = 6.0 * c[6];
+    let mut dd = 30.0 * c[6];
+    for i in (0..6).rev() {
+        p = p * s + c[i];
+        if i >= 1 {
+            d = d * s + i as f64 * c[i];
+        }
+        if i >= 2 {
+            dd = dd * s + (i * (i - 1)) as f64 * c[i];
+        }
+    }
+    (p, d, dd)
 }
 
 /// Half-width (samples) of the triangular ZMP filter of total width `window` at period `dt`.
@@ -142,15 +193,17 @@ pub fn filter_zmp(raw: &[[f64; 2]], h: usize, out: &mut [[f64; 2]]) {
 impl Planner {
     /// Samples CoM, feet, phase and ZMP at `dt`, from sample `k0` (time `k0 dt`) to the end.
     /// `first_swing` replaces the rest-to-rest swing from `footsteps[0]` to `footsteps[2]`
-    /// (a regenerated swing, [`crate::regen::SwingPolynomial`]).
+    /// (a regenerated swing, [`crate::regen::SwingPolynomial`], with its yaw); `blend` is
+    /// added to the CoM (a regeneration from a turning walk, [`heading::ComBlend`]).
     pub(crate) fn sample<F>(
         &self,
         plan: &mut Stage1Plan,
         k0: usize,
         first_swing: Option<&F>,
+        blend: Option<&heading::ComBlend>,
     ) -> Result<(), PlanError>
     where
-        F: Fn(f64) -> FootState,
+        F: Fn(f64) -> (FootState, YawState),
     {
         let cfg = self.config();
         let lipm = self.lipm();
@@ -160,7 +213,6 @@ impl Planner {
         let turned = heading::turns(plan);
         // The support in contact (for the ZMP's map) and the turn window (for the CoM's).
         let (mut sc, mut sw) = (0usize, 0usize);
-        let first_swing_start = k0 as f64 * cfg.dt;
         // Per side: index of the footstep the foot stands on (same side = same parity).
         let mut foot_idx = [0usize, 1usize];
         for i in k0..count {
@@ -199,20 +251,27 @@ impl Planner {
                     let (yaw, pivot, pivot_world) = heading::window_map(sup, sw, t);
                     heading::turning_map(yaw, pivot, pivot_world, path)
                 };
+                let (c, v, a) = match blend {
+                    Some(b) => b.add(t, (c, v, a)),
+                    None => (c, v, a),
+                };
                 plan.com.push(Vec3::new(c[0], c[1], cfg.com_height));
                 plan.com_vel.push(Vec3::new(v[0], v[1], 0.0));
                 plan.com_acc.push(Vec3::new(a[0], a[1], 0.0));
                 plan.zmp_raw.push(heading::to_world(&sup[sc], zmp));
             } else {
-                plan.com.push(Vec3::new(x, y, cfg.com_height));
-                plan.com_vel.push(Vec3::new(vx, vy, 0.0));
-                plan.com_acc.push(Vec3::new(ax, ay, 0.0));
+                let (c, v, a) = match blend {
+                    Some(b) => b.add(t, ([x, y], [vx, vy], [ax, ay])),
+                    None => ([x, y], [vx, vy], [ax, ay]),
+                };
+                plan.com.push(Vec3::new(c[0], c[1], cfg.com_height));
+                plan.com_vel.push(Vec3::new(v[0], v[1], 0.0));
+                plan.com_acc.push(Vec3::new(a[0], a[1], 0.0));
                 plan.zmp_raw.push(zmp);
             }
 
             // foot_idx[0] follows the first swing foot.
             let h = cfg.swing_height;
-            let first_swing = (first_swing, first_swing_start);
             let (first, first_yaw, first_down) =
                 foot_at(&plan.footsteps, &mut foot_idx[0], t, h, first_swing);
             let (second, second_yaw, second_down) =

@@ -227,7 +227,7 @@ impl Planner {
         let mut first_dir = 0.0;
         let mut x_prev = match origin {
             Origin::Standing => 0.0,
-            Origin::Moving { state, .. } => state.support.position.x,
+            Origin::Moving { state, .. } => state.support.path[0],
         };
         let mut exit_prev = 0.0;
         plan.supports.push(SupportScratch::default());
@@ -299,7 +299,7 @@ impl Planner {
                 plan.start_zmp_shift = b0;
             }
             Origin::Moving { state, .. } => {
-                plan.supports[0].x = state.support.position.x;
+                plan.supports[0].x = state.support.path[0];
                 plan.supports[0].pivot = state.pivot[0];
             }
         }

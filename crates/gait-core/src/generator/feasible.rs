@@ -1,0 +1,298 @@
+//! Commands the generator expands, and the repairs that make their plans feasible.
+//!
+//! A [`Command::Walk`] is planned as given: a step stage 1 cannot plan is refused with the
+//! reason and what to change. A [`Command::Velocity`] is the generator's own step list
+//! ([`crate::command::velocity`]), so what stage 1 refuses of it is the expansion's to mend:
+//! the plan is retried with the refused step changed, at most [`MAX_REPAIRS`] times, and every
+//! change is an [`Adjustment`] of the pattern:
+//!
+//! * the soles would overlap ([`PlanError::SolesOverlap`]): the step is widened by twice the
+//!   overlap and 1 cm, up to `max_step_width`, then it turns less (0.6 times);
+//! * eq. (15)'s exchange would leave the step ([`PlanError::RatioOutOfRange`]): the step the
+//!   planner names gets the apex velocity (else the length) nearest to the middle of the
+//!   admissible range it computed;
+//! * the swing or the single support would be too short, or the apex out of reach
+//!   ([`PlanError::SwingTooShort`], [`PlanError::SingleSupportTooShort`],
+//!   [`PlanError::ApexUnreachable`]): the step is slowed or shortened (0.8 times).
+//!
+//! When stage 2 then fails on a sample of an expanded walk (a leg out of reach, no ZMP: the
+//! steps too long or fast for the robot there), the steps around it are slowed and the walk
+//! re-planned, at most [`MAX_SLOWDOWNS`] times ([`Generator::slow_down_at`]).
+//!
+//! Anything else is refused as for a per-step walk.
+
+// The checks are written `!(x > limit)` on purpose: a NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use super::{Generator, Pattern, Workspace};
+use crate::command::velocity::{self, Expansion};
+use crate::command::{Adjustment, AdjustmentReason, Command, Side, StepCommand, WalkCommand};
+use crate::filter::FilterError;
+use crate::regen::RegenError;
+use crate::stage1::{PlanError, Stage1Plan, StepLimits};
+use crate::Error;
+
+/// Most re-plans of an expanded command.
+pub const MAX_REPAIRS: usize = 12;
+
+/// Most re-plans of an expanded command after a failure of stage 2.
+pub const MAX_SLOWDOWNS: usize = 4;
+
+/// A returned pass whose largest error exceeds this many times the filter's tolerance has
+/// diverged ([`Generator::failed_at`]): the regular walk's pass 1 is at 50 times, its
+/// returned pass within 1; a diverged filter returns pass 1 at 75 to 120 times.
+pub const DIVERGED: f64 = 10.0;
+
+/// Most adjustments a pattern reports (further ones are not listed).
+pub const MAX_ADJUSTMENTS: usize = 64;
+
+/// Pushes `a` unless `list` is full ([`MAX_ADJUSTMENTS`]): never allocates past it.
+pub(super) fn report(list: &mut Vec<Adjustment>, a: Adjustment) {
+    if list.len() < MAX_ADJUSTMENTS {
+        list.push(a);
+    }
+}
+
+impl Generator {
+    /// What an expansion of a velocity command needs: the robot's limits and pendulum, the
+    /// foot that swings first and the speed walked at the start (m/s).
+    pub fn expansion(&self, first_swing: Side, start_speed: f64) -> Expansion {
+        let cfg = self.planner.config();
+        Expansion {
+            time_constant: self.planner.lipm().time_constant(),
+            limits: cfg.limits,
+            foot_separation: cfg.foot_separation,
+            first_swing,
+            start_speed,
+        }
+    }
+
+    /// The steps a call plans: a per-step walk's own; a velocity command's expanded into the
+    /// workspace (its clamps in `ws.adjustments`). `steps_before` counts the steps of the
+    /// walk before the command's (a regeneration's), for
+    /// [`super::GeneratorConfig::max_steps`]; `start_speed` is the speed walked at the start
+    /// (m/s).
+    pub(super) fn expand<'c>(
+        &self,
+        ws: &mut Workspace,
+        command: &'c Command,
+        (start_speed, steps_before): (f64, usize),
+    ) -> Result<Steps<'c>, Error> {
+        ws.adjustments.clear();
+        let steps = command.steps();
+        self.check_steps(steps.max(steps_before + steps))?;
+        match command {
+            Command::Walk(walk) => Ok(Steps::Given(walk)),
+            Command::Velocity(v, side) => {
+                v.validate().map_err(PlanError::Command)?;
+                v.expand_into(
+                    &self.expansion(*side, start_speed),
+                    &mut ws.walk,
+                    &mut ws.adjustments,
+                );
+                Ok(Steps::Expanded)
+            }
+        }
+    }
+
+    /// Plans `steps` with `plan` (stage 1 from standing or from a state) into the
+    /// workspace's plan; expanded steps are repaired (module docs). `error` maps a refusal to
+    /// the caller's error.
+    pub(super) fn plan_steps(
+        &self,
+        ws: &mut Workspace,
+        steps: Steps<'_>,
+        mut plan: impl FnMut(&Self, &WalkCommand, &mut Stage1Plan) -> Result<(), RegenError>,
+        error: impl Fn(&Self, RegenError) -> Error,
+    ) -> Result<(), Error> {
+        if let Steps::Given(walk) = steps {
+            return plan(self, walk, &mut ws.plan).map_err(|e| error(self, e));
+        }
+        let mut attempt = 0;
+        loop {
+            let e = match plan(self, &ws.walk, &mut ws.plan) {
+                Ok(()) => return Ok(()),
+                Err(e) => e,
+            };
+            attempt += 1;
+            let limits = &self.planner.config().limits;
+            let repaired = match e {
+                RegenError::Plan(p) if attempt <= MAX_REPAIRS => {
+                    repair(limits, &p, &mut ws.walk.steps, &mut ws.adjustments)
+                }
+                _ => false,
+            };
+            if !repaired {
+                return Err(error(self, e));
+            }
+        }
+    }
+
+    /// Where stage 2 failed on a walk (s): the sample of a failure
+    /// ([`FilterError::AtSample`]), or the sample of the largest error of a pattern whose
+    /// filter diverged (the returned pass more than [`DIVERGED`] times the tolerance off: the
+    /// passes made the error grow, as on steps too fast for the robot); `None` otherwise.
+    pub(super) fn failed_at(&self, result: &Result<(), Error>, pattern: &Pattern) -> Option<f64> {
+        match result {
+            Err(Error::Filter(FilterError::AtSample { time, .. })) => Some(*time),
+            Ok(()) => {
+                let tolerance = self.config.filter.tolerance;
+                if !(pattern.returned_stats().max_error > DIVERGED * tolerance) {
+                    return None;
+                }
+                let (reference, zmp) = (pattern.zmp_reference(), &pattern.zmp_multibody);
+                let worst = (0..pattern.len())
+                    .map(|k| {
+                        let (r, p) = (reference[k], zmp[k]);
+                        ((r[0] - p[0]).hypot(r[1] - p[1]), k)
+                    })
+                    .fold((0.0, 0), |m, e| if e.0 > m.0 { e } else { m });
+                pattern.t().get(worst.1).copied()
+            }
+            Err(_) => None,
+        }
+    }
+
+    /// After the filter failed at `time` (s) on an expanded walk (a leg out of reach, no
+    /// ZMP: the steps are too long or fast for the robot there), slows the steps around it
+    /// (the one landing next and its neighbours: length and apex velocity 0.8 times, the
+    /// timing kept) for a re-plan; whether there was one to slow.
+    pub(super) fn slow_down_at(&self, ws: &mut Workspace, time: f64) -> bool {
+        let fs = &ws.plan.footsteps;
+        // Footstep f >= 2 is step f - 2's.
+        let Some(landing) = fs.iter().skip(2).position(|f| f.touchdown >= time) else {
+            return false;
+        };
+        let n = ws.walk.steps.len();
+        let mut slowed = false;
+        for j in landing.saturating_sub(1)..(landing + 2).min(n) {
+            let s = &mut ws.walk.steps[j];
+            if s.length.abs() <= velocity::CREEP {
+                continue;
+            }
+            let asked = s.length;
+            s.length *= 0.8;
+            s.apex_velocity *= 0.8;
+            report(
+                &mut ws.adjustments,
+                Adjustment::step(j, "length", asked, s.length, AdjustmentReason::Reach),
+            );
+            slowed = true;
+        }
+        slowed
+    }
+}
+
+/// Which steps a call plans ([`Generator::expand`]).
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Steps<'c> {
+    /// The command's own.
+    Given(&'c WalkCommand),
+    /// The workspace's expansion of a velocity command.
+    Expanded,
+}
+
+/// Changes the step `e` names (module docs); whether it could.
+fn repair(
+    limits: &StepLimits,
+    e: &PlanError,
+    steps: &mut [StepCommand],
+    adjustments: &mut Vec<Adjustment>,
+) -> bool {
+    // The width of an overlapping step, read before `change` borrows the steps.
+    let overlapping_width = match *e {
+        PlanError::SolesOverlap { step, .. } => steps.get(step).map(|s| s.width),
+        _ => None,
+    };
+    let mut change = |j: usize,
+                      field: &'static str,
+                      reason: AdjustmentReason,
+                      f: &dyn Fn(&mut StepCommand) -> (f64, f64)| {
+        match steps.get_mut(j) {
+            Some(s) => {
+                let (asked, applied) = f(s);
+                if asked == applied || !applied.is_finite() {
+                    return false;
+                }
+                report(
+                    adjustments,
+                    Adjustment::step(j, field, asked, applied, reason),
+                );
+                true
+            }
+            None => false,
+        }
+    };
+    match *e {
+        PlanError::SolesOverlap { step, overlap, .. } => {
+            let widest = limits.max_step_width;
+            if overlapping_width.is_some_and(|w| w < widest) {
+                change(step, "width", AdjustmentReason::SolesOverlap, &|s| {
+                    let asked = s.width;
+                    s.width = (asked + 2.0 * overlap + 0.01).min(widest);
+                    (asked, s.width)
+                })
+            } else {
+                change(step, "turn", AdjustmentReason::SolesOverlap, &|s| {
+                    let asked = s.turn;
+                    s.turn = if asked.abs() > 1e-3 {
+                        0.6 * asked
+                    } else {
+                        asked
+                    };
+                    (asked, s.turn)
+                })
+            }
+        }
+        PlanError::RatioOutOfRange { hint, .. } if hint.known => {
+            let r = hint.speed_range;
+            if r.min <= r.max && r.min.is_finite() && r.max.is_finite() {
+                change(
+                    hint.step,
+                    "apex_velocity",
+                    AdjustmentReason::ExchangeRatio,
+                    &|s| {
+                        let asked = s.apex_velocity;
+                        let mid = 0.5 * (r.min + r.max);
+                        let speed = asked
+                            .abs()
+                            .clamp(r.min + 0.25 * (mid - r.min), r.max - 0.25 * (r.max - mid));
+                        s.apex_velocity = asked.signum() * speed;
+                        (asked, s.apex_velocity)
+                    },
+                )
+            } else {
+                let r = hint.length_range;
+                change(hint.step, "length", AdjustmentReason::ExchangeRatio, &|s| {
+                    let asked = s.length;
+                    let mid = 0.5 * (r.min + r.max);
+                    let length = asked
+                        .abs()
+                        .clamp(r.min + 0.25 * (mid - r.min), r.max - 0.25 * (r.max - mid));
+                    s.length = asked.signum() * length;
+                    (asked, s.length)
+                })
+            }
+        }
+        PlanError::SwingTooShort { step, .. } | PlanError::SingleSupportTooShort { step, .. } => {
+            change(
+                step,
+                "apex_velocity",
+                AdjustmentReason::SwingTooShort,
+                &|s| {
+                    let asked = s.apex_velocity;
+                    s.apex_velocity = 0.8 * asked;
+                    (asked, s.apex_velocity)
+                },
+            )
+        }
+        PlanError::ApexUnreachable { step } => {
+            change(step, "length", AdjustmentReason::ExchangeRatio, &|s| {
+                let asked = s.length;
+                s.length = 0.8 * asked;
+                (asked, s.length)
+            })
+        }
+        _ => false,
+    }
+}
