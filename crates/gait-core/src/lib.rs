@@ -13,6 +13,9 @@
 //! 3. **Regeneration** ([`regen`], [`generator::Generator::regenerate_into`]): a new command
 //!    from a connection point in a single support of an existing pattern, joined to it
 //!    seamlessly (paper section 5). [`scenario`] reads walks and regenerations from TOML.
+//! 4. **Online use** ([`walker`]): a [`walker::Walker`] holds the pattern being executed and
+//!    regenerates it whenever the command (a per-step walk or a [`command::VelocityCommand`])
+//!    changes.
 //!
 //! ## Units and frames
 //! SI units and radians everywhere. The world frame has `z` up, `x` the walking direction and
@@ -40,6 +43,7 @@ pub mod side;
 pub mod stage1;
 #[cfg(test)]
 mod test_support;
+pub mod walker;
 
 pub use error::{Error, SizeError};
 pub use side::Side;

@@ -13,6 +13,9 @@
 //!
 //! # From the command to the steps
 //! Per step, in the previous support foot's frame ([`super::StepCommand`]):
+//! * in a regeneration the first step is the step in progress: it keeps the speed walked
+//!   (its pendulum is on its way; a longer or faster step there would move the exchange, and
+//!   with it the lateral swing, past what the support foot can hold), and takes the new turn;
 //! * the speed ramps from the speed walked at the start (0 from standing) towards `vx` by at
 //!   most [`MAX_SPEED_CHANGE`] a step (the orbital energy changes smoothly from step to step,
 //!   so that eq. (15)'s exchange stays between the CoM and the next apex), and down by the
@@ -25,9 +28,9 @@
 //! * `width` the robot's standing foot separation, the lateral placement the limit cycle's.
 //!
 //! Whatever is changed from the command is reported as an [`Adjustment`]. A change of the
-//! direction of travel (forward to backward) is walked as a slow-down to [`CREEP`], then the
-//! other way: the CoM reverses in the double support between the two creep steps
-//! (a turn-around step is not needed at that speed).
+//! direction of travel (forward to backward) is walked as a slow-down by the ramp, then a
+//! turn-around step (a [`CREEP`] step with zero apex velocity, on which the CoM stops
+//! [`TURN_AROUND_OFFSET`] short of the foot and comes back), then the ramp up the other way.
 //!
 //! Not done yet: `vy` (side stepping) is refused when non-zero; the lateral placement follows
 //! the walking line.
@@ -42,6 +45,9 @@ pub const MAX_SPEED_CHANGE: f64 = 0.1;
 
 /// Shortest step a velocity command walks (m): the creep of stepping on the spot.
 pub const CREEP: f64 = 0.02;
+
+/// How far short of the foot the CoM turns around on a turn-around step (m).
+pub const TURN_AROUND_OFFSET: f64 = 0.01;
 
 /// Admissible `step_time` (s).
 pub const STEP_TIME: Interval = Interval::new(0.5, 2.0);
@@ -229,19 +235,23 @@ impl VelocityCommand {
         let creep_speed = CREEP / self.step_time;
         let mut speed = at.start_speed;
         let mut creep_reported = false;
+        // The direction of travel so far (0 standing).
+        let mut travel = at.start_speed.signum() * f64::from(at.start_speed != 0.0);
         for j in 0..self.steps {
-            speed += (target - speed).clamp(-MAX_SPEED_CHANGE, MAX_SPEED_CHANGE);
+            // From standing the first step ramps up; in a regeneration it is the step in
+            // progress, whose pendulum is already on its way: it keeps the speed walked.
+            if j > 0 || at.start_speed == 0.0 {
+                speed += (target - speed).clamp(-MAX_SPEED_CHANGE, MAX_SPEED_CHANGE);
+            }
             // Slow enough to stop at the end of the horizon by the same ramp.
             let stop = MAX_SPEED_CHANGE * (self.steps - j) as f64;
             let mut walked = speed.clamp(-stop, stop);
             if walked.abs() < creep_speed {
-                // Along the direction of travel so far; forward from a standstill.
-                let dir = if speed != 0.0 {
-                    speed.signum()
-                } else if target != 0.0 && at.start_speed == 0.0 {
+                // Along the direction of travel so far; along the target from a standstill.
+                let dir = if travel != 0.0 {
+                    travel
+                } else if target != 0.0 {
                     target.signum()
-                } else if at.start_speed != 0.0 {
-                    at.start_speed.signum()
                 } else {
                     1.0
                 };
@@ -256,6 +266,19 @@ impl VelocityCommand {
                     ));
                 }
             }
+            if travel != 0.0 && walked.signum() != travel {
+                // The direction of travel reverses: a turn-around step, on which the CoM
+                // stops short of the foot and comes back (module docs).
+                out.steps.push(
+                    StepCommand::new(travel * CREEP, at.foot_separation, 0.0)
+                        .with_apex_offset(-travel * TURN_AROUND_OFFSET)
+                        .with_turn(turn),
+                );
+                travel = walked.signum();
+                speed = 0.0;
+                continue;
+            }
+            travel = walked.signum();
             let (length, apex_velocity) = self.steady_step(at.time_constant, walked);
             out.steps
                 .push(StepCommand::new(length, at.foot_separation, apex_velocity).with_turn(turn));

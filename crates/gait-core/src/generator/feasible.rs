@@ -24,10 +24,12 @@
 // The checks are written `!(x > limit)` on purpose: a NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use super::{Generator, Pattern, Workspace};
+use super::{sole_reference, Generator, Pattern, Workspace};
 use crate::command::velocity::{self, Expansion};
 use crate::command::{Adjustment, AdjustmentReason, Command, Side, StepCommand, WalkCommand};
 use crate::filter::FilterError;
+use crate::math::Vec3;
+use crate::multibody::{whole_body_state, Model, WholeBody, WholeBodyData, WholeBodyReference};
 use crate::regen::RegenError;
 use crate::stage1::{PlanError, Stage1Plan, StepLimits};
 use crate::Error;
@@ -53,14 +55,65 @@ pub(super) fn report(list: &mut Vec<Adjustment>, a: Adjustment) {
     }
 }
 
+/// How far the waist may be from the middle of the feet, along the walk, where
+/// [`reach_stride`] probes a double support (m): the CoM's travel over a double support and
+/// the filter's waist correction, with room to spare.
+pub const REACH_MARGIN: f64 = 0.06;
+
+/// The longest steady stride the legs reach (m), at most `limits.max_stride`: the double
+/// support of a straight walk, the feet `L` apart along the walk and `foot_separation`
+/// across, the waist at its nominal height and offset from the CoM, the CoM
+/// [`REACH_MARGIN`] behind and ahead of the feet's middle, either foot ahead; the longest
+/// `L` (in centimetres down from `max_stride`) for which the whole-body state (both legs'
+/// inverse kinematics, their joint limits) exists in all four.
+pub fn reach_stride(
+    model: &Model,
+    whole_body: &WholeBody,
+    wd: &mut WholeBodyData,
+    waist_offset: &Vec3,
+    limits: &StepLimits,
+    foot_separation: f64,
+) -> f64 {
+    let half = 0.5 * foot_separation;
+    let at_rest = |x: f64, y: f64, z: f64| {
+        sole_reference(&Vec3::new(x, y, z), &Vec3::zeros(), &Vec3::zeros())
+    };
+    let reaches = |wd: &mut WholeBodyData, l: f64| {
+        [-1.0, 1.0].iter().all(|&ahead: &f64| {
+            [-REACH_MARGIN, REACH_MARGIN].iter().all(|&dx| {
+                let refs = WholeBodyReference {
+                    waist: at_rest(dx + waist_offset.x, waist_offset.y, waist_offset.z),
+                    left_sole: at_rest(0.5 * ahead * l, half, 0.0),
+                    right_sole: at_rest(-0.5 * ahead * l, -half, 0.0),
+                };
+                whole_body_state(model, whole_body, wd, &refs).is_ok()
+            })
+        })
+    };
+    let mut l = limits.max_stride;
+    while l > velocity::CREEP && !reaches(wd, l) {
+        l -= 0.01;
+    }
+    l.max(velocity::CREEP)
+}
+
 impl Generator {
-    /// What an expansion of a velocity command needs: the robot's limits and pendulum, the
-    /// foot that swings first and the speed walked at the start (m/s).
+    /// The longest steady stride the legs reach ([`reach_stride`]), m: a velocity command's
+    /// steps are at most this long.
+    pub fn reach_stride(&self) -> f64 {
+        self.reach_stride
+    }
+
+    /// What an expansion of a velocity command needs: the robot's limits (the stride at most
+    /// [`Generator::reach_stride`]) and pendulum, the foot that swings first and the speed
+    /// walked at the start (m/s).
     pub fn expansion(&self, first_swing: Side, start_speed: f64) -> Expansion {
         let cfg = self.planner.config();
+        let mut limits = cfg.limits;
+        limits.max_stride = limits.max_stride.min(self.reach_stride);
         Expansion {
             time_constant: self.planner.lipm().time_constant(),
-            limits: cfg.limits,
+            limits,
             foot_separation: cfg.foot_separation,
             first_swing,
             start_speed,

@@ -71,6 +71,8 @@ pub struct Generator {
     soles: Soles,
     capacity: usize,
     identity: GeneratorId,
+    /// The longest steady stride the legs reach ([`feasible::reach_stride`]), m.
+    reach_stride: f64,
 }
 
 /// Every buffer and stream state a [`Generator`]'s algorithms write, sized once by
@@ -234,6 +236,14 @@ impl Generator {
             width: desc.feet.sole_width,
         };
         let identity = GeneratorId::of(&robot, &config);
+        let reach_stride = feasible::reach_stride(
+            model,
+            &whole_body,
+            &mut wd,
+            &waist_offset,
+            &planner.config().limits,
+            desc.nominal.foot_separation,
+        );
         Ok(Generator {
             config,
             planner,
@@ -243,6 +253,7 @@ impl Generator {
             soles,
             capacity,
             identity,
+            reach_stride,
             robot,
         })
     }

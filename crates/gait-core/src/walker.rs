@@ -1,0 +1,320 @@
+//! The online walker: a pattern being executed, a cursor in it, and commands that change at
+//! any moment (the use the paper's regeneration aims at, section 5).
+//!
+//! A [`Walker`] holds the pattern the robot is executing and the next sample to hand out.
+//! [`Walker::set_command`] regenerates from the earliest admissible connection at or after
+//! the cursor: a sample in a single support whose swing the new command can still redirect
+//! ([`crate::regen`]); where the regeneration is refused there (the swing too short or too
+//! fast for the new landing, the state not plannable), the next sample is tried, and the
+//! later connection is reported as an [`Adjustment`]. The regeneration is streamed
+//! ([`Generator::regenerate_start`]): the call returns once the first new sample is final,
+//! and [`Walker::advance`] makes the samples it hands out final as it goes.
+//!
+//! A velocity command is walked with a receding horizon: it plans
+//! [`VelocityCommand::steps`] steps and a stop, and the walker plans it again from each new
+//! single support, so that the stop at the horizon's end is never reached while the command
+//! holds. [`Walker::stop`] asks for the quickest stop the state admits.
+//!
+//! # Limits
+//! The joined pattern keeps every sample from the start, so a walker walks at most the
+//! generator's `max_duration` and `max_steps` in all ([`crate::generator::LimitError`]
+//! beyond). Allocation-free after construction: the two patterns (the one executed and the
+//! one being regenerated into) and the workspace are sized once.
+
+use std::ops::Range;
+use std::sync::Arc;
+
+use crate::command::{Adjustment, AdjustmentReason, Command, VelocityCommand};
+use crate::generator::{Generator, Pattern, Workspace};
+use crate::regen::{Connection, ConnectionPoint, RegenError};
+use crate::stage1::Phase;
+use crate::Error;
+
+/// The online walker (module docs).
+#[derive(Debug)]
+pub struct Walker {
+    generator: Arc<Generator>,
+    ws: Workspace,
+    /// The pattern being executed.
+    current: Pattern,
+    /// The pattern it was regenerated from while a stream is under way; the buffer the next
+    /// regeneration writes.
+    previous: Pattern,
+    /// Whether `current` is a streamed regeneration of `previous` not yet finished.
+    streaming: bool,
+    /// The next sample [`Walker::advance`] hands out.
+    cursor: usize,
+    /// The velocity command being walked (re-planned each step), if any.
+    velocity: Option<VelocityCommand>,
+    /// The step in progress when the velocity command was last planned.
+    planned_step: Option<usize>,
+}
+
+/// Samples handed out by [`Walker::advance`]: a range of the executed pattern.
+#[derive(Debug, Clone)]
+pub struct Samples<'a> {
+    /// The pattern.
+    pub pattern: &'a Pattern,
+    /// The samples.
+    pub range: Range<usize>,
+}
+
+impl Samples<'_> {
+    /// Configurations of the samples (`len * nq`, row-major).
+    pub fn q(&self) -> &[f64] {
+        let nq = self.pattern.nq;
+        &self.pattern.q[self.range.start * nq..self.range.end * nq]
+    }
+
+    /// Velocities (`len * nv`).
+    pub fn v(&self) -> &[f64] {
+        let nv = self.pattern.nv;
+        &self.pattern.v[self.range.start * nv..self.range.end * nv]
+    }
+
+    /// Accelerations (`len * nv`).
+    pub fn a(&self) -> &[f64] {
+        let nv = self.pattern.nv;
+        &self.pattern.a[self.range.start * nv..self.range.end * nv]
+    }
+
+    /// The number of samples.
+    pub fn len(&self) -> usize {
+        self.range.len()
+    }
+
+    /// Whether there are none (the pattern has ended).
+    pub fn is_empty(&self) -> bool {
+        self.range.is_empty()
+    }
+}
+
+impl Walker {
+    /// A walker starting with `initial` from standing (a generated pattern; allocates the
+    /// buffers).
+    ///
+    /// # Errors
+    /// The generator's errors for `initial`.
+    pub fn new(generator: Arc<Generator>, initial: &Command) -> Result<Self, Error> {
+        let mut ws = generator.new_workspace();
+        let mut current = generator.new_pattern();
+        generator.generate_into(&mut ws, initial, &mut current)?;
+        let velocity = match initial {
+            Command::Velocity(v, _) => Some(*v),
+            _ => None,
+        };
+        Ok(Self {
+            previous: generator.new_pattern(),
+            generator,
+            ws,
+            current,
+            streaming: false,
+            cursor: 0,
+            velocity,
+            planned_step: None,
+        })
+    }
+
+    /// The pattern being executed (its samples before [`Walker::cursor`] handed out; those
+    /// up to [`Pattern::ready`] final).
+    pub fn pattern(&self) -> &Pattern {
+        &self.current
+    }
+
+    /// The next sample [`Walker::advance`] hands out.
+    pub fn cursor(&self) -> usize {
+        self.cursor
+    }
+
+    /// Whether every sample has been handed out (the walk has ended standing).
+    pub fn finished(&self) -> bool {
+        self.cursor >= self.current.len()
+    }
+
+    /// Walks `command` from now on: regenerates from the earliest admissible connection at or
+    /// after the cursor (module docs). A velocity command is then re-planned at every new
+    /// single support; a walk command is walked as given. Returns the connection.
+    ///
+    /// # Errors
+    /// The command's own errors, and the last regeneration's refusal when no connection up to
+    /// the pattern's end admits it.
+    pub fn set_command(&mut self, command: &Command) -> Result<ConnectionPoint, Error> {
+        command
+            .validate()
+            .map_err(crate::stage1::PlanError::Command)?;
+        self.velocity = match command {
+            Command::Velocity(v, _) => Some(*v),
+            _ => None,
+        };
+        self.regenerate(command)
+    }
+
+    /// Walks `velocity` from now on ([`Walker::set_command`] with the foot in the air at the
+    /// connection first).
+    ///
+    /// # Errors
+    /// Those of [`Walker::set_command`].
+    pub fn set_velocity(&mut self, velocity: VelocityCommand) -> Result<ConnectionPoint, Error> {
+        velocity
+            .validate()
+            .map_err(crate::stage1::PlanError::Command)?;
+        self.velocity = Some(velocity);
+        self.regenerate_velocity(velocity)
+    }
+
+    /// Asks for the quickest stop: the speed ramps down from the next connection and the walk
+    /// ends standing.
+    ///
+    /// # Errors
+    /// Those of [`Walker::set_command`].
+    pub fn stop(&mut self) -> Result<ConnectionPoint, Error> {
+        let speed = self.walked_speed().abs();
+        let steps = (speed / crate::command::velocity::MAX_SPEED_CHANGE)
+            .ceil()
+            .max(1.0) as usize;
+        let stop = VelocityCommand::new(0.0, 0.0).with_steps(steps);
+        let cp = self.regenerate_velocity(stop)?;
+        self.velocity = None;
+        Ok(cp)
+    }
+
+    /// Hands out the next `n` samples (fewer at the end of the walk), final; a velocity
+    /// command is re-planned first when a new single support has begun (module docs).
+    ///
+    /// # Errors
+    /// A failure of the streamed regeneration, or of the re-plan when no connection admits it.
+    pub fn advance(&mut self, n: usize) -> Result<Samples<'_>, Error> {
+        if let Some(v) = self.velocity {
+            let step = self.step_at(self.cursor);
+            if step.is_some() && step != self.planned_step {
+                self.regenerate_velocity(v)?;
+            }
+        }
+        let end = (self.cursor + n).min(self.current.len());
+        if self.streaming && self.current.ready < end {
+            self.generator.regenerate_until(
+                &mut self.ws,
+                &self.previous,
+                &mut self.current,
+                end,
+            )?;
+            self.streaming = self.current.ready < self.current.len();
+        }
+        let range = self.cursor..end;
+        self.cursor = end;
+        Ok(Samples {
+            pattern: &self.current,
+            range,
+        })
+    }
+
+    /// The step in progress at sample `k` (in a single support), if any.
+    fn step_at(&self, k: usize) -> Option<usize> {
+        let p = &self.current;
+        if k >= p.len() || p.phase()[k] == Phase::DoubleSupport {
+            return None;
+        }
+        self.generator
+            .connection_point(p, Connection::At(p.t()[k]))
+            .ok()
+            .map(|cp| cp.step)
+    }
+
+    /// The mean speed of the step in progress at the cursor (m/s), 0 standing.
+    fn walked_speed(&self) -> f64 {
+        let p = &self.current;
+        let fs = p.footsteps();
+        let k = self.cursor.min(p.len().saturating_sub(1));
+        let t = p.t().get(k).copied().unwrap_or(0.0);
+        // The footstep landing next and the one before it.
+        match fs.iter().position(|f| f.touchdown > t) {
+            Some(i) if i >= 2 => {
+                let step = p.stage1.steps.get(i - 2).map_or(0.0, |s| s.t_ss);
+                if step > 0.0 {
+                    (fs[i].path[0] - fs[i - 1].path[0]) / step
+                } else {
+                    0.0
+                }
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// Regenerates with `velocity`, the foot in the air at the connection swinging first.
+    fn regenerate_velocity(&mut self, velocity: VelocityCommand) -> Result<ConnectionPoint, Error> {
+        // The side is chosen per connection in `regenerate`.
+        self.regenerate(&Command::Velocity(velocity, crate::command::Side::Left))
+    }
+
+    /// Regenerates `command` from the earliest admissible connection at or after the cursor.
+    fn regenerate(&mut self, command: &Command) -> Result<ConnectionPoint, Error> {
+        let g = Arc::clone(&self.generator);
+        if self.streaming {
+            // The pattern the next one joins must be final.
+            let n = self.current.len();
+            g.regenerate_until(&mut self.ws, &self.previous, &mut self.current, n)?;
+            self.streaming = false;
+        }
+        let asked = self.cursor.min(self.current.len().saturating_sub(1));
+        let mut last = None;
+        for k in asked..self.current.len() {
+            let phase = self.current.phase()[k];
+            if phase == Phase::DoubleSupport {
+                continue;
+            }
+            let at = Connection::At(self.current.t()[k]);
+            let Ok(cp) = g.connection_point(&self.current, at) else {
+                continue;
+            };
+            let command = match command {
+                Command::Velocity(v, _) => Command::Velocity(*v, cp.swing),
+                Command::Walk(w) if w.first_swing != cp.swing => continue,
+                other => other.clone(),
+            };
+            match g.regenerate_start(
+                &mut self.ws,
+                &self.current,
+                at,
+                &command,
+                &mut self.previous,
+                k + 1,
+            ) {
+                Ok(_) => {
+                    std::mem::swap(&mut self.current, &mut self.previous);
+                    self.streaming = self.current.ready < self.current.len();
+                    self.planned_step = Some(cp.step);
+                    if k > asked {
+                        let dt = self.current.dt;
+                        let a = Adjustment::command(
+                            "connection",
+                            asked as f64 * dt,
+                            k as f64 * dt,
+                            AdjustmentReason::LaterConnection,
+                        );
+                        if self.current.adjustments.len()
+                            < crate::generator::feasible::MAX_ADJUSTMENTS
+                        {
+                            self.current.adjustments.push(a);
+                        }
+                    }
+                    return Ok(cp);
+                }
+                // A refusal of this connection: try the next sample.
+                Err(e @ (Error::Regen(_) | Error::Plan(_) | Error::Filter(_))) => {
+                    if let Error::Regen(RegenError::OtherGenerator { .. }) = e {
+                        return Err(e);
+                    }
+                    last = Some(e);
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        Err(last.unwrap_or(
+            RegenError::AfterEnd {
+                time: asked as f64 * self.current.dt,
+                duration: self.current.t().last().copied().unwrap_or(0.0),
+            }
+            .into(),
+        ))
+    }
+}

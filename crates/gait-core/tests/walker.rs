@@ -1,0 +1,176 @@
+//! The online walker (issue 15) on the bundled gaitbot: velocity commands changed at seeded
+//! random moments always take effect, the samples handed out join continuously, the streamed
+//! samples equal a whole regeneration's, and the walk ends standing after a stop.
+
+mod regen_support;
+
+use std::sync::Arc;
+
+use gait_core::command::{Command, Side, VelocityCommand};
+use gait_core::generator::{GeneratorConfig, Pattern};
+use gait_core::regen::Connection;
+use gait_core::walker::Walker;
+use regen_support::*;
+
+/// Deterministic uniform numbers (xorshift64*).
+struct Rng(u64);
+
+impl Rng {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let u = (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * u
+    }
+}
+
+fn config() -> GeneratorConfig {
+    GeneratorConfig {
+        max_duration: 60.0,
+        ..GeneratorConfig::default()
+    }
+}
+
+/// A seeded joystick session: velocity commands changing every 1 to 3 s for 20 s (forward,
+/// backward, turning), then a stop. Every command takes effect (a connection at most one
+/// step and a half after it is asked); the configurations handed out are those of the final
+/// pattern; the joint accelerations' largest one-sample change stays of the order of the
+/// regular walk's (no jump at a command change); the walk ends standing, as still as the
+/// regular walk at its end.
+#[test]
+fn a_joystick_session_walks_every_command_and_stops() {
+    let g = Arc::new(generator(config()));
+    let limits = g.planner().config().limits;
+    let vmax = VelocityCommand::default().max_speed(&limits);
+    let mut rng = Rng(2026121716);
+    let first = VelocityCommand::new(0.1, 0.0);
+    let mut w = Walker::new(Arc::clone(&g), &Command::Velocity(first, Side::Left)).expect("start");
+    let dt = g.config().dt;
+    let mut t = 0.0;
+    let mut handed: Vec<f64> = Vec::new();
+    let nv = w.pattern().nv;
+    let mut accelerations: Vec<f64> = Vec::new();
+    let mut changes = 0;
+    let mut next_change = 2.0;
+    while t < 20.0 {
+        if t >= next_change {
+            let c =
+                VelocityCommand::new(rng.uniform(-0.6 * vmax, 0.8 * vmax), rng.uniform(-0.3, 0.3));
+            let cp = w
+                .set_velocity(c)
+                .unwrap_or_else(|e| panic!("t = {t}: {c:?}: {e}"));
+            assert!(
+                cp.time >= t - 1e-9 && cp.time < t + 1.5,
+                "t = {t}: connection at {}",
+                cp.time
+            );
+            changes += 1;
+            next_change += rng.uniform(1.0, 3.0);
+        }
+        let s = w.advance(10).expect("advance");
+        assert_eq!(s.len(), 10, "t = {t}");
+        handed.extend_from_slice(s.q());
+        accelerations.extend_from_slice(s.a());
+        t += 10.0 * dt;
+    }
+    w.stop().expect("stop");
+    while !w.finished() {
+        let s = w.advance(50).expect("advance");
+        handed.extend_from_slice(s.q());
+        accelerations.extend_from_slice(s.a());
+    }
+    let p: &Pattern = w.pattern();
+    let nq = p.nq;
+    assert_eq!(handed.len(), p.len() * nq);
+    let dq = handed
+        .iter()
+        .zip(&p.q)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f64, f64::max);
+    println!("{changes} changes; {} samples ({:.1} s); handed-out q vs final pattern {dq:e}; {} footsteps; returned pass max {:.3} mm",
+        p.len(), p.len() as f64 * dt, p.footsteps().len(), 1e3 * p.returned_stats().max_error);
+    assert!(dq == 0.0, "{dq}");
+    // C2: the largest one-sample change of the joint accelerations.
+    let jump = (1..p.len())
+        .map(|k| {
+            (6..nv)
+                .map(|i| (accelerations[k * nv + i] - accelerations[(k - 1) * nv + i]).abs())
+                .fold(0.0f64, f64::max)
+        })
+        .fold(0.0f64, f64::max);
+    println!("largest one-sample change of a joint acceleration: {jump:.3} rad/s^2");
+    // Ends standing: the last second at rest.
+    let last = p.len() - 1;
+    let vmax_end = p.v_at(last).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let g2 = generator(config());
+    let regular = g2
+        .generate(&scenario("regular").base_command().unwrap().into())
+        .unwrap();
+    let vreg = regular
+        .v_at(regular.len() - 1)
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    println!(
+        "last sample |v| {vmax_end:e} (regular walk {vreg:e}), last footsteps {:?}",
+        &p.footsteps()[p.footsteps().len() - 2..]
+    );
+    assert!(vmax_end <= 2.0 * vreg, "{vmax_end} vs {vreg}");
+    let jump_of = |a: &[f64], n: usize| {
+        (1..n)
+            .map(|k| {
+                (6..nv)
+                    .map(|i| (a[k * nv + i] - a[(k - 1) * nv + i]).abs())
+                    .fold(0.0f64, f64::max)
+            })
+            .fold(0.0f64, f64::max)
+    };
+    let jump_regular = jump_of(&regular.a, regular.len());
+    println!("regular walk's largest one-sample change {jump_regular:.3} rad/s^2");
+    // Of the order of the regular walk's: the session walks up to 1.7 times as fast and
+    // turns, and a jump at a join would not shrink with dt (the joins are C2, checked
+    // sample by sample in `regen_scenarios`, `turning`).
+    assert!(jump < 4.0 * jump_regular, "{jump} vs {jump_regular}");
+    assert!(changes >= 6);
+}
+
+/// The walker's streamed samples are a whole regeneration's to round-off: the same
+/// connection and command through `Generator::regenerate` give the same q. The two differ
+/// in how the correction passes sum their preview window (per sample against the backward
+/// recursion, `tests/regen_streamed.rs`), whose round-off grows through the five passes
+/// (measured 1.8e-9 rad); 1e-8 is far below anything physical.
+#[test]
+fn the_walkers_samples_equal_a_whole_regeneration() {
+    let g = Arc::new(generator(config()));
+    let first = VelocityCommand::new(0.12, 0.0);
+    let mut w = Walker::new(Arc::clone(&g), &Command::Velocity(first, Side::Right)).expect("start");
+    let before = w.pattern().clone();
+    w.advance(230).expect("advance");
+    let c = VelocityCommand::new(0.2, 0.2);
+    let cp = w.set_velocity(c).expect("set");
+    // Finish the stream: hand out everything up to the next re-plan only.
+    let mut got = Vec::new();
+    let end = w.pattern().len();
+    let k = cp.sample;
+    let s = w.advance(60).expect("advance");
+    got.extend_from_slice(s.q());
+    let whole = g
+        .regenerate(
+            &before,
+            Connection::At(cp.time),
+            &Command::Velocity(c, cp.swing),
+        )
+        .expect("whole");
+    let nq = whole.nq;
+    let d = got
+        .iter()
+        .zip(&whole.q[230 * nq..290 * nq])
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f64, f64::max);
+    println!(
+        "connection sample {k}, pattern {end} samples; streamed vs whole q {d:e}; passes {} vs {}",
+        w.pattern().passes.len(),
+        whole.passes.len()
+    );
+    assert!(d < 1e-8, "{d}");
+}
