@@ -16,6 +16,14 @@ step in progress and back out (the bundled ``sudden_stop`` scenario does the sam
 >>> at = gait.Connection.before_touchdown(6, 0.14)
 >>> stopped = gait.Generator(robot).regenerate(pattern, at, stop)  # doctest: +SKIP
 >>> patterns = gait.Scenario.load("sudden_stop").run(gait.Generator(robot))  # doctest: +SKIP
+
+Online (a joystick): a ``Walker`` executes a pattern and regenerates it whenever the
+command changes; ``advance`` hands out the next samples:
+
+>>> walker = gait.Walker(gait.Generator(robot), gait.VelocityCommand(vx=0.1))  # doctest: +SKIP
+>>> samples = walker.advance(10)  # doctest: +SKIP
+>>> walker.set_command(gait.VelocityCommand(vx=0.15, yaw_rate=0.2))  # doctest: +SKIP
+>>> walker.stop()  # doctest: +SKIP
 """
 from ._gait import (
     Connection,
@@ -41,6 +49,9 @@ from ._gait import (
     InvalidScenarioError,
     Step,
     WalkCommand,
+    VelocityCommand,
+    Walker,
+    Adjustment,
     __version__,
 )
 from ._models import bundled_models, models_dir
@@ -52,6 +63,9 @@ __all__ = [
     "Robot",
     "Step",
     "WalkCommand",
+    "VelocityCommand",
+    "Walker",
+    "Adjustment",
     "Generator",
     "Pattern",
     "Footstep",

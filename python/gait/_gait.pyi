@@ -272,6 +272,92 @@ class WalkCommand:
     def __len__(self) -> int: ...
 
 @final
+class VelocityCommand:
+    """A walking velocity in the robot's heading frame, expanded by the generator into
+    steady LIPM steps (``gait_core::command::velocity``): ``vx`` (m/s, negative walks
+    backward) and ``yaw_rate`` (rad/s) ramped by at most 0.1 m/s a step, the stride at most
+    the robot's ``max_stride`` and its legs' reach, the turn at most ``max_turn``; ``vy``
+    must be 0 (side stepping is not planned yet); ``step_time``: apex-to-apex time of a
+    steady step (s, in [0.5, 2]); ``steps``: the horizon (1 to 64), after which a generated
+    pattern stops; ``first_swing``: the foot that swings first from standing (a
+    regeneration swings the foot in the air). What the generator changes is listed in
+    ``Pattern.adjustments``. Immutable; compares by value."""
+
+    def __new__(
+        cls,
+        *,
+        vx: float = 0.0,
+        vy: float = 0.0,
+        yaw_rate: float = 0.0,
+        step_time: float = 1.07,
+        steps: int = 6,
+        first_swing: _Side = "left",
+    ) -> "VelocityCommand":
+        """Raises ParameterError naming the keyword, its value and the range."""
+    @property
+    def vx(self) -> float: ...
+    @property
+    def vy(self) -> float: ...
+    @property
+    def yaw_rate(self) -> float: ...
+    @property
+    def step_time(self) -> float: ...
+    @property
+    def steps(self) -> int: ...
+    @property
+    def first_swing(self) -> _Side: ...
+
+@final
+class Adjustment:
+    """One change the generator made to a command to make it feasible."""
+
+    @property
+    def step(self) -> Optional[int]:
+        """The step of the expanded walk, None for the command as a whole."""
+    @property
+    def field(self) -> str:
+        """The keyword changed (``vx``, ``length``, ``turn``, ``connection``, ...)."""
+    @property
+    def asked(self) -> float: ...
+    @property
+    def applied(self) -> float: ...
+    @property
+    def reason(self) -> str:
+        """Why, in words."""
+
+class Walker:
+    """The online walker (``gait_core::walker``): the pattern being executed, a cursor in
+    it, and commands that change at any moment. A command change regenerates from the
+    earliest admissible connection at or after the cursor (streamed: the call returns once
+    the first new sample is final); a velocity command is re-planned at every new single
+    support, so that its horizon's stop is never reached while it holds."""
+
+    def __new__(cls, generator: Generator, initial: Union[WalkCommand, VelocityCommand]) -> "Walker":
+        """Generates ``initial`` from standing."""
+    def set_command(self, command: Union[WalkCommand, VelocityCommand]) -> ConnectionPoint:
+        """Walks ``command`` from now on; returns the connection. Raises PlanError when no
+        connection up to the pattern's end admits it."""
+    def stop(self) -> Optional[ConnectionPoint]:
+        """The quickest stop the state admits (the speed ramps down, the walk ends standing):
+        the connection, or None where the walk ends with the stop the executed pattern
+        already has (no connection admits a quicker one)."""
+    def advance(self, n: int) -> Dict[str, "np.ndarray"]:
+        """The next ``n`` samples (fewer at the end) as new arrays: ``t`` (n,), ``q``
+        (n, nq), ``v``, ``a`` (n, nv), ``zmp_reference`` (n, 2), ``left_foot``,
+        ``right_foot`` (n, 3), ``phase`` (n,) uint8 (0 double support, 1 left support, 2
+        right support)."""
+    @property
+    def cursor(self) -> int: ...
+    @property
+    def connections(self) -> List[int]:
+        """The connection sample of every regeneration so far, in order (the joins)."""
+    @property
+    def finished(self) -> bool: ...
+    def pattern(self) -> "Pattern":
+        """A copy of the whole pattern being executed."""
+    def __len__(self) -> int: ...
+
+@final
 class Generator:
     """The two-stage generator for one robot: LIPM stepping, then the dynamics filter
     (ZMP preview control with the multibody ZMP in the loop).
@@ -325,7 +411,9 @@ class Generator:
         """
     def new_pattern(self) -> "Pattern":
         """An empty pattern (no samples) with this generator's buffers, to pass as ``out=``."""
-    def generate(self, command: WalkCommand, *, out: Optional["Pattern"] = None) -> "Pattern":
+    def generate(
+        self, command: Union[WalkCommand, VelocityCommand], *, out: Optional["Pattern"] = None
+    ) -> "Pattern":
         """The pattern of ``command``.
 
         ``out``: a pattern of this generator (``new_pattern()`` or an earlier result) to
@@ -343,7 +431,7 @@ class Generator:
         self,
         pattern: "Pattern",
         at: Union[float, "Connection"],
-        command: WalkCommand,
+        command: Union[WalkCommand, VelocityCommand],
         *,
         out: Optional["Pattern"] = None,
     ) -> "Pattern":
@@ -545,6 +633,10 @@ class Pattern:
     @property
     def footsteps(self) -> List[Footstep]:
         """The footsteps in order, the two standing feet first."""
+    @property
+    def adjustments(self) -> List[Adjustment]:
+        """What the generator changed of the command to make it feasible (a velocity
+        command's clamps and repairs); empty for a walk planned as given."""
     @property
     def passes(self) -> List[PassStats]:
         """Errors of every pass; pass 0 is the unfiltered pattern (NaN when not evaluated,

@@ -13,7 +13,9 @@
 //! A velocity command is walked with a receding horizon: it plans
 //! [`VelocityCommand::steps`] steps and a stop, and the walker plans it again from each new
 //! single support, so that the stop at the horizon's end is never reached while the command
-//! holds. [`Walker::stop`] asks for the quickest stop the state admits.
+//! holds. [`Walker::stop`] asks for the quickest stop the state admits (at worst, the stop
+//! the executed pattern already ends with). A command no connection admits is refused with
+//! the last connection's reason, and the walk goes on with the command it had.
 //!
 //! # Limits
 //! The joined pattern keeps every sample from the start, so a walker walks at most the
@@ -48,7 +50,12 @@ pub struct Walker {
     velocity: Option<VelocityCommand>,
     /// The step in progress when the velocity command was last planned.
     planned_step: Option<usize>,
+    /// The connection samples of every regeneration, in order (at most [`MAX_CONNECTIONS`]).
+    connections: Vec<usize>,
 }
+
+/// Most connections a walker lists ([`Walker::connections`]).
+pub const MAX_CONNECTIONS: usize = 1024;
 
 /// Samples handed out by [`Walker::advance`]: a range of the executed pattern.
 #[derive(Debug, Clone)]
@@ -112,6 +119,7 @@ impl Walker {
             cursor: 0,
             velocity,
             planned_step: None,
+            connections: Vec::with_capacity(MAX_CONNECTIONS),
         })
     }
 
@@ -124,6 +132,12 @@ impl Walker {
     /// The next sample [`Walker::advance`] hands out.
     pub fn cursor(&self) -> usize {
         self.cursor
+    }
+
+    /// The connection sample of every regeneration so far (command changes and re-plans),
+    /// in order: the joins of [`Walker::pattern`].
+    pub fn connections(&self) -> &[usize] {
+        &self.connections
     }
 
     /// Whether every sample has been handed out (the walk has ended standing).
@@ -142,11 +156,12 @@ impl Walker {
         command
             .validate()
             .map_err(crate::stage1::PlanError::Command)?;
+        let cp = self.regenerate(command)?;
         self.velocity = match command {
             Command::Velocity(v, _) => Some(*v),
             _ => None,
         };
-        self.regenerate(command)
+        Ok(cp)
     }
 
     /// Walks `velocity` from now on ([`Walker::set_command`] with the foot in the air at the
@@ -158,24 +173,31 @@ impl Walker {
         velocity
             .validate()
             .map_err(crate::stage1::PlanError::Command)?;
+        let cp = self.regenerate_velocity(velocity)?;
         self.velocity = Some(velocity);
-        self.regenerate_velocity(velocity)
+        Ok(cp)
     }
 
     /// Asks for the quickest stop: the speed ramps down from the next connection and the walk
-    /// ends standing.
+    /// ends standing; returns the connection. Where no connection admits that stop, the
+    /// walker stops re-planning instead, and the pattern being executed ends standing at its
+    /// own horizon (every velocity pattern does): `None`.
     ///
     /// # Errors
-    /// Those of [`Walker::set_command`].
-    pub fn stop(&mut self) -> Result<ConnectionPoint, Error> {
+    /// A failure to finish the streamed regeneration under way.
+    pub fn stop(&mut self) -> Result<Option<ConnectionPoint>, Error> {
         let speed = self.walked_speed().abs();
         let steps = (speed / crate::command::velocity::MAX_SPEED_CHANGE)
             .ceil()
             .max(1.0) as usize;
         let stop = VelocityCommand::new(0.0, 0.0).with_steps(steps);
-        let cp = self.regenerate_velocity(stop)?;
+        let result = self.regenerate_velocity(stop);
         self.velocity = None;
-        Ok(cp)
+        match result {
+            Ok(cp) => Ok(Some(cp)),
+            Err(Error::Regen(_) | Error::Plan(_) | Error::Filter(_)) if !self.streaming => Ok(None),
+            Err(e) => Err(e),
+        }
     }
 
     /// Hands out the next `n` samples (fewer at the end of the walk), final; a velocity
@@ -208,16 +230,23 @@ impl Walker {
         })
     }
 
-    /// The step in progress at sample `k` (in a single support), if any.
+    /// The step in progress at sample `k` (in a single support), if any: the step whose foot
+    /// is in the air (it lands on the first footstep of its side still to come; footstep
+    /// `f >= 2` is step `f - 2`'s).
     fn step_at(&self, k: usize) -> Option<usize> {
         let p = &self.current;
-        if k >= p.len() || p.phase()[k] == Phase::DoubleSupport {
-            return None;
-        }
-        self.generator
-            .connection_point(p, Connection::At(p.t()[k]))
-            .ok()
-            .map(|cp| cp.step)
+        let swing = match p.phase().get(k)? {
+            Phase::LeftSupport => crate::command::Side::Right,
+            Phase::RightSupport => crate::command::Side::Left,
+            Phase::DoubleSupport => return None,
+        };
+        let t = p.t()[k];
+        p.footsteps()
+            .iter()
+            .enumerate()
+            .skip(2)
+            .find(|(_, f)| f.side == swing && f.touchdown > t)
+            .map(|(i, _)| i - 2)
     }
 
     /// The mean speed of the step in progress at the cursor (m/s), 0 standing.
@@ -283,6 +312,14 @@ impl Walker {
                     std::mem::swap(&mut self.current, &mut self.previous);
                     self.streaming = self.current.ready < self.current.len();
                     self.planned_step = Some(cp.step);
+                    // A regeneration keeps the samples before its connection: the earlier
+                    // joins at or after it are gone.
+                    while self.connections.last().is_some_and(|&c| c >= k) {
+                        self.connections.pop();
+                    }
+                    if self.connections.len() < MAX_CONNECTIONS {
+                        self.connections.push(k);
+                    }
                     if k > asked {
                         let dt = self.current.dt;
                         let a = Adjustment::command(

@@ -35,9 +35,8 @@ fn config() -> GeneratorConfig {
 /// A seeded joystick session: velocity commands changing every 1 to 3 s for 20 s (forward,
 /// backward, turning), then a stop. Every command takes effect (a connection at most one
 /// step and a half after it is asked); the configurations handed out are those of the final
-/// pattern; the joint accelerations' largest one-sample change stays of the order of the
-/// regular walk's (no jump at a command change); the walk ends standing, as still as the
-/// regular walk at its end.
+/// pattern; the joint accelerations do not jump at any join (command changes and re-plans);
+/// the walk ends standing, as still as the regular walk at its end.
 #[test]
 fn a_joystick_session_walks_every_command_and_stops() {
     let g = Arc::new(generator(config()));
@@ -74,7 +73,8 @@ fn a_joystick_session_walks_every_command_and_stops() {
         accelerations.extend_from_slice(s.a());
         t += 10.0 * dt;
     }
-    w.stop().expect("stop");
+    let stopped = w.stop().expect("stop");
+    println!("stop: {stopped:?}");
     while !w.finished() {
         let s = w.advance(50).expect("advance");
         handed.extend_from_slice(s.q());
@@ -91,15 +91,35 @@ fn a_joystick_session_walks_every_command_and_stops() {
     println!("{changes} changes; {} samples ({:.1} s); handed-out q vs final pattern {dq:e}; {} footsteps; returned pass max {:.3} mm",
         p.len(), p.len() as f64 * dt, p.footsteps().len(), 1e3 * p.returned_stats().max_error);
     assert!(dq == 0.0, "{dq}");
-    // C2: the largest one-sample change of the joint accelerations.
-    let jump = (1..p.len())
-        .map(|k| {
-            (6..nv)
-                .map(|i| (accelerations[k * nv + i] - accelerations[(k - 1) * nv + i]).abs())
-                .fold(0.0f64, f64::max)
-        })
-        .fold(0.0f64, f64::max);
-    println!("largest one-sample change of a joint acceleration: {jump:.3} rad/s^2");
+    // C2 at every join: the one-sample change of the joint accelerations across a
+    // connection is of the order of the changes on either side of it (a jump would stand
+    // out; the factor 3 allows the jerk to vary over three samples). A join on the first
+    // sample of a single support is not compared: the swing's quintic starts there with a
+    // step of its jerk (C2, not C3), which this ratio cannot tell from a jump; the join's
+    // continuity at any sample is `regen_support::assert_continuous`'s, in the regeneration
+    // tests.
+    let step = |k: usize| {
+        (6..nv)
+            .map(|i| (accelerations[k * nv + i] - accelerations[(k - 1) * nv + i]).abs())
+            .fold(0.0f64, f64::max)
+    };
+    let mut worst_ratio: f64 = 0.0;
+    let mut compared = 0;
+    for &k in w.connections() {
+        if k < 2 || k + 1 >= p.len() || p.phase()[k - 1] != p.phase()[k] {
+            continue;
+        }
+        compared += 1;
+        let around = step(k - 1).max(step(k + 1));
+        let ratio = step(k) / (around + 1e-9);
+        worst_ratio = worst_ratio.max(ratio);
+        assert!(ratio < 3.0, "join at {k}: {} vs {around} around", step(k));
+    }
+    println!(
+        "{} joins, {compared} inside a single support; largest acceleration change across one / beside it {worst_ratio:.2}",
+        w.connections().len()
+    );
+    assert!(compared >= 5, "{compared}");
     // Ends standing: the last second at rest.
     let last = p.len() - 1;
     let vmax_end = p.v_at(last).iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -116,21 +136,6 @@ fn a_joystick_session_walks_every_command_and_stops() {
         &p.footsteps()[p.footsteps().len() - 2..]
     );
     assert!(vmax_end <= 2.0 * vreg, "{vmax_end} vs {vreg}");
-    let jump_of = |a: &[f64], n: usize| {
-        (1..n)
-            .map(|k| {
-                (6..nv)
-                    .map(|i| (a[k * nv + i] - a[(k - 1) * nv + i]).abs())
-                    .fold(0.0f64, f64::max)
-            })
-            .fold(0.0f64, f64::max)
-    };
-    let jump_regular = jump_of(&regular.a, regular.len());
-    println!("regular walk's largest one-sample change {jump_regular:.3} rad/s^2");
-    // Of the order of the regular walk's: the session walks up to 1.7 times as fast and
-    // turns, and a jump at a join would not shrink with dt (the joins are C2, checked
-    // sample by sample in `regen_scenarios`, `turning`).
-    assert!(jump < 4.0 * jump_regular, "{jump} vs {jump_regular}");
     assert!(changes >= 6);
 }
 

@@ -22,6 +22,7 @@ use crate::errors::{core_error, parameter_error, GaitPyError};
 use crate::pattern::Pattern;
 use crate::regen::{connection_from, ConnectionPoint};
 use crate::robot::Robot;
+use crate::velocity::VelocityCommand;
 
 /// Workspaces kept for reuse: one per thread that calls at once is enough for a few threads;
 /// more are made on demand and dropped when the pool is full.
@@ -167,15 +168,26 @@ impl Generator {
         Ok((pattern.clone(), core))
     }
 
-    /// The core command of `command`, which must be a `gait.WalkCommand`.
-    fn command(context: &str, command: &Bound<'_, PyAny>) -> PyResult<gait_core::command::Command> {
+    /// The core command of `command`, a `gait.WalkCommand` or a `gait.VelocityCommand`.
+    pub(crate) fn command(
+        context: &str,
+        command: &Bound<'_, PyAny>,
+    ) -> PyResult<gait_core::command::Command> {
+        if let Ok(v) = command.cast::<VelocityCommand>() {
+            return Ok(v.get().command());
+        }
         let walk = command.cast::<WalkCommand>().map_err(|_| {
             parameter_error(format!(
-                "{context}: command must be a gait.WalkCommand, got {}",
+                "{context}: command must be a gait.WalkCommand or a gait.VelocityCommand, got {}",
                 describe(command)
             ))
         })?;
         Ok(walk.get().inner.clone().into())
+    }
+
+    /// The shared core generator and the robot (for `gait.Walker`).
+    pub(crate) fn shared(&self, py: Python<'_>) -> (Arc<CoreGenerator>, Py<Robot>) {
+        (Arc::clone(&self.inner), self.robot.clone_ref(py))
     }
 }
 

@@ -12,6 +12,8 @@ mod pattern;
 mod regen;
 mod robot;
 mod scenario;
+mod velocity;
+mod walker;
 
 /// The compiled module `gait._gait`.
 #[pymodule]
@@ -21,6 +23,9 @@ fn _gait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::Robot>()?;
     m.add_class::<command::Step>()?;
     m.add_class::<command::WalkCommand>()?;
+    m.add_class::<velocity::VelocityCommand>()?;
+    m.add_class::<walker::Walker>()?;
+    m.add_class::<pattern::Adjustment>()?;
     m.add_class::<generator::Generator>()?;
     m.add_class::<pattern::Pattern>()?;
     m.add_class::<pattern::Footstep>()?;

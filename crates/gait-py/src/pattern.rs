@@ -18,7 +18,7 @@ mod memory;
 mod records;
 pub use dynamics::EffortExcess;
 use memory::Contents;
-pub use records::{Footstep, PassStats};
+pub use records::{Adjustment, Footstep, PassStats};
 
 /// A walking pattern: every sample's references, joint trajectories and what the filter did.
 ///
@@ -398,6 +398,18 @@ impl Pattern {
             .footsteps()
             .iter()
             .map(|&inner| Footstep { inner })
+            .collect())
+    }
+
+    /// What the generator changed of the command to make it feasible (a velocity command's
+    /// clamps and repairs); empty for a walk planned as given.
+    #[getter]
+    fn adjustments(&self) -> PyResult<Vec<Adjustment>> {
+        Ok(self
+            .core("Pattern.adjustments")?
+            .adjustments
+            .iter()
+            .map(|&inner| Adjustment { inner })
             .collect())
     }
 

@@ -21,6 +21,10 @@ pub enum AdjustmentReason {
     /// The swing would have been too short or too fast
     /// ([`crate::stage1::PlanError::SwingTooShort`]): the step was slowed.
     SwingTooShort,
+    /// The swing foot would have turned too fast to the new landing yaw
+    /// ([`crate::regen::RegenError::SwingYawTooAbrupt`]): the step in progress keeps the
+    /// turn it was planned with.
+    SwingYaw,
     /// A leg could not reach its target, or the ZMP left the ground's reach, with the step as
     /// planned: the step was slowed (shorter at the same timing).
     Reach,
@@ -44,6 +48,10 @@ impl fmt::Display for AdjustmentReason {
                 "eq. (15)'s exchange would have fallen outside the step (moved into the planner's range)"
             ),
             AdjustmentReason::SwingTooShort => write!(f, "the swing would have been too short"),
+            AdjustmentReason::SwingYaw => write!(
+                f,
+                "the swing foot would have turned too fast (the step in progress keeps its turn)"
+            ),
             AdjustmentReason::Reach => write!(
                 f,
                 "a leg could not reach its target with the step as planned (slowed)"

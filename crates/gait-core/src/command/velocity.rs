@@ -13,9 +13,10 @@
 //!
 //! # From the command to the steps
 //! Per step, in the previous support foot's frame ([`super::StepCommand`]):
-//! * in a regeneration the first step is the step in progress: it keeps the speed walked
-//!   (its pendulum is on its way; a longer or faster step there would move the exchange, and
-//!   with it the lateral swing, past what the support foot can hold), and takes the new turn;
+//! * in a regeneration the first step is the step in progress: it keeps its length and apex
+//!   velocity as planned (its pendulum is on its way; a longer or faster step there would move
+//!   the exchange, and with it the lateral swing, past what the support foot can hold), and
+//!   takes the new turn;
 //! * the speed ramps from the speed walked at the start (0 from standing) towards `vx` by at
 //!   most [`MAX_SPEED_CHANGE`] a step (the orbital energy changes smoothly from step to step,
 //!   so that eq. (15)'s exchange stays between the CoM and the next apex), and down by the
@@ -117,6 +118,9 @@ pub struct Expansion {
     pub first_swing: Side,
     /// The mean speed walked at the start (m/s, signed; 0 from standing).
     pub start_speed: f64,
+    /// In a regeneration, the step in progress as it was planned: its length (m) and apex
+    /// velocity (m/s), which the first step keeps (module docs); `None` from standing.
+    pub in_progress: Option<(f64, f64)>,
 }
 
 impl VelocityCommand {
@@ -279,7 +283,10 @@ impl VelocityCommand {
                 continue;
             }
             travel = walked.signum();
-            let (length, apex_velocity) = self.steady_step(at.time_constant, walked);
+            let (length, apex_velocity) = match (j, at.in_progress) {
+                (0, Some(step)) => step,
+                _ => self.steady_step(at.time_constant, walked),
+            };
             out.steps
                 .push(StepCommand::new(length, at.foot_separation, apex_velocity).with_turn(turn));
         }
@@ -312,6 +319,7 @@ mod tests {
             foot_separation: 0.19,
             first_swing: Side::Left,
             start_speed: 0.0,
+            in_progress: None,
         };
         let c = VelocityCommand::new(1.0, 2.0).with_steps(8);
         assert!(c.validate().is_ok());

@@ -11,6 +11,8 @@
 //! * eq. (15)'s exchange would leave the step ([`PlanError::RatioOutOfRange`]): the step the
 //!   planner names gets the apex velocity (else the length) nearest to the middle of the
 //!   admissible range it computed;
+//! * a regeneration would turn the swing foot too fast to its new landing yaw
+//!   ([`RegenError::SwingYawTooAbrupt`]): the step in progress keeps its planned turn;
 //! * the swing or the single support would be too short, or the apex out of reach
 //!   ([`PlanError::SwingTooShort`], [`PlanError::SingleSupportTooShort`],
 //!   [`PlanError::ApexUnreachable`]): the step is slowed or shortened (0.8 times).
@@ -58,7 +60,7 @@ pub(super) fn report(list: &mut Vec<Adjustment>, a: Adjustment) {
 /// How far the waist may be from the middle of the feet, along the walk, where
 /// [`reach_stride`] probes a double support (m): the CoM's travel over a double support and
 /// the filter's waist correction, with room to spare.
-pub const REACH_MARGIN: f64 = 0.06;
+pub const REACH_MARGIN: f64 = 0.08;
 
 /// The longest steady stride the legs reach (m), at most `limits.max_stride`: the double
 /// support of a straight walk, the feet `L` apart along the walk and `foot_separation`
@@ -105,9 +107,13 @@ impl Generator {
     }
 
     /// What an expansion of a velocity command needs: the robot's limits (the stride at most
-    /// [`Generator::reach_stride`]) and pendulum, the foot that swings first and the speed
-    /// walked at the start (m/s).
-    pub fn expansion(&self, first_swing: Side, start_speed: f64) -> Expansion {
+    /// [`Generator::reach_stride`]) and pendulum, the foot that swings first, the speed
+    /// walked at the start (m/s) and a regeneration's step in progress.
+    pub fn expansion(
+        &self,
+        first_swing: Side,
+        (start_speed, in_progress): (f64, Option<(f64, f64)>),
+    ) -> Expansion {
         let cfg = self.planner.config();
         let mut limits = cfg.limits;
         limits.max_stride = limits.max_stride.min(self.reach_stride);
@@ -117,19 +123,20 @@ impl Generator {
             foot_separation: cfg.foot_separation,
             first_swing,
             start_speed,
+            in_progress,
         }
     }
 
     /// The steps a call plans: a per-step walk's own; a velocity command's expanded into the
     /// workspace (its clamps in `ws.adjustments`). `steps_before` counts the steps of the
     /// walk before the command's (a regeneration's), for
-    /// [`super::GeneratorConfig::max_steps`]; `start_speed` is the speed walked at the start
-    /// (m/s).
+    /// [`super::GeneratorConfig::max_steps`]; `start` is the speed walked at the start (m/s)
+    /// and the step in progress (length, apex velocity) of a regeneration.
     pub(super) fn expand<'c>(
         &self,
         ws: &mut Workspace,
         command: &'c Command,
-        (start_speed, steps_before): (f64, usize),
+        (start, steps_before): ((f64, Option<(f64, f64)>), usize),
     ) -> Result<Steps<'c>, Error> {
         ws.adjustments.clear();
         let steps = command.steps();
@@ -139,7 +146,7 @@ impl Generator {
             Command::Velocity(v, side) => {
                 v.validate().map_err(PlanError::Command)?;
                 v.expand_into(
-                    &self.expansion(*side, start_speed),
+                    &self.expansion(*side, start),
                     &mut ws.walk,
                     &mut ws.adjustments,
                 );
@@ -172,6 +179,26 @@ impl Generator {
             let repaired = match e {
                 RegenError::Plan(p) if attempt <= MAX_REPAIRS => {
                     repair(limits, &p, &mut ws.walk.steps, &mut ws.adjustments)
+                }
+                RegenError::SwingYawTooAbrupt { .. } => {
+                    match (ws.kept_turn.take(), ws.walk.steps.first_mut()) {
+                        // The step in progress keeps its planned turn; the new one starts with the next step.
+                        (Some(turn), Some(s)) if s.turn != turn => {
+                            report(
+                                &mut ws.adjustments,
+                                Adjustment::step(
+                                    0,
+                                    "turn",
+                                    s.turn,
+                                    turn,
+                                    AdjustmentReason::SwingYaw,
+                                ),
+                            );
+                            s.turn = turn;
+                            true
+                        }
+                        _ => false,
+                    }
                 }
                 _ => false,
             };
@@ -338,6 +365,35 @@ fn repair(
                     (asked, s.apex_velocity)
                 },
             )
+        }
+        PlanError::CoMCrossesFoot { step } => {
+            // The CoM dwells too long on a support (a step slowed too much after a faster
+            // one): the step and the next one move halfway to the one before.
+            let mut changed = false;
+            for j in step..(step + 2).min(steps.len()) {
+                let prev = steps[j.saturating_sub(1)];
+                let s = &mut steps[j];
+                if j == 0 || s.apex_velocity == 0.0 || prev.apex_velocity == 0.0 {
+                    continue;
+                }
+                let asked = s.length;
+                s.length = 0.5 * (s.length + prev.length);
+                s.apex_velocity = 0.5 * (s.apex_velocity + prev.apex_velocity);
+                if s.length != asked {
+                    report(
+                        adjustments,
+                        Adjustment::step(
+                            j,
+                            "length",
+                            asked,
+                            s.length,
+                            AdjustmentReason::ExchangeRatio,
+                        ),
+                    );
+                    changed = true;
+                }
+            }
+            changed
         }
         PlanError::ApexUnreachable { step } => {
             change(step, "length", AdjustmentReason::ExchangeRatio, &|s| {

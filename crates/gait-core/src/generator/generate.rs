@@ -40,7 +40,8 @@ impl Generator {
     ) -> Result<(), Error> {
         self.check_workspace(ws)?;
         ws.streaming = None;
-        let steps = self.expand(ws, command, (0.0, 0))?;
+        let steps = self.expand(ws, command, ((0.0, None), 0))?;
+        ws.kept_turn = None;
         let mut slowdowns = 0;
         loop {
             self.plan_steps(

@@ -100,6 +100,9 @@ pub struct Workspace {
     walk: WalkCommand,
     /// What the expansion and its repairs changed.
     adjustments: Vec<Adjustment>,
+    /// A regeneration's step in progress: its turn as planned, which a repair restores when
+    /// the new one would turn the swing foot too fast ([`feasible`]).
+    kept_turn: Option<f64>,
     /// The generator it was sized for.
     generator: GeneratorId,
 }
@@ -279,6 +282,7 @@ impl Generator {
                 steps: Vec::with_capacity(self.config.max_steps),
             },
             adjustments: Vec::with_capacity(feasible::MAX_ADJUSTMENTS),
+            kept_turn: None,
             generator: self.identity,
         }
     }

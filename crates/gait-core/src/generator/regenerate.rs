@@ -9,17 +9,31 @@ use crate::regen::{Connection, ConnectionPoint, RegenError};
 use crate::stage1::{Phase, PivotSegment, PlanError, Side, Stage1Plan, Stage1State};
 use crate::Error;
 
-/// The mean speed of the step in progress at `cp` (m/s, signed, along its heading): its
-/// length in path coordinates over its single support.
-fn step_speed(p: &Stage1Plan, cp: &ConnectionPoint) -> f64 {
+/// The step in progress at `cp` as the old plan has it: its mean speed (m/s, signed, along
+/// its heading: its length in path coordinates over its single support), its length (m) and
+/// apex velocity (m/s, the pendulum's velocity at its apex time), and its turn (rad).
+fn step_in_progress(
+    lipm: &crate::stage1::Lipm,
+    p: &Stage1Plan,
+    cp: &ConnectionPoint,
+) -> ((f64, Option<(f64, f64)>), f64) {
     let (support, landing) = (
         p.footsteps[cp.support_footstep],
         p.footsteps[cp.support_footstep + 1],
     );
-    match p.steps.get(cp.step) {
-        Some(info) if info.t_ss > 0.0 => (landing.path[0] - support.path[0]) / info.t_ss,
-        _ => 0.0,
-    }
+    let length = landing.path[0] - support.path[0];
+    let turn = landing.yaw - support.yaw;
+    let Some(info) = p.steps.get(cp.step).filter(|i| i.t_ss > 0.0) else {
+        return ((0.0, None), turn);
+    };
+    let apex = info.apex_time.and_then(|t| {
+        let s = pivot_at(&p.pivots_x, t)?;
+        Some(
+            lipm.sample_about(s.zmp, s.position, s.velocity, t - s.start)
+                .1,
+        )
+    });
+    ((length / info.t_ss, apex.map(|v| (length, v))), turn)
 }
 
 /// The pivot segment running at `t` (the last one starting at or before it).
@@ -328,7 +342,18 @@ impl Generator {
             swing_acceleration,
             swing_yaw,
         };
-        let steps = self.expand(ws, new_command, (step_speed(p, &cp), cp.step))?;
+        // A velocity command swings the foot that is in the air.
+        let velocity;
+        let new_command = match new_command {
+            Command::Velocity(v, _) => {
+                velocity = Command::Velocity(*v, cp.swing);
+                &velocity
+            }
+            other => other,
+        };
+        let (start, turn) = step_in_progress(self.planner.lipm(), p, &cp);
+        let steps = self.expand(ws, new_command, (start, cp.step))?;
+        ws.kept_turn = Some(turn);
         self.plan_steps(
             ws,
             steps,

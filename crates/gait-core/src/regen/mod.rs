@@ -182,6 +182,14 @@ pub enum RegenError {
         /// [`crate::stage1::SwingLimits::max_acceleration`] (m/s^2).
         limit: f64,
     },
+    /// The swing foot would turn faster than allowed to reach the new landing's yaw.
+    #[error("the swing foot would need a yaw acceleration of {acceleration} rad/s^2 to reach the new landing's yaw, more than the limit of {limit} rad/s^2 (swing_limits.max_yaw_acceleration): turn less on the step in progress or connect earlier")]
+    SwingYawTooAbrupt {
+        /// Peak yaw acceleration of the regenerated swing (rad/s^2).
+        acceleration: f64,
+        /// [`crate::stage1::SwingLimits::max_yaw_acceleration`] (rad/s^2).
+        limit: f64,
+    },
     /// Stage 1 cannot plan the new command from the state at the connection (for instance the
     /// ratio of eq. (15) out of range: the exchange would lie behind the CoM). Step indices are
     /// those of the new command.

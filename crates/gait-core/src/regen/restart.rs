@@ -10,7 +10,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::{RegenError, SwingPolynomial};
-use crate::stage1::references::swing_yaw_from;
+use crate::stage1::references::{swing_yaw_from, swing_yaw_peak_acceleration};
 use crate::stage1::{Origin, PlanError, Planner, Stage1Plan, Stage1State, WalkCommand};
 
 /// Checks that `state` is finite and a single support of `command`'s first swing foot.
@@ -139,6 +139,19 @@ impl Planner {
             landing.touchdown,
             &landing.position,
         )?;
+        let limit = self.config().swing_limits.max_yaw_acceleration;
+        let yaw_acceleration = swing_yaw_peak_acceleration(
+            state.swing_yaw,
+            landing.yaw,
+            state.time,
+            landing.touchdown,
+        );
+        if !(yaw_acceleration <= limit) {
+            return Err(RegenError::SwingYawTooAbrupt {
+                acceleration: yaw_acceleration,
+                limit,
+            });
+        }
         // The swings after the regenerated one, held to the same limits.
         self.check_swings(origin, plan)?;
         let k0 = (state.time / self.config().dt - 1e-9).ceil().max(0.0) as usize;

@@ -54,6 +54,17 @@ pub struct SwingLimits {
     /// Height the foot rises to at mid-swing when it must travel farther than
     /// `relift_distance` (m). Default 0.02.
     pub relift_height: f64,
+    /// Largest yaw acceleration of a regenerated swing foot (rad/s^2). Default 60: a new
+    /// landing yaw asked late in a swing turns the foot fast, and the reaction on the stance
+    /// sole's friction (which the ZMP does not see) spins it. The bundled `regen_turn` (10
+    /// degrees from 140 ms before touchdown) needs 51 and plays back in MuJoCo without a
+    /// slip; figures in `docs/method.md`.
+    #[serde(default = "default_max_yaw_acceleration")]
+    pub max_yaw_acceleration: f64,
+}
+
+fn default_max_yaw_acceleration() -> f64 {
+    SwingLimits::default().max_yaw_acceleration
 }
 
 impl Default for SwingLimits {
@@ -64,6 +75,7 @@ impl Default for SwingLimits {
             max_acceleration: 25.0,
             relift_distance: 0.02,
             relift_height: 0.02,
+            max_yaw_acceleration: 60.0,
         }
     }
 }
@@ -74,6 +86,11 @@ impl SwingLimits {
         let items = [
             ("swing_limits.min_remaining", self.min_remaining, false),
             ("swing_limits.max_speed", self.max_speed, false),
+            (
+                "swing_limits.max_yaw_acceleration",
+                self.max_yaw_acceleration,
+                false,
+            ),
             (
                 "swing_limits.max_acceleration",
                 self.max_acceleration,

@@ -98,6 +98,13 @@ pub fn swing_yaw_from(from: [f64; 3], to: f64, t0: f64, t1: f64, t: f64) -> [f64
     [p, dp / d, ddp / (d * d)]
 }
 
+/// The largest `|yaw''|` (rad/s^2) of [`swing_yaw_from`] over `[t0, t1]`, on a grid of 64.
+pub fn swing_yaw_peak_acceleration(from: [f64; 3], to: f64, t0: f64, t1: f64) -> f64 {
+    (0..=64)
+        .map(|i| swing_yaw_from(from, to, t0, t1, t0 + (t1 - t0) * i as f64 / 64.0)[2].abs())
+        .fold(0.0, f64::max)
+}
+
 /// The quintic in `σ` with `p(0) = p0`, `p'(0) = d0`, `p''(0) = dd0`, `p(1) = p1`,
 /// `p'(1) = p''(1) = 0` (derivatives with respect to `σ`), as the coefficients of a degree-6
 /// polynomial (the last 0) for [`eval_polynomial`].

@@ -1,5 +1,6 @@
 //! `gait.Footstep` and `gait.PassStats`: small records of a pattern, copied out of it.
 
+use gait_core::command::Adjustment as CoreAdjustment;
 use gait_core::filter::PassStats as CorePassStats;
 use gait_core::stage1::Footstep as CoreFootstep;
 use numpy::PyArray1;
@@ -101,5 +102,50 @@ impl Footstep {
             self.inner.touchdown,
             self.inner.liftoff
         )
+    }
+}
+
+/// One change the generator made to a command to make it feasible: `field` of step `step`
+/// (`None`: the command as a whole) was asked `asked` and is `applied`, because of `reason`.
+#[pyclass(frozen, module = "gait", name = "Adjustment")]
+#[derive(Clone, Copy)]
+pub struct Adjustment {
+    pub(super) inner: CoreAdjustment,
+}
+
+#[pymethods]
+impl Adjustment {
+    /// The step of the expanded walk, `None` for the command as a whole.
+    #[getter]
+    fn step(&self) -> Option<usize> {
+        self.inner.step
+    }
+
+    /// The keyword changed (`vx`, `length`, `turn`, `connection`, ...).
+    #[getter]
+    fn field(&self) -> &'static str {
+        self.inner.field
+    }
+
+    /// What was asked.
+    #[getter]
+    fn asked(&self) -> f64 {
+        self.inner.asked
+    }
+
+    /// What was done.
+    #[getter]
+    fn applied(&self) -> f64 {
+        self.inner.applied
+    }
+
+    /// Why, in words.
+    #[getter]
+    fn reason(&self) -> String {
+        self.inner.reason.to_string()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Adjustment({})", self.inner)
     }
 }
