@@ -5,6 +5,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
+use gait_core::math::Mat3;
 use gait_core::multibody::{JointKind, Model};
 use gait_core::robot::description::{
     ArmsDescription, FeetDescription, LegsDescription, LimitsDescription, NominalDescription,
@@ -415,27 +416,58 @@ fn negative_mass() {
 }
 
 #[test]
-fn massless_moving_body() {
+fn a_massless_link_on_a_moving_joint_is_a_massless_body() {
+    // Pinocchio's rule: a link without mass properties on a moving joint is a body without
+    // mass (a flag, a finger), so the robot's mass is unchanged.
+    let plain = Model::from_urdf_str(&biped(""), None).expect("biped");
     let xml = biped(
         r#"<link name="flag"/><joint name="flag_joint" type="revolute">
         <parent link="head"/><child link="flag"/>
         <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
     );
-    let err = Model::from_urdf_str(&xml, None).expect_err("zero mass on a moving body");
-    assert!(matches!(err, ModelError::InvalidMass { .. }), "{err:?}");
-    assert_names(&err, &["flag"]);
+    let model = Model::from_urdf_str(&xml, None).expect("zero mass on a moving body");
+    let flag = model.body_names.iter().position(|n| n == "flag").expect("flag body");
+    assert_eq!(model.inertias[flag].mass, 0.0);
+    assert_eq!(model.inertias[flag].inertia, Mat3::zeros());
+    assert_eq!(model.mass(), plain.mass());
 }
 
 #[test]
-fn massless_link_with_inertia() {
+fn a_massless_link_keeps_a_valid_rotational_inertia() {
+    // A zero mass with a rotational inertia obeying the triangle inequality has a positive
+    // semi-definite pseudo-inertia (a limit of real bodies): accepted and kept, as in
+    // Pinocchio. The fixed link merges into the head, whose inertia grows by exactly 0.1.
+    let plain = Model::from_urdf_str(&biped(""), None).expect("biped");
     let xml = biped(
         r#"<link name="cam"><inertial><mass value="0"/>
         <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
         <joint name="cam_fix" type="fixed"><parent link="head"/><child link="cam"/></joint>"#,
     );
-    let err = Model::from_urdf_str(&xml, None).expect_err("massless with inertia");
+    let model = Model::from_urdf_str(&xml, None).expect("massless with inertia");
+    let grown = model.inertias[1].inertia - plain.inertias[1].inertia;
+    assert!((grown - Mat3::identity() * 0.1).norm() < 1e-12, "{grown}");
+}
+
+#[test]
+fn a_massless_link_with_an_impossible_inertia_is_refused() {
+    let xml = biped(
+        r#"<link name="cam"><inertial><mass value="0"/>
+        <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.1"/></inertial></link>
+        <joint name="cam_fix" type="fixed"><parent link="head"/><child link="cam"/></joint>"#,
+    );
+    let err = Model::from_urdf_str(&xml, None).expect_err("massless, triangle broken");
     assert!(matches!(err, ModelError::InvalidInertia { .. }), "{err:?}");
-    assert_names(&err, &["cam"]);
+    assert_names(&err, &["cam", "triangle", "1e-1"]);
+}
+
+#[test]
+fn a_robot_without_mass_is_refused() {
+    let xml = r#"<robot name="ghost"><link name="base"/><link name="arm"/>
+        <joint name="j" type="revolute"><parent link="base"/><child link="arm"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+    let err = Model::from_urdf_str(xml, None).expect_err("no mass");
+    assert!(matches!(err, ModelError::InvalidMass { .. }), "{err:?}");
+    assert_names(&err, &["base", "positive mass"]);
 }
 
 #[test]

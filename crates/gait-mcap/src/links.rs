@@ -21,10 +21,10 @@ pub(crate) struct LinkTree {
 impl LinkTree {
     pub(crate) fn new(robot: &Robot, urdf: &str) -> Result<Self, Error> {
         let model = robot.model();
-        // The same bounds as the loader's before the recursive parser sees the text.
-        gait_core::robot::urdf::check_text(urdf, "the URDF text")
+        // The same bounds and mending as the loader's before the recursive parser sees the text.
+        let urdf = gait_core::robot::urdf::mend_text(urdf, "the URDF text")
             .map_err(|e| Error::Urdf(e.to_string()))?;
-        let parsed = urdf_rs::read_from_string(urdf).map_err(|e| Error::Urdf(e.to_string()))?;
+        let parsed = urdf_rs::read_from_string(&urdf).map_err(|e| Error::Urdf(e.to_string()))?;
         let parent_of: HashMap<&str, &str> = parsed
             .joints
             .iter()

@@ -107,6 +107,10 @@ pub enum ModelError {
         /// What is wrong.
         reason: String,
     },
+    /// Several links with an invalid mass or inertia, each error in the list (one link
+    /// alone gives its own error).
+    #[error("{} links have invalid mass properties:\n{}", .0.len(), list(.0))]
+    InvalidLinks(Vec<ModelError>),
     /// A NaN or infinite number.
     #[error("{element}: {field} is not finite")]
     NotFinite {
@@ -170,4 +174,13 @@ impl From<crate::io::ReadError> for ModelError {
             other => ModelError::File(other),
         }
     }
+}
+
+/// One error per line, indented.
+fn list(errors: &[ModelError]) -> String {
+    errors
+        .iter()
+        .map(|e| format!("  {e}"))
+        .collect::<Vec<_>>()
+        .join("\n")
 }

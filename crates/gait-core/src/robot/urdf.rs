@@ -18,14 +18,23 @@
 //! ## Validation
 //! - Every number read (origins, axes, limits, masses, inertias) must be finite, except
 //!   that velocity and effort limits may be `+inf` (URDF 1.2's "no limit").
-//! - A link's mass must be finite and `>= 0`. A mass of exactly zero (a sensor or tool
-//!   frame, or a link without `<inertial>`, which `urdf-rs` reads as mass 0) requires an
-//!   all-zero inertia tensor. After merging, every body (base and actuated) must have a
-//!   positive mass: a massless link on a moving joint is rejected.
-//! - The rotational inertia of a massive link, with principal moments `l1, l2, l3` and
-//!   trace `t`, must satisfy `li >= -eps t` and `li + lj >= lk - eps t`, with
-//!   `eps = INERTIA_TOLERANCE` (1e-6): positive semi-definite and obeying the triangle
-//!   inequality, up to the rounding of printed values. A point mass (zero inertia) passes.
+//! - A link's mass must be finite and `>= 0` (a link without `<inertial>`, which `urdf-rs`
+//!   reads as mass 0, is massless). A massless link may sit on a moving joint, as in
+//!   Pinocchio: the intermediate links between the axes of a hip or a wrist (human), a finger
+//!   without mass properties (Romeo); its body then has no mass (a zero spatial inertia, or
+//!   the rotational inertia given). The whole robot must have a positive mass.
+//! - The rotational inertia of a link, with principal moments `l1 <= l2 <= l3` and trace `t`,
+//!   must satisfy `l1 >= -tol` and `l1 + l2 >= l3 - tol`, with
+//!   `tol = INERTIA_TOLERANCE t + INERTIA_FLOOR` (1e-6 relative plus 1e-12 kg m^2): positive
+//!   semi-definite and obeying the triangle inequality, up to the rounding of printed values
+//!   and round-off near zero (iCub's point-mass links print entries of 1e-20 whose trace is
+//!   -1e-19). These are the conditions for the link's pseudo-inertia to be positive
+//!   semi-definite (Wensing, Kim and Slotine 2017), which holds for a massless link with a
+//!   rotational inertia too. A point mass (zero inertia) passes.
+//! - Every invalid link is listed in one error ([`ModelError::InvalidLinks`] when there are
+//!   several), each with its value and the admissible range.
+//! - A `<texture>` without `filename` inside a `<material>` is cut out before parsing
+//!   (urdfdom and Pinocchio ignore it; `urdf-rs` would refuse the file).
 //! - The XML nests at most [`MAX_XML_DEPTH`](super::xml_scan::MAX_XML_DEPTH) (64) elements
 //!   deep and has at most [`MAX_URDF_BYTES`](crate::io::MAX_URDF_BYTES) (32 MiB); the root is
 //!   `<robot>`; a truncated text is named as such (`robot/xml_scan.rs`, before parsing).
@@ -52,6 +61,11 @@ use super::ModelError;
 /// Relative tolerance (of the trace) of the inertia validity checks.
 pub const INERTIA_TOLERANCE: f64 = 1e-6;
 
+/// Absolute tolerance of the inertia validity checks (kg m^2): 1e-12, the inertia of 1 g at
+/// 32 um from its centre, below what a URDF's printed digits resolve on any real link; it
+/// admits the round-off of a tensor that is zero in intent (iCub's 1e-20 entries).
+pub const INERTIA_FLOOR: f64 = 1e-12;
+
 impl Model {
     /// Builds a model from URDF text.
     ///
@@ -77,6 +91,12 @@ impl Model {
 /// writer reads the link tree). `source` names the text in errors.
 pub fn check_text(xml: &str, source: &str) -> Result<(), ModelError> {
     super::xml_scan::scan(xml, source).map(|_| ())
+}
+
+/// Checks URDF text as [`check_text`] does and returns it as the loader parses it: without
+/// the file-less `<texture>` elements of materials (see the module docs).
+pub fn mend_text<'a>(xml: &'a str, source: &str) -> Result<std::borrow::Cow<'a, str>, ModelError> {
+    Ok(super::xml_scan::scan(xml, source)?.mended(xml))
 }
 
 /// Placement of a URDF `<origin>`: `rpy` is roll about x, then pitch about y, then yaw about
@@ -127,7 +147,7 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
         i.ixy, i.iyy, i.iyz, //
         i.ixz, i.iyz, i.izz,
     );
-    check_rotational_inertia(&link.name, mass, &inertia_in_inertial)?;
+    check_rotational_inertia(&link.name, &inertia_in_inertial)?;
     let link_from_inertial = pose_to_iso(&inertial.origin);
     let rot = link_from_inertial.rotation.to_rotation_matrix();
     Ok(Inertia {
@@ -138,37 +158,29 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
 }
 
 /// Physical validity of a rotational inertia about the centre of mass (see the module docs).
-fn check_rotational_inertia(link: &str, mass: f64, inertia: &Mat3) -> Result<(), ModelError> {
+fn check_rotational_inertia(link: &str, inertia: &Mat3) -> Result<(), ModelError> {
     let invalid = |reason: String| ModelError::InvalidInertia {
         link: link.to_owned(),
         reason,
     };
-    if mass == 0.0 {
-        if inertia.iter().any(|&v| v != 0.0) {
-            return Err(invalid(
-                "a massless link must have a zero inertia tensor".to_owned(),
-            ));
-        }
-        return Ok(());
-    }
     let trace = inertia.trace();
-    if trace < 0.0 {
-        return Err(invalid(format!("negative trace {trace:e} kg m^2")));
-    }
-    let tol = INERTIA_TOLERANCE * trace;
+    let tol = INERTIA_TOLERANCE * trace.max(0.0) + INERTIA_FLOOR;
     let mut moments: Vec<f64> = inertia.symmetric_eigenvalues().iter().copied().collect();
     moments.sort_by(f64::total_cmp);
     let (l1, l2, l3) = (moments[0], moments[1], moments[2]);
     if l1 < -tol {
         return Err(invalid(format!(
-            "not positive semi-definite (principal moments {l1:e}, {l2:e}, {l3:e} kg m^2)"
+            "not positive semi-definite: principal moments {l1:e}, {l2:e}, {l3:e} kg m^2, \
+             admissible each >= {:e} (-{INERTIA_TOLERANCE:e} trace - {INERTIA_FLOOR:e})",
+            -tol
         )));
     }
     // With l1 <= l2 <= l3 only one of the three triangle inequalities can fail.
     if l1 + l2 < l3 - tol {
         return Err(invalid(format!(
-            "principal moments {l1:e}, {l2:e}, {l3:e} kg m^2 break the triangle inequality \
-             ({l1:e} + {l2:e} < {l3:e})"
+            "principal moments {l1:e}, {l2:e}, {l3:e} kg m^2 break the triangle inequality: \
+             {l1:e} + {l2:e} = {:e} < {l3:e}, admissible l1 + l2 >= l3 - {tol:e}",
+            l1 + l2
         )));
     }
     Ok(())
@@ -204,10 +216,15 @@ impl MassSum {
             + link.mass * (Mat3::identity() * c.norm_squared() - c * c.transpose());
     }
 
-    /// The body inertia about its centre of mass (parallel-axis theorem in reverse).
+    /// The body inertia about its centre of mass (parallel-axis theorem in reverse); a
+    /// massless body keeps its rotational inertia, with the centre of mass at its origin.
     fn finish(&self) -> Inertia {
         if self.mass <= 0.0 {
-            return Inertia::zero();
+            return Inertia {
+                mass: 0.0,
+                com: Vec3::zeros(),
+                inertia: self.inertia_about_origin,
+            };
         }
         let c = self.first_moment / self.mass;
         let inertia = self.inertia_about_origin
@@ -287,7 +304,7 @@ fn moving_joint(joint: &urdf_rs::Joint) -> Result<Option<(JointKind, JointLimits
 fn build(xml: &str, base_link: Option<&str>, source_name: &str) -> Result<Model, ModelError> {
     // Bounds the depth and size before the recursive parser sees the text (xml_scan.rs).
     let scan = super::xml_scan::scan(xml, source_name)?;
-    let urdf = urdf_rs::read_from_string(xml).map_err(|e| ModelError::Xml {
+    let urdf = urdf_rs::read_from_string(&scan.mended(xml)).map_err(|e| ModelError::Xml {
         source_name: source_name.to_owned(),
         reason: e.to_string(),
     })?;
@@ -300,6 +317,7 @@ fn build(xml: &str, base_link: Option<&str>, source_name: &str) -> Result<Model,
     // Links: names, validated inertias.
     let mut link_index: HashMap<&str, usize> = HashMap::with_capacity(urdf.links.len());
     let mut link_inertias = Vec::with_capacity(urdf.links.len());
+    let mut invalid_links = Vec::new();
     for (i, link) in urdf.links.iter().enumerate() {
         if link_index.insert(link.name.as_str(), i).is_some() {
             return Err(ModelError::DuplicateName {
@@ -307,7 +325,19 @@ fn build(xml: &str, base_link: Option<&str>, source_name: &str) -> Result<Model,
                 name: link.name.clone(),
             });
         }
-        link_inertias.push(link_inertia(link)?);
+        match link_inertia(link) {
+            Ok(inertia) => link_inertias.push(inertia),
+            Err(e) => {
+                invalid_links.push(e);
+                link_inertias.push(Inertia::zero());
+            }
+        }
+    }
+    if invalid_links.len() == 1 {
+        return Err(invalid_links.remove(0));
+    }
+    if !invalid_links.is_empty() {
+        return Err(ModelError::InvalidLinks(invalid_links));
     }
 
     // Joints: names, endpoints, numbers; the tree's edges.
@@ -486,16 +516,16 @@ fn build(xml: &str, base_link: Option<&str>, source_name: &str) -> Result<Model,
     }
 
     model.inertias.push(Inertia::zero());
-    for (body, sum) in sums.iter().enumerate().skip(1) {
-        let inertia = sum.finish();
-        if inertia.mass <= 0.0 {
-            return Err(ModelError::InvalidMass {
-                link: model.body_names[body].clone(),
-                mass: inertia.mass,
-                reason: "every moving body (its fixed children included) needs a positive mass",
-            });
-        }
-        model.inertias.push(inertia);
+    model
+        .inertias
+        .extend(sums.iter().skip(1).map(MassSum::finish));
+    let mass = model.mass();
+    if mass <= 0.0 {
+        return Err(ModelError::InvalidMass {
+            link: root_name.clone(),
+            mass,
+            reason: "the robot (the root link and everything below it) needs a positive mass",
+        });
     }
     Ok(model)
 }

@@ -7,7 +7,9 @@
 //! names, with the line, what a parser would only report as "No elements found": a text that
 //! ends inside an element (a truncated file), a root that is not `<robot>`, no element at all.
 //! It also records which `<joint>` elements have no `<limit>` child, which `urdf-rs` reads as
-//! the limits `[0, 0]`.
+//! the limits `[0, 0]`, and where a `<material>` holds a `<texture>` without a `filename`
+//! (urdfdom and Pinocchio ignore it; `urdf-rs` refuses the file), so that [`Scan::mended`]
+//! can cut it out before parsing.
 //!
 //! The scan understands comments, CDATA, processing instructions, a DOCTYPE (with an internal
 //! subset) and quoted attribute values (which may contain `>`); everything else (names that
@@ -26,6 +28,27 @@ pub const MAX_XML_DEPTH: usize = 64;
 pub(crate) struct Scan {
     /// Names of the `<joint>` elements (children of `<robot>`) that have no `<limit>` child.
     pub joints_without_limit: Vec<String>,
+    /// Byte ranges of the `<texture>` elements in a `<material>` without a `filename`
+    /// attribute (from the `<` of the start tag to after the end of the element).
+    pub textures_without_file: Vec<std::ops::Range<usize>>,
+}
+
+impl Scan {
+    /// `xml` without the file-less `<texture>` elements (the text itself when there are
+    /// none). A texture gives a colour image to a visual, which the loader ignores anyway.
+    pub fn mended<'a>(&self, xml: &'a str) -> std::borrow::Cow<'a, str> {
+        if self.textures_without_file.is_empty() {
+            return std::borrow::Cow::Borrowed(xml);
+        }
+        let mut out = String::with_capacity(xml.len());
+        let mut from = 0;
+        for range in &self.textures_without_file {
+            out.push_str(&xml[from..range.start]);
+            from = range.end;
+        }
+        out.push_str(&xml[from..]);
+        std::borrow::Cow::Owned(out)
+    }
 }
 
 /// An open element: its name and the byte offset of its `<`.
@@ -73,6 +96,8 @@ pub(crate) fn scan(xml: &str, source: &str) -> Result<Scan, ModelError> {
     let mut root_seen = false;
     // The `<joint>` being read (a child of the root) and whether it has a `<limit>`.
     let mut joint: Option<(String, bool)> = None;
+    // The offset of the open file-less `<texture>` start tag, if one is open.
+    let mut texture: Option<usize> = None;
     let mut i = 0;
     while let Some(p) = bytes[i..].iter().position(|&b| b == b'<') {
         let at = i + p;
@@ -99,6 +124,10 @@ pub(crate) fn scan(xml: &str, source: &str) -> Result<Scan, ModelError> {
                     line(xml, at)
                 )));
             };
+            if open.name == "texture" && texture == Some(open.at) {
+                texture = None;
+                scan.textures_without_file.push(open.at..end + 1);
+            }
             if stack.len() == 1 && open.name == "joint" {
                 if let Some((name, false)) = joint.take() {
                     scan.joints_without_limit.push(name);
@@ -141,6 +170,16 @@ pub(crate) fn scan(xml: &str, source: &str) -> Result<Scan, ModelError> {
             } else if depth == 3 && name == "limit" {
                 if let Some((_, has_limit)) = joint.as_mut() {
                     *has_limit = true;
+                }
+            }
+            if name == "texture"
+                && stack.last().is_some_and(|o| o.name == "material")
+                && attribute(&xml[at..end], "filename").is_none()
+            {
+                if self_closing {
+                    scan.textures_without_file.push(at..end + 1);
+                } else {
+                    texture = Some(at);
                 }
             }
             if !self_closing {
@@ -292,6 +331,20 @@ mod tests {
         let xml = "<robot><joint name='a' type='revolute'><limit lower='0'/></joint>\
                    <joint name=\"b\" type='revolute'><axis xyz='0 0 1'/></joint></robot>";
         assert_eq!(scan(xml, "t").expect("ok").joints_without_limit, ["b"]);
+    }
+
+    #[test]
+    fn file_less_textures_in_materials_are_cut_out() {
+        let xml = r#"<robot><material name="a"><texture /><color rgba="1 0 0 1"/></material>
+            <material name="b"><texture></texture></material>
+            <material name="c"><texture filename="t.png"/></material><texture/></robot>"#;
+        let s = scan(xml, "t").unwrap();
+        assert_eq!(s.textures_without_file.len(), 2);
+        let mended = s.mended(xml);
+        assert_eq!(mended.matches("<texture").count(), 2, "{mended}");
+        assert!(mended.contains(r#"<material name="a"><color"#), "{mended}");
+        assert!(mended.contains(r#"<material name="b"></material>"#), "{mended}");
+        assert!(mended.contains(r#"filename="t.png""#), "{mended}");
     }
 
     #[test]

@@ -12,6 +12,12 @@ pub type Rng = rand::rngs::StdRng;
 /// TALOS's URDF from example-robot-data (a test dependency), found through the Python
 /// installation's `sys.path`.
 pub fn talos_urdf() -> Option<std::path::PathBuf> {
+    example_robot("talos_data/robots/talos_reduced.urdf")
+}
+
+/// A file of example-robot-data's `robots` directory (e.g. `"icub_description/robots/icub.urdf"`),
+/// found through the Python installation's `sys.path`.
+pub fn example_robot(relative: &str) -> Option<std::path::PathBuf> {
     let out = std::process::Command::new("python3")
         .args(["-c", "import sys; print('\\n'.join(sys.path))"])
         .output()
@@ -20,11 +26,24 @@ pub fn talos_urdf() -> Option<std::path::PathBuf> {
     paths
         .lines()
         .map(|p| {
-            std::path::Path::new(p).join(
-                "cmeel.prefix/share/example-robot-data/robots/talos_data/robots/talos_reduced.urdf",
-            )
+            std::path::Path::new(p)
+                .join("cmeel.prefix/share/example-robot-data/robots")
+                .join(relative)
         })
         .find(|p| p.is_file())
+}
+
+/// [`example_robot`], or `None` after saying it is skipped; a panic when `GAIT_REQUIRE_TALOS`
+/// is set (the test command installs example-robot-data).
+pub fn example_robot_or_skip(relative: &str) -> Option<std::path::PathBuf> {
+    let found = example_robot(relative);
+    if found.is_none() {
+        if std::env::var_os("GAIT_REQUIRE_TALOS").is_some() {
+            panic!("example-robot-data's {relative} not found");
+        }
+        eprintln!("skipped: example-robot-data's {relative} not installed");
+    }
+    found
 }
 
 pub fn rng(seed: u64) -> Rng {
