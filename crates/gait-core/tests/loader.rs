@@ -69,7 +69,7 @@ fn biped_description() -> RobotDescription {
         hands: None,
         nominal: NominalDescription {
             foot_separation: 0.2,
-            com_height: 0.5,
+            com_height: 0.24421, // the CoM of this posture, standing (checked to 1 mm)
             joints: [("l_j3".to_owned(), 0.5), ("r_j3".to_owned(), 0.5)].into(),
         },
         limits: LimitsDescription {
@@ -78,6 +78,7 @@ fn biped_description() -> RobotDescription {
             max_step_width: 0.3,
             max_turn: None,
         },
+        frames: Default::default(),
     }
 }
 
@@ -215,7 +216,7 @@ fn talos_description() -> RobotDescription {
         }),
         nominal: NominalDescription {
             foot_separation: 0.2,
-            com_height: 0.87,
+            com_height: 0.892736, // this posture's CoM height, standing (checked to 1 mm)
             joints: [("leg_left_4_joint".to_owned(), 0.6)].into(),
         },
         limits: LimitsDescription {
@@ -224,6 +225,7 @@ fn talos_description() -> RobotDescription {
             max_step_width: 0.35,
             max_turn: None,
         },
+        frames: Default::default(),
     }
 }
 
@@ -426,7 +428,11 @@ fn a_massless_link_on_a_moving_joint_is_a_massless_body() {
         <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
     );
     let model = Model::from_urdf_str(&xml, None).expect("zero mass on a moving body");
-    let flag = model.body_names.iter().position(|n| n == "flag").expect("flag body");
+    let flag = model
+        .body_names
+        .iter()
+        .position(|n| n == "flag")
+        .expect("flag body");
     assert_eq!(model.inertias[flag].mass, 0.0);
     assert_eq!(model.inertias[flag].inertia, Mat3::zeros());
     assert_eq!(model.mass(), plain.mass());

@@ -73,12 +73,11 @@ fn inertias_beyond_round_off_are_refused_with_value_and_range() {
 
 #[test]
 fn every_invalid_link_is_listed_in_one_error() {
-    let xml = two_links(r#"ixx="-1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0""#, "")
-        .replacen(
-            r#"<link name="arm"><inertial><mass value="1"/>"#,
-            r#"<link name="arm"><inertial><mass value="-2"/>"#,
-            1,
-        );
+    let xml = two_links(r#"ixx="-1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0""#, "").replacen(
+        r#"<link name="arm"><inertial><mass value="1"/>"#,
+        r#"<link name="arm"><inertial><mass value="-2"/>"#,
+        1,
+    );
     let err = Model::from_urdf_str(&xml, None).expect_err("two bad links");
     let ModelError::InvalidLinks(errors) = &err else {
         panic!("expected InvalidLinks, got {err:?}");
@@ -106,7 +105,11 @@ fn icub_romeo_and_human_load_as_pinocchio_loads_them() {
             continue;
         };
         let model = Model::from_urdf_file(&path, None).unwrap_or_else(|e| panic!("{e}"));
-        assert!((model.mass() - mass).abs() < 1e-3, "{relative}: {}", model.mass());
+        assert!(
+            (model.mass() - mass).abs() < 1e-3,
+            "{relative}: {}",
+            model.mass()
+        );
         assert_eq!(model.njoints(), njoints, "{relative}");
     }
 }
@@ -141,7 +144,10 @@ fn romeo_small_variants_are_refused_naming_every_impossible_inertia() {
         assert_eq!(errors.len(), links.len(), "{err}");
         let message = err.to_string();
         for link in links {
-            assert!(message.contains(link), "{relative}: '{message}' lacks {link}");
+            assert!(
+                message.contains(link),
+                "{relative}: '{message}' lacks {link}"
+            );
         }
     }
 }

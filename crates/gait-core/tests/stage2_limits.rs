@@ -49,7 +49,9 @@ fn heavy_head() -> Robot {
     );
     let description =
         RobotDescription::from_file(repo().join("models/gaitbot.toml")).expect("description");
-    Robot::from_urdf_str(&heavy, description).expect("heavier gaitbot loads")
+    // The heavier head raises the CoM of the nominal posture: the LIPM height follows it.
+    let model = gait_core::multibody::Model::from_urdf_str(&heavy, None).expect("heavier urdf");
+    Robot::with_nominal_com_height(model, description).expect("heavier gaitbot loads")
 }
 
 /// Issue 18: `regenerate` joined a pattern of gaitbot to a regeneration on a gaitbot with a

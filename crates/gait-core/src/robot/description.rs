@@ -32,6 +32,14 @@
 //! max_stride = 0.35                # longest step along x between the two feet
 //! min_step_width = 0.14            # lateral distance between the feet: legs never cross
 //! max_step_width = 0.30
+//!
+//! [frames]                         # optional: what gait changes on the URDF's frames
+//! base_rpy = [0.0, 0.0, 3.141592653589793]  # the base link's orientation in the walking
+//!                                  # frame (x forward, z up) when standing
+//! [frames.add.l_sole]              # a frame added to the model (a sole the URDF lacks)
+//! parent = "l_foot"                # the link or frame it is fixed to
+//! xyz = [0.0, 0.0, -0.05]          # its placement in the parent (m, rad; URDF <origin>)
+//! rpy = [0.0, 0.0, 0.0]
 //! ```
 
 use std::collections::BTreeMap;
@@ -119,6 +127,38 @@ pub struct LimitsDescription {
     pub max_turn: Option<f64>,
 }
 
+/// A frame added to the model, fixed to a link or frame of the URDF.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AddedFrame {
+    /// The link or frame it is fixed to.
+    pub parent: String,
+    /// Its position in the parent (m).
+    #[serde(default)]
+    pub xyz: [f64; 3],
+    /// Its orientation in the parent (rad): roll about x, pitch about y, yaw about z, fixed
+    /// axes, as a URDF `<origin>`.
+    #[serde(default)]
+    pub rpy: [f64; 3],
+}
+
+/// Changes to the URDF's frames (all optional): the base link's orientation in the walking
+/// frame and frames the URDF lacks (the soles, for a robot without sole links).
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FramesDescription {
+    /// Orientation of the base link in the walking frame (x forward, y left, z up) when the
+    /// robot stands (rad, roll-pitch-yaw about fixed axes). Absent: the base link's own axes
+    /// are the walking frame's (x forward, z up). Given: the base body is re-expressed in
+    /// walking axes, so that the free-flyer orientation of an upright robot is the identity
+    /// (iCub's base is yawed by pi, human's has y up).
+    #[serde(default)]
+    pub base_rpy: Option<[f64; 3]>,
+    /// Frames added to the model, by name (a name no link or frame of the URDF has).
+    #[serde(default)]
+    pub add: BTreeMap<String, AddedFrame>,
+}
+
 /// Everything the generator needs to know about a robot beyond its URDF.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -144,6 +184,9 @@ pub struct RobotDescription {
     pub nominal: NominalDescription,
     /// Step limits.
     pub limits: LimitsDescription,
+    /// Frames changed or added on the URDF's (none by default).
+    #[serde(default)]
+    pub frames: FramesDescription,
 }
 
 impl RobotDescription {
@@ -216,6 +259,20 @@ impl RobotDescription {
                 return Err(invalid(
                     &format!("nominal.joints.{name}"),
                     format!("{angle} is not finite"),
+                ));
+            }
+        }
+        let frames = &self.frames;
+        if let Some(rpy) = frames.base_rpy {
+            if !rpy.iter().all(|a| a.is_finite()) {
+                return Err(invalid("frames.base_rpy", format!("{rpy:?} is not finite")));
+            }
+        }
+        for (name, frame) in &frames.add {
+            if !frame.xyz.iter().chain(&frame.rpy).all(|a| a.is_finite()) {
+                return Err(invalid(
+                    &format!("frames.add.{name}"),
+                    format!("xyz {:?} rpy {:?} is not finite", frame.xyz, frame.rpy),
                 ));
             }
         }

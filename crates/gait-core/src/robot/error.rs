@@ -155,6 +155,15 @@ pub enum ModelError {
         /// What is wrong.
         reason: String,
     },
+    /// A value [`crate::robot::Robot::derive`] cannot take from the URDF alone (no two legs,
+    /// no sole geometry, legs whose names do not say the side): the reason says what to give.
+    #[error("cannot derive the {what} from the URDF: {reason}")]
+    NotDerivable {
+        /// What was to be derived (`"legs"`, `"sole"`, `"posture"`, ...).
+        what: &'static str,
+        /// Why, and what to give instead.
+        reason: String,
+    },
     /// A value of the description is out of range.
     #[error("invalid robot description: {field}: {reason}")]
     InvalidDescription {

@@ -20,10 +20,14 @@
 //! - Arm joints and hand frames exist; arm and leg joints do not overlap; no hand frame is
 //!   fixed to a body a leg joint moves (such as a sole).
 //! - Every joint of `nominal.joints` exists and its angle lies within its limits.
+//! - `nominal.com_height` is the CoM height of the nominal posture (standing on both soles,
+//!   [`Robot::nominal_configuration`]) within [`COM_HEIGHT_TOLERANCE`] (1 mm).
 
 mod bundled;
+pub mod derive;
 pub mod description;
 mod error;
+pub mod frames;
 pub mod urdf;
 mod xml_scan;
 
@@ -36,6 +40,10 @@ pub use error::ModelError;
 
 use crate::multibody::{IkError, JointKind, LegChain, Model, WholeBody};
 use crate::side::Side;
+
+/// How far `nominal.com_height` may lie from the CoM height of the nominal posture (m): 1 mm,
+/// far above the round-off of a height printed to 1e-6 and below what the walk would notice.
+pub const COM_HEIGHT_TOLERANCE: f64 = 1e-3;
 
 /// A robot: its [`Model`] and its [`RobotDescription`], validated against each other, with
 /// the description's names resolved to indices.
@@ -81,19 +89,29 @@ impl Robot {
         description: RobotDescription,
     ) -> Result<Robot, ModelError> {
         description.validate_values()?;
-        let model = Model::from_urdf_file(urdf_path, Some(&description.base_link))?;
+        let mut model = Model::from_urdf_file(urdf_path, Some(&description.base_link))?;
+        frames::apply(&mut model, &description.frames)?;
         Robot::new(model, description)
     }
 
     /// Checks `description` against URDF text (see [`Robot::from_urdf`]).
     pub fn from_urdf_str(xml: &str, description: RobotDescription) -> Result<Robot, ModelError> {
         description.validate_values()?;
-        let model = Model::from_urdf_str(xml, Some(&description.base_link))?;
+        let mut model = Model::from_urdf_str(xml, Some(&description.base_link))?;
+        frames::apply(&mut model, &description.frames)?;
         Robot::new(model, description)
     }
 
-    /// Checks `description` against a model already built (see the module docs).
+    /// Checks `description` against a model already built (see the module docs), with the
+    /// description's `[frames]` already applied to it ([`frames::apply`]; the loaders do).
     pub fn new(model: Model, description: RobotDescription) -> Result<Robot, ModelError> {
+        let robot = Robot::resolve(model, description)?;
+        robot.check_com_height()?;
+        Ok(robot)
+    }
+
+    /// [`Robot::new`] without the CoM height check.
+    fn resolve(model: Model, description: RobotDescription) -> Result<Robot, ModelError> {
         description.validate_values()?;
         let d = &description;
         let base = model.body_names.get(1).map(String::as_str).unwrap_or("");
@@ -145,7 +163,7 @@ impl Robot {
             }
             nominal[j] = angle;
         }
-        Ok(Robot {
+        let robot = Robot {
             model,
             description,
             left_leg,
@@ -156,7 +174,55 @@ impl Robot {
             right_sole,
             hands,
             nominal,
-        })
+        };
+        Ok(robot)
+    }
+
+    /// The CoM height of the nominal posture (standing as in [`Robot::nominal_configuration`])
+    /// against `nominal.com_height`: the LIPM the planner uses must be the robot's.
+    fn check_com_height(&self) -> Result<(), ModelError> {
+        let com = self.nominal_com_height()?;
+        let given = self.description.nominal.com_height;
+        if (com - given).abs() > COM_HEIGHT_TOLERANCE {
+            return Err(ModelError::InvalidDescription {
+                field: "nominal.com_height".to_owned(),
+                reason: format!(
+                    "{given} m, but the nominal posture (nominal.joints, soles on the ground) \
+                     puts the CoM at {com} m above the sole midpoint ({:+.4} m off; admissible \
+                     within {COM_HEIGHT_TOLERANCE} m): give com_height = {com} or change the \
+                     posture",
+                    given - com
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// The CoM height (m) above the sole midpoint in the nominal posture, standing as in
+    /// [`Robot::nominal_configuration`]: what `nominal.com_height` must equal (to 1 mm).
+    pub fn nominal_com_height(&self) -> Result<f64, ModelError> {
+        use crate::multibody::{center_of_mass, Data};
+        let invalid = |e: crate::multibody::MultibodyError| ModelError::InvalidDescription {
+            field: "nominal.joints".to_owned(),
+            reason: format!("the nominal posture cannot be evaluated: {e}"),
+        };
+        let q = self.nominal_configuration().map_err(invalid)?;
+        let zeros = vec![0.0; self.model.nv()];
+        let mut data = Data::new(&self.model);
+        let com = center_of_mass(&self.model, &mut data, &q, &zeros, &zeros).map_err(invalid)?;
+        Ok(com.position.z)
+    }
+
+    /// [`Robot::new`] with `nominal.com_height` replaced by the nominal posture's
+    /// ([`Robot::nominal_com_height`]): for a description whose other values are right.
+    pub fn with_nominal_com_height(
+        model: Model,
+        description: RobotDescription,
+    ) -> Result<Robot, ModelError> {
+        description.validate_values()?;
+        let mut unchecked = Robot::resolve(model, description)?;
+        unchecked.description.nominal.com_height = unchecked.nominal_com_height()?;
+        Robot::new(unchecked.model, unchecked.description)
     }
 
     /// The leg on `side` for the IK: the description's leg joints and sole frame on the

@@ -343,7 +343,10 @@ mod tests {
         let mended = s.mended(xml);
         assert_eq!(mended.matches("<texture").count(), 2, "{mended}");
         assert!(mended.contains(r#"<material name="a"><color"#), "{mended}");
-        assert!(mended.contains(r#"<material name="b"></material>"#), "{mended}");
+        assert!(
+            mended.contains(r#"<material name="b"></material>"#),
+            "{mended}"
+        );
         assert!(mended.contains(r#"filename="t.png""#), "{mended}");
     }
 
