@@ -48,7 +48,7 @@ def talos_robot(urdf: Path) -> "gait.Robot":
         left_leg=[f"leg_left_{k}_joint" for k in range(1, 7)],
         right_leg=[f"leg_right_{k}_joint" for k in range(1, 7)],
         foot_separation=0.2,
-        com_height=0.87,
+        com_height=0.857659,  # this posture's CoM height, standing (checked to 1 mm)
         nominal_joints={"leg_left_4_joint": 0.6, "leg_right_4_joint": 0.6},
         max_stride=0.3,
         min_step_width=0.15,

@@ -34,7 +34,7 @@ def talos_kwargs() -> Dict[str, Any]:
         left_hand="gripper_left_base_link",
         right_hand="gripper_right_base_link",
         foot_separation=0.2,
-        com_height=0.87,
+        com_height=0.857659,  # this posture's CoM height, standing (checked to 1 mm)
         nominal_joints={"leg_left_4_joint": 0.6, "leg_right_4_joint": 0.6},
         max_stride=0.3,
         min_step_width=0.15,

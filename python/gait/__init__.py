@@ -42,6 +42,7 @@ from ._gait import (
     Step,
     WalkCommand,
     __version__,
+    describe,
 )
 from ._models import bundled_models, models_dir
 from ._scenarios import bundled_scenarios, load_scenario, scenarios_dir
@@ -50,6 +51,7 @@ from .video import RenderError, RenderParameterError, RenderUnavailableError, re
 __all__ = [
     "__version__",
     "Robot",
+    "describe",
     "Step",
     "WalkCommand",
     "Generator",

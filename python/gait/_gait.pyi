@@ -1,7 +1,7 @@
 """Type stubs of the compiled module ``gait._gait`` (re-exported by ``gait``)."""
 import os
 from pathlib import Path
-from typing import Any, Dict, Iterable, List, Literal, Optional, Sequence, Tuple, Union, final
+from typing import Any, Dict, Iterable, List, Literal, Optional, Sequence, Tuple, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -37,6 +37,7 @@ __all__ = [
     "Connection",
     "ConnectionPoint",
     "Scenario",
+    "describe",
 ]
 
 __version__: str
@@ -92,6 +93,29 @@ class Robot:
         Raises ModelNotFoundError for a missing file or unknown bundled name, and
         InvalidModelError for an invalid URDF or description.
         """
+    @overload
+    @staticmethod
+    def from_urdf(
+        urdf_path: Union[str, "os.PathLike[str]"],
+        *,
+        name: Optional[str] = None,
+        left_foot: Optional[str] = None,
+        right_foot: Optional[str] = None,
+        sole_offset: Optional[Tuple[float, float, float]] = None,
+        sole_size: Optional[Tuple[float, float]] = None,
+        base_rpy: Optional[Tuple[float, float, float]] = None,
+        leg_shortening: Optional[float] = None,
+        com_height: Optional[float] = None,
+    ) -> "Robot":
+        """Load a humanoid's URDF and derive its description (the two 6-joint legs, the
+        soles, the base orientation, a nominal posture by IK with flat soles and the CoM
+        over their midpoint, com_height, foot separation, step limits); every option
+        overrides a derived value (see ``gait describe``). Lengths in metres, angles in
+        radians.
+
+        Raises InvalidModelError naming what cannot be derived and what to give.
+        """
+    @overload
     @staticmethod
     def from_urdf(
         urdf_path: Union[str, "os.PathLike[str]"],
@@ -669,3 +693,21 @@ class Scenario:
 
         Raises what ``Generator.generate`` and ``Generator.regenerate`` raise.
         """
+
+
+def describe(
+    urdf_path: Union[str, "os.PathLike[str]"],
+    *,
+    urdf_reference: Optional[str] = None,
+    name: Optional[str] = None,
+    left_foot: Optional[str] = None,
+    right_foot: Optional[str] = None,
+    sole_offset: Optional[Tuple[float, float, float]] = None,
+    sole_size: Optional[Tuple[float, float]] = None,
+    base_rpy: Optional[Tuple[float, float, float]] = None,
+    leg_shortening: Optional[float] = None,
+    com_height: Optional[float] = None,
+) -> str:
+    """The description ``Robot.from_urdf(urdf_path, **options)`` derives, as the TOML text of
+    a description file (how each value was found in comments). ``urdf_reference`` is what
+    its ``urdf`` key says (relative to where the file will be; default ``urdf_path``)."""

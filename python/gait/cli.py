@@ -339,6 +339,9 @@ def parser() -> argparse.ArgumentParser:
     from .video.cli import add_cli  # `gait render` and `gait simulate --video`
 
     add_cli(sub, m)
+    from ._describe_cli import add_cli as add_describe  # `gait describe URDF`
+
+    add_describe(sub)
     return top
 
 

@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 
 mod command;
 mod convert;
+mod derive;
 mod errors;
 mod generator;
 mod multibody;
@@ -19,6 +20,7 @@ fn _gait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     m.add_class::<robot::Robot>()?;
+    m.add_function(wrap_pyfunction!(derive::describe, m)?)?;
     m.add_class::<command::Step>()?;
     m.add_class::<command::WalkCommand>()?;
     m.add_class::<generator::Generator>()?;

@@ -19,7 +19,7 @@ use gait_core::stage1::Phase;
 use numpy::{PyArray1, PyArray2, PyArrayDyn};
 
 /// The keyword arguments of `Robot.from_urdf`: (name, required).
-const DESCRIPTION_KEYWORDS: &[(&str, bool)] = &[
+pub(crate) const DESCRIPTION_KEYWORDS: &[(&str, bool)] = &[
     ("base_link", true),
     ("left_sole", true),
     ("right_sole", true),
@@ -52,7 +52,7 @@ pub struct Robot {
 
 /// Reads the URDF text at `path` (already parsed once by the loader), with the loader's
 /// bounds (a regular file, at most `gait_core::io::MAX_URDF_BYTES`, UTF-8).
-fn read_urdf(path: &Path) -> Result<Arc<str>, GaitPyError> {
+pub(crate) fn read_urdf(path: &Path) -> Result<Arc<str>, GaitPyError> {
     gait_core::io::read_text(path, gait_core::io::MAX_URDF_BYTES)
         .map(Arc::from)
         .map_err(|e| GaitPyError::from(gait_core::robot::ModelError::from(e)))
@@ -129,7 +129,10 @@ impl Robot {
         })
     }
 
-    /// Loads a third-party URDF with a description given as keyword arguments.
+    /// Loads a third-party URDF with a description given as keyword arguments, or, when no
+    /// description keyword but `name` and `com_height` is given, derives the description
+    /// from the URDF (`gait_core::robot::derive`; options `left_foot`, `right_foot`,
+    /// `sole_offset`, `sole_size`, `base_rpy`, `leg_shortening`, `com_height`).
     #[staticmethod]
     #[pyo3(signature = (urdf_path, **description))]
     fn from_urdf(
@@ -137,7 +140,10 @@ impl Robot {
         urdf_path: PathBuf,
         description: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Robot> {
-        let kwargs = Keywords::check(description)?;
+        if crate::derive::wants_derivation(description)? {
+            return crate::derive::from_urdf_derived(py, urdf_path, description);
+        }
+        let kwargs = Keywords::check(description, DESCRIPTION_KEYWORDS)?;
         let name = match kwargs.optional::<String>("name")? {
             Some(name) => name,
             None => urdf_path
@@ -189,6 +195,7 @@ impl Robot {
                 max_step_width: kwargs.required("max_step_width")?,
                 max_turn: kwargs.optional("max_turn")?,
             },
+            frames: Default::default(),
         };
         let (robot, urdf) = py.detach(|| -> Result<_, GaitPyError> {
             let robot = CoreRobot::from_urdf(&urdf_path, description)?;
@@ -428,20 +435,24 @@ fn sole_pose(context: &str, (x, y, yaw): (f64, f64, f64)) -> PyResult<SolePose> 
     Ok(SolePose { x, y, yaw })
 }
 
-/// The keyword arguments of `Robot.from_urdf`, checked against [`DESCRIPTION_KEYWORDS`].
-struct Keywords<'a, 'py> {
+/// The keyword arguments of `Robot.from_urdf`, checked against a table of keywords
+/// ([`DESCRIPTION_KEYWORDS`], or the derivation's).
+pub(crate) struct Keywords<'a, 'py> {
     dict: Option<&'a Bound<'py, PyDict>>,
 }
 
 impl<'a, 'py> Keywords<'a, 'py> {
     /// Rejects unknown keywords and reports every missing required one.
-    fn check(dict: Option<&'a Bound<'py, PyDict>>) -> PyResult<Self> {
+    pub(crate) fn check(
+        dict: Option<&'a Bound<'py, PyDict>>,
+        table: &[(&str, bool)],
+    ) -> PyResult<Self> {
         let mut given = Vec::new();
         if let Some(d) = dict {
             for key in d.keys() {
                 let key: String = key.extract()?;
-                if !DESCRIPTION_KEYWORDS.iter().any(|(k, _)| *k == key) {
-                    let known: Vec<&str> = DESCRIPTION_KEYWORDS.iter().map(|(k, _)| *k).collect();
+                if !table.iter().any(|(k, _)| *k == key) {
+                    let known: Vec<&str> = table.iter().map(|(k, _)| *k).collect();
                     return Err(parameter_error(format!(
                         "Robot.from_urdf: unknown keyword argument '{key}'; expected {}",
                         known.join(", ")
@@ -450,7 +461,7 @@ impl<'a, 'py> Keywords<'a, 'py> {
                 given.push(key);
             }
         }
-        let missing: Vec<&str> = DESCRIPTION_KEYWORDS
+        let missing: Vec<&str> = table
             .iter()
             .filter(|(k, required)| *required && !given.iter().any(|g| g == k))
             .map(|(k, _)| *k)
@@ -464,7 +475,7 @@ impl<'a, 'py> Keywords<'a, 'py> {
         Ok(Keywords { dict })
     }
 
-    fn optional<T>(&self, key: &str) -> PyResult<Option<T>>
+    pub(crate) fn optional<T>(&self, key: &str) -> PyResult<Option<T>>
     where
         T: for<'b> FromPyObject<'b, 'py>,
     {
@@ -500,7 +511,11 @@ fn expected_type(key: &str) -> &'static str {
     match key {
         "left_leg" | "right_leg" | "left_arm" | "right_arm" => "a list of joint names (str)",
         "nominal_joints" => "a dict of joint name (str) to angle (float, rad)",
-        "name" | "base_link" | "left_sole" | "right_sole" | "left_hand" | "right_hand" => "a str",
+        "name" | "base_link" | "left_sole" | "right_sole" | "left_hand" | "right_hand"
+        | "left_foot" | "right_foot" => "a str",
+        "sole_offset" => "three floats (m): x, y, z in the foot link",
+        "base_rpy" => "three floats (rad): roll, pitch, yaw",
+        "sole_size" => "two floats (m): length, width",
         _ => "a float (m)",
     }
 }

@@ -187,10 +187,12 @@ impl Robot {
             return Err(ModelError::InvalidDescription {
                 field: "nominal.com_height".to_owned(),
                 reason: format!(
-                    "{given} m, but the nominal posture (nominal.joints, soles on the ground) \
-                     puts the CoM at {com} m above the sole midpoint ({:+.4} m off; admissible \
-                     within {COM_HEIGHT_TOLERANCE} m): give com_height = {com} or change the \
-                     posture",
+                    "{given} m, but the nominal posture (nominal.joints, with the sole frames \
+                     feet.left_sole '{}' and feet.right_sole '{}' on the ground) puts the CoM \
+                     at {com} m above the sole midpoint ({:+.4} m off; admissible within \
+                     {COM_HEIGHT_TOLERANCE} m): give com_height = {com} or change the posture",
+                    self.description.feet.left_sole,
+                    self.description.feet.right_sole,
                     given - com
                 ),
             });

@@ -35,7 +35,7 @@ use super::{ModelError, Robot, RobotDescription};
 use crate::math::{Iso3, Mat3, Quat, Vec3};
 use crate::multibody::{frame_placements, Data, LegChain, Model};
 use crate::side::Side;
-pub use posture::DEFAULT_LEG_SHORTENING;
+pub use posture::{DEFAULT_LEG_SHORTENING, FALLBACK_LEG_SHORTENINGS, MIN_PITCH_MARGIN};
 pub use sole::SOLE_INSIDE_TOLERANCE;
 
 /// What [`Robot::derive`] may be told; everything absent is derived. Lengths in metres,
@@ -263,13 +263,29 @@ pub fn derive(path: &Path, options: &DeriveOptions) -> Result<Derived, ModelErro
             });
         }
     }
-    let pose = posture::solve_posture(
+    let mut pose = posture::solve_posture(
         &model,
         &chains,
         &others,
         options.leg_shortening,
         options.com_height,
     )?;
+    let mut fraction = DEFAULT_LEG_SHORTENING;
+    if options.leg_shortening.is_none() && options.com_height.is_none() {
+        for smaller in posture::FALLBACK_LEG_SHORTENINGS {
+            if posture::margins(&model, &chains, &pose).0 >= posture::MIN_PITCH_MARGIN {
+                break;
+            }
+            fraction = smaller;
+            pose = posture::solve_posture(
+                &model,
+                &chains,
+                &others,
+                Some(smaller * pose.leg_length),
+                None,
+            )?;
+        }
+    }
     notes.push((
         format!(
             "nominal posture: base {:.4} m below straight legs, com_height {:.6} m",
@@ -279,8 +295,10 @@ pub fn derive(path: &Path, options: &DeriveOptions) -> Result<Derived, ModelErro
             (Some(_), _) => "IK for the given com_height".to_owned(),
             (None, Some(_)) => "IK for the given leg_shortening".to_owned(),
             (None, None) => format!(
-                "IK, knee bend {DEFAULT_LEG_SHORTENING} of the leg length {:.4} m",
-                pose.leg_length
+                "IK, knee bend {fraction} of the leg length {:.4} m (pitch joints at least \
+                 {} rad from their limits)",
+                pose.leg_length,
+                posture::MIN_PITCH_MARGIN
             ),
         },
     ));

@@ -11,8 +11,19 @@ use crate::robot::ModelError;
 
 /// The default knee bend: the base lowered by this fraction of the leg length (hip to sole)
 /// below its height in the zero posture (straight legs), 0.08, about TALOS's half-sitting
-/// (0.07) and well inside every leg's reach.
+/// (0.07) and well inside every leg's reach. Where it leaves a hip or ankle pitch joint
+/// less than `MIN_PITCH_MARGIN` from its limit, the next smaller of
+/// `FALLBACK_LEG_SHORTENINGS` that does not is taken (Romeo's ankles, limited to -30 deg).
 pub const DEFAULT_LEG_SHORTENING: f64 = 0.08;
+
+/// The smaller knee bends tried, as fractions of the leg length (see
+/// [`DEFAULT_LEG_SHORTENING`]); the last is taken if none keeps the margin.
+pub const FALLBACK_LEG_SHORTENINGS: [f64; 4] = [0.06, 0.04, 0.03, 0.02];
+
+/// The least distance (rad) a default posture keeps its hip and ankle pitch joints from their
+/// limits: 0.3 (17 deg), what lifting the swing foot flat takes from the ankle of a leg
+/// bent 8 % (the knee bends further and the ankle follows it).
+pub const MIN_PITCH_MARGIN: f64 = 0.3;
 
 /// The posture solve stops when the CoM lies over the sole midpoint (and at the `com_height`
 /// asked) to this distance (m).
@@ -218,20 +229,69 @@ pub(crate) struct StepLimits {
 
 /// The step limits the legs allow (heuristic, stated here, overridable in the TOML):
 /// `max_stride = min(0.4 l, 1.6 l sin(theta))` with `theta` the smallest margin (rad) of the
-/// hip and ankle pitch joints (the 3rd and 5th) from their nominal angles to their limits (a
-/// stride `s` pitches each leg by about `asin(s / 2l)`, 20 % kept for the swing and the
-/// waist); `max_step_width = foot_separation + min(0.3 l, 1.6 l sin(phi))` with `phi` the
-/// margin of the hip and ankle roll joints (2nd and 6th); `min_step_width` the sole width
-/// plus 2 cm (the feet never touch), at most the foot separation.
+/// hip and ankle pitch joints from their nominal angles to their limits (a stride `s` pitches
+/// each leg by about `asin(s / 2l)`, 20 % kept for the swing and the waist);
+/// `max_step_width = foot_separation + min(0.3 l, 1.6 l sin(phi))` with `phi` the margin of
+/// the hip and ankle roll joints; `min_step_width` the sole width plus 2 cm (the feet never
+/// touch), at most the foot separation. The pitch (roll) joint of the hip (the first three
+/// joints) and of the ankle (the last two) is the one whose axis is nearest the walking
+/// frame's y (x) in the zero posture.
 pub(crate) fn step_limits(
     model: &Model,
     legs: &[LegChain; 2],
     posture: &Posture,
     sole_width: f64,
 ) -> StepLimits {
-    let margin = |ks: &[usize]| -> f64 {
+    let (theta, phi) = margins(model, legs, posture);
+    let l = posture.leg_length;
+    let sep = posture.foot_separation;
+    StepLimits {
+        max_stride: (0.4 * l).min(1.6 * l * theta.sin()),
+        min_step_width: (sole_width + 0.02).min(sep),
+        max_step_width: sep + (0.3 * l).min(1.6 * l * phi.sin()),
+    }
+}
+
+/// The smallest margins (rad) of the legs' pitch joints (`theta`) and roll joints (`phi`),
+/// hip and ankle, from their angles in `posture` to their limits (see [`step_limits`]).
+pub(crate) fn margins(model: &Model, legs: &[LegChain; 2], posture: &Posture) -> (f64, f64) {
+    let mut data = Data::new(model);
+    let mut q = vec![0.0; model.nq()];
+    q[6] = 1.0;
+    let axes: Vec<Vec3> = match frame_placements(model, &mut data, &q) {
+        Ok(frames) => (0..model.njoints())
+            .map(|j| {
+                let body = j + 2;
+                let axis = match model.joint_kinds[body] {
+                    crate::multibody::JointKind::Revolute { axis } => axis.into_inner(),
+                    _ => Vec3::zeros(),
+                };
+                let f = model
+                    .frames
+                    .iter()
+                    .position(|f| f.body == body)
+                    .unwrap_or(0);
+                let body_from_frame: crate::multibody::Pose3 =
+                    nalgebra::convert(model.frames[f].body_from_frame);
+                (frames[f] * body_from_frame.inverse()).rotation * axis
+            })
+            .collect(),
+        Err(_) => vec![Vec3::zeros(); model.njoints()],
+    };
+    // The joint of `ks` (leg positions) most aligned with `direction`, per leg.
+    let pick = |leg: &LegChain, ks: std::ops::Range<usize>, direction: Vec3| -> usize {
+        ks.map(|k| leg.joints()[k])
+            .max_by(|&a, &b| {
+                axes[a]
+                    .dot(&direction)
+                    .abs()
+                    .total_cmp(&axes[b].dot(&direction).abs())
+            })
+            .unwrap_or(leg.joints()[0])
+    };
+    let margin = |direction: Vec3| -> f64 {
         legs.iter()
-            .flat_map(|leg| ks.iter().map(move |&k| leg.joints()[k]))
+            .flat_map(|leg| [pick(leg, 0..3, direction), pick(leg, 4..6, direction)])
             .map(|j| {
                 let lim = &model.limits[j];
                 let q = posture.joints[j];
@@ -240,13 +300,5 @@ pub(crate) fn step_limits(
             .fold(f64::INFINITY, f64::min)
             .clamp(0.0, std::f64::consts::FRAC_PI_2)
     };
-    let l = posture.leg_length;
-    let theta = margin(&[2, 4]);
-    let phi = margin(&[1, 5]);
-    let sep = posture.foot_separation;
-    StepLimits {
-        max_stride: (0.4 * l).min(1.6 * l * theta.sin()),
-        min_step_width: (sole_width + 0.02).min(sep),
-        max_step_width: sep + (0.3 * l).min(1.6 * l * phi.sin()),
-    }
+    (margin(Vec3::y()), margin(Vec3::x()))
 }
