@@ -2,7 +2,7 @@
 humanoids from their original URDFs (no option): the multibody ZMP equals Pinocchio's at 200
 random states (1e-9 m, the round-off of the comparison in test_multibody_pinocchio.py), the
 regular walk scaled to the robot generates and its ZMP recomputed by Pinocchio from q, v, a
-is the pattern's; ``gait describe`` writes a TOML that loads back to the same robot; bad
+is the pattern's, its stance soles flat and still; ``gait describe`` writes a TOML that loads back to the same robot; bad
 inputs are ``gait.GaitError`` subclasses naming what to change.
 
 Our model of a robot whose base link is not in walking axes (iCub yawed by pi, human y-up) has
@@ -131,6 +131,17 @@ def test_the_scaled_regular_walk_generates_and_pinocchio_agrees(derived) -> None
     r = rotation(description.get("frames", {}).get("base_rpy", [0.0, 0.0, 0.0]))
     zmp = pinocchio_zmp(model, *to_pinocchio(pattern.q, pattern.v, pattern.a, r))
     np.testing.assert_allclose(zmp, pattern.zmp_multibody, rtol=0, atol=ZMP_ATOL)
+    # Stance soles flat (straight walk: sole axes the world's) and still, to the IK's 1e-9.
+    for side in ("left", "right"):
+        stance = pattern.phase == side
+        frames = robot.frame_placement(pattern.q[stance], description["feet"][f"{side}_sole"])
+        np.testing.assert_allclose(frames[:, :3, :3], np.broadcast_to(np.eye(3), frames[:, :3, :3].shape),
+                                   rtol=0, atol=1e-9)
+        np.testing.assert_allclose(frames[:, 2, 3], 0.0, rtol=0, atol=1e-9)
+        # Still within each single support (consecutive stance samples).
+        runs = np.flatnonzero(np.diff(np.flatnonzero(stance)) == 1)
+        steps = np.linalg.norm(np.diff(frames[:, :3, 3], axis=0)[runs], axis=1)
+        assert steps.max() < 1e-9, (urdf.name, side, steps.max())
     best = pattern.passes[pattern.returned_pass].max_error
     print(f"{urdf.name}: {len(pattern.q)} samples, returned pass {pattern.returned_pass}, "
           f"max ZMP error {1e3 * best:.2f} mm")
