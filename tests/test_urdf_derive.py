@@ -1,9 +1,9 @@
 """Issue 17: any humanoid URDF in one call. ``Robot.from_urdf(path)`` on example-robot-data's
 humanoids from their original URDFs (no option): the multibody ZMP equals Pinocchio's at 200
 random states (1e-9 m, the round-off of the comparison in test_multibody_pinocchio.py), the
-regular walk scaled to the robot generates and its ZMP recomputed by Pinocchio from q, v, a
-is the pattern's, its stance soles flat and still; ``gait describe`` writes a TOML that loads back to the same robot; bad
-inputs are ``gait.GaitError`` subclasses naming what to change.
+regular walk scaled to the robot generates, its ZMP recomputed by Pinocchio from q, v, a is
+the pattern's and its stance soles are flat and still; ``gait describe`` writes a TOML that
+loads back to the same robot; bad inputs are ``gait.GaitError`` subclasses naming what to change.
 
 Our model of a robot whose base link is not in walking axes (iCub yawed by pi, human y-up) has
 its base body re-expressed in walking axes (``[frames] base_rpy``): Pinocchio's base is
