@@ -53,6 +53,7 @@ from ._gait import (
     Walker,
     Adjustment,
     __version__,
+    describe,
 )
 from ._models import bundled_models, models_dir
 from ._scenarios import bundled_scenarios, load_scenario, scenarios_dir
@@ -61,6 +62,7 @@ from .video import RenderError, RenderParameterError, RenderUnavailableError, re
 __all__ = [
     "__version__",
     "Robot",
+    "describe",
     "Step",
     "WalkCommand",
     "VelocityCommand",

@@ -107,6 +107,10 @@ pub enum ModelError {
         /// What is wrong.
         reason: String,
     },
+    /// Several links with an invalid mass or inertia, each error in the list (one link
+    /// alone gives its own error).
+    #[error("{} links have invalid mass properties:\n{}", .0.len(), list(.0))]
+    InvalidLinks(Vec<ModelError>),
     /// A NaN or infinite number.
     #[error("{element}: {field} is not finite")]
     NotFinite {
@@ -151,6 +155,15 @@ pub enum ModelError {
         /// What is wrong.
         reason: String,
     },
+    /// A value [`crate::robot::Robot::derive`] cannot take from the URDF alone (no two legs,
+    /// no sole geometry, legs whose names do not say the side): the reason says what to give.
+    #[error("cannot derive the {what} from the URDF: {reason}")]
+    NotDerivable {
+        /// What was to be derived (`"legs"`, `"sole"`, `"posture"`, ...).
+        what: &'static str,
+        /// Why, and what to give instead.
+        reason: String,
+    },
     /// A value of the description is out of range.
     #[error("invalid robot description: {field}: {reason}")]
     InvalidDescription {
@@ -170,4 +183,13 @@ impl From<crate::io::ReadError> for ModelError {
             other => ModelError::File(other),
         }
     }
+}
+
+/// One error per line, indented.
+fn list(errors: &[ModelError]) -> String {
+    errors
+        .iter()
+        .map(|e| format!("  {e}"))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
