@@ -208,12 +208,14 @@ pub fn split_contact_wrench(
     let p = [total.point.x, total.point.y];
     let origins = world_from_sole.map(|x| x.translation.vector);
     let centres = origins.map(|o| [o.x, o.y]);
-    let axes = world_from_sole.map(ground_axis);
     let half = [0.5 * soles.length, 0.5 * soles.width];
     let left = match support {
         Support::Left => 1.0,
         Support::Right => 0.0,
-        Support::Double => double_support_share(&p, &centres, &axes, &half),
+        Support::Double => {
+            let axes = world_from_sole.map(ground_axis);
+            double_support_share(&p, &centres, &axes, &half)
+        }
     };
     let shares = [left, 1.0 - left];
     let free = total.moment.z - (total.point.x * total.force.y - total.point.y * total.force.x);
@@ -260,6 +262,40 @@ pub fn split_contact_wrench(
     }
 }
 
+/// `a x = b` for a symmetric positive-definite 3x3 `a`, by its Cholesky factor `a = L L^T`
+/// written out (the generic factorisation costs several times more); `None` unless every
+/// pivot is positive.
+#[inline]
+fn solve_spd3(a: &crate::math::Mat3, b: &Vec3) -> Option<Vec3> {
+    // False for NaN too.
+    let positive = |d: f64| d > 0.0;
+    let d1 = a[(0, 0)];
+    if !positive(d1) {
+        return None;
+    }
+    let l11 = d1.sqrt();
+    let (l21, l31) = (a[(1, 0)] / l11, a[(2, 0)] / l11);
+    let d2 = a[(1, 1)] - l21 * l21;
+    if !positive(d2) {
+        return None;
+    }
+    let l22 = d2.sqrt();
+    let l32 = (a[(2, 1)] - l31 * l21) / l22;
+    let d3 = a[(2, 2)] - l31 * l31 - l32 * l32;
+    if !positive(d3) {
+        return None;
+    }
+    let l33 = d3.sqrt();
+    // L y = b, then L^T x = y.
+    let y1 = b.x / l11;
+    let y2 = (b.y - l21 * y1) / l22;
+    let y3 = (b.z - l31 * y1 - l32 * y2) / l33;
+    let x3 = y3 / l33;
+    let x2 = (y2 - l32 * x3) / l22;
+    let x1 = (y1 - l21 * x2 - l31 * x3) / l11;
+    Some(Vec3::new(x1, x2, x3))
+}
+
 /// The weighted least-norm split of `total` between soles at `origins` with weights
 /// `shares` (module doc): `f_k = w_k (f + l x o'_k)`, `n_k = w_k s^2 l` about `o_k`, with `o'_k`
 /// the sole origins about their weighted centroid and `l` solving
@@ -278,7 +314,7 @@ fn least_norm_split(
     for (o, w) in rel.iter().zip(shares) {
         a += (crate::math::Mat3::identity() * o.norm_squared() - o * o.transpose()) * *w;
     }
-    let l = a.cholesky()?.solve(&moment);
+    let l = solve_spd3(&a, &moment)?;
     let mut feet = [FootWrench::default(); 2];
     for k in 0..2 {
         let w = shares[k];
@@ -341,6 +377,29 @@ mod tests {
             force,
             moment,
         }
+    }
+
+    /// The written-out 3x3 Cholesky solve against nalgebra's factorisation: random
+    /// symmetric positive-definite matrices (condition numbers up to ~1e4, as the split's
+    /// `s^2 I + ...` has), agreement to 1e-12 relative; indefinite or singular ones refused.
+    #[test]
+    fn spd3_solve_matches_cholesky() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(23);
+        for _ in 0..1000 {
+            let m = crate::math::Mat3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let a = m * m.transpose() + crate::math::Mat3::identity() * rng.random_range(1e-4..1.0);
+            let b = Vec3::from_fn(|_, _| rng.random_range(-10.0..10.0));
+            let mine = solve_spd3(&a, &b).expect("positive definite");
+            let theirs = a.cholesky().expect("positive definite").solve(&b);
+            assert!(
+                (mine - theirs).norm() <= 1e-12 * theirs.norm().max(1.0),
+                "{mine} {theirs}"
+            );
+        }
+        let indefinite = crate::math::Mat3::from_diagonal(&Vec3::new(1.0, -1.0, 1.0));
+        assert!(solve_spd3(&indefinite, &Vec3::x()).is_none());
+        assert!(solve_spd3(&crate::math::Mat3::zeros(), &Vec3::x()).is_none());
     }
 
     const SOLES: Soles = Soles {
