@@ -385,10 +385,11 @@ impl DynamicsFilter {
     }
 
     /// Runs the filter over `input` from `start`, filling `out`, with the buffers of `ws`.
-    /// `on_state(k, wd)` is called after every sample of every pass (pass 0 included), in
-    /// order, with the sample's whole-body state in `wd`; the last call for each `k` is the
-    /// final pattern's, so a caller that records `q`, `v`, `a`, CoM and frames there needs no
-    /// further evaluation. Allocates nothing.
+    /// `on_state(k, wd)` is called after every sample of every pass that can be the returned
+    /// one (pass 0 included; not the thinned passes of [`FilterConfig::intermediate_spacing`],
+    /// which never are), in order, with the sample's whole-body state in `wd`; the last call
+    /// for each `k` is the final pattern's, so a caller that records `q`, `v`, `a`, CoM,
+    /// frames and torques there needs no further evaluation. Allocates nothing.
     ///
     /// # Errors
     /// [`FilterError::Size`] when `input`, `ws` or `out` do not fit the filter's capacity or

@@ -10,9 +10,10 @@ use crate::multibody::{whole_body_state, WholeBodyData, WholeBodyReference};
 
 impl DynamicsFilter {
     /// The multibody ZMP of sample `k` of pass `pass`, its waist in `out.cart_*[k]`. Not
-    /// thinned, it is evaluated (and `on_state` called). Thinned
+    /// thinned, it is evaluated and `on_state` called. Thinned
     /// ([`FilterConfig::intermediate_spacing`]), it is evaluated only at every stride-th
-    /// sample after the first `dense` and at the last; in between it is the response model's
+    /// sample after the first `dense` and at the last, without `on_state` (a thinned pass is
+    /// never the returned one); in between it is the response model's
     /// ZMP of the waist plus the discrepancy at the last evaluation, and the discrepancy is
     /// interpolated into `out.zmp_passes` as evaluations arrive ([`GapFill`]). Samples
     /// `..ev.done` of the output are final. Returns the ZMP the pass takes at `k`.
@@ -42,7 +43,10 @@ impl DynamicsFilter {
         } else {
             ev.outside_max = ev.outside_max.max(e);
         }
-        on_state(k, run.wd);
+        if !thin {
+            // A thinned pass is never the returned one: its states are not the pattern's.
+            on_state(k, run.wd);
+        }
         ev.held = [p[0] - modelled[0], p[1] - modelled[1]];
         out.zmp_passes[base + k] = p;
         if !thin {
