@@ -4,14 +4,19 @@
 //!
 //! ```text
 //! cargo run --release -p gait-benches --example bench_dynamics -- [--robot gaitbot|talos] \
-//!     [--dt 0.01] [--reps 30]
+//!     [--dt 0.01] [--reps 30] [--only with|without]
 //! ```
 //!
-//! In alternating rounds: `Generator::generate_into` (which includes the inverse dynamics) and
-//! the inverse dynamics alone, `multibody::inverse_dynamics` over every sample of the pattern
-//! with the results written out as the generator writes them, plus the effort scan. Prints the
-//! medians, the cost per sample and per 10 s of pattern, and the share of the pipeline
-//! without it (`added = dynamics / (generate - dynamics)`), as one JSON object.
+//! `--only` times one of the two generators alone (for instruction counts under callgrind:
+//! every run also makes one `generate_into` call with the dynamics first, for the checks).
+//!
+//! In alternating rounds: `Generator::generate_into` (which includes the inverse dynamics,
+//! computed as each sample is recorded) and the same with a copy of the generator that
+//! computes none (`Generator::without_dynamics`). Prints the medians, the cost per sample and
+//! per 10 s of pattern, and the share of the pipeline without it
+//! (`added = (with - without) / without`), as one JSON object; also the largest difference of
+//! the pattern's torques from `multibody::inverse_dynamics` on the full model at the
+//! pattern's `(q, v, a)` (the general route), and of the sole wrenches.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -27,11 +32,12 @@ fn median(mut x: Vec<f64>) -> f64 {
     x[x.len() / 2]
 }
 
-/// The generator's per-sample work of `generator/dynamics.rs`, with public functions.
+/// The general route: `multibody::inverse_dynamics` on the full model at every sample of `p`,
+/// torques into `out`; returns the largest difference of the sole wrenches from `p`'s.
 fn dynamics(robot: &Robot, soles: &Soles, data: &mut Data, p: &Pattern, out: &mut [f64]) -> f64 {
     let model = robot.model();
     let nj = model.njoints();
-    let mut wrenches = [0.0f64; 12];
+    let mut worst = 0.0f64;
     for k in 0..p.len() {
         let support = match p.phase()[k] {
             Phase::LeftSupport => Support::Left,
@@ -41,17 +47,12 @@ fn dynamics(robot: &Robot, soles: &Soles, data: &mut Data, p: &Pattern, out: &mu
         let r = inverse_dynamics(model, data, p.q_at(k), p.v_at(k), p.a_at(k), soles, support)
             .expect("inverse dynamics");
         out[k * nj..(k + 1) * nj].copy_from_slice(r.tau);
-        for (s, f) in r.contact.feet.iter().enumerate() {
-            wrenches[6 * s..6 * s + 3].copy_from_slice(f.wrench.force.as_slice());
-            wrenches[6 * s + 3..6 * s + 6].copy_from_slice(f.wrench.moment.as_slice());
-        }
-        black_box(&wrenches);
-    }
-    // The effort scan.
-    let mut worst = 0.0f64;
-    for (j, l) in model.limits.iter().enumerate() {
-        for k in 0..p.len() {
-            worst = worst.max(out[k * nj + j].abs() - l.effort);
+        let [left, right] = p.dynamics.wrenches_at(k);
+        for (f, mine) in r.contact.feet.iter().zip([left, right]) {
+            let theirs = f.wrench.force.iter().chain(f.wrench.moment.iter());
+            for (a, b) in theirs.zip(mine) {
+                worst = worst.max((a - b).abs());
+            }
         }
     }
     worst
@@ -60,12 +61,14 @@ fn dynamics(robot: &Robot, soles: &Soles, data: &mut Data, p: &Pattern, out: &mu
 fn main() {
     let mut args = std::env::args().skip(1);
     let (mut name, mut dt, mut reps) = ("gaitbot".to_string(), 0.01, 30usize);
+    let mut only = String::new();
     while let Some(flag) = args.next() {
         let value = args.next().expect("a value");
         match flag.as_str() {
             "--robot" => name = value,
             "--dt" => dt = value.parse().expect("--dt"),
             "--reps" => reps = value.parse().expect("--reps"),
+            "--only" => only = value,
             _ => panic!("unknown option {flag}"),
         }
     }
@@ -93,32 +96,40 @@ fn main() {
     };
     let mut data = robot.model().create_data();
     let mut tau = vec![0.0; pattern.len() * robot.model().njoints()];
-    dynamics(&robot, &soles, &mut data, &pattern, &mut tau);
-    assert_eq!(
-        tau, pattern.dynamics.tau,
-        "the bench computes what the generator does"
-    );
-    let (mut whole, mut part) = (Vec::new(), Vec::new());
+    let wrench_diff = dynamics(&robot, &soles, &mut data, &pattern, &mut tau);
+    let tau_diff = tau
+        .iter()
+        .zip(&pattern.dynamics.tau)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    let bare = g.without_dynamics();
+    let (mut with, mut without) = (Vec::new(), Vec::new());
     for _ in 0..reps {
-        let t = Instant::now();
-        black_box(g.generate_into(&mut ws, &command, &mut pattern).is_ok());
-        whole.push(t.elapsed().as_secs_f64());
-        let t = Instant::now();
-        black_box(dynamics(&robot, &soles, &mut data, &pattern, &mut tau));
-        part.push(t.elapsed().as_secs_f64());
+        for (gen, times, skip) in [(&g, &mut with, "without"), (&bare, &mut without, "with")] {
+            if only == skip {
+                times.push(f64::NAN);
+                continue;
+            }
+            let t = Instant::now();
+            black_box(gen.generate_into(&mut ws, &command, &mut pattern).is_ok());
+            times.push(t.elapsed().as_secs_f64());
+        }
     }
-    let (whole, part) = (median(whole), median(part));
+    let (whole, rest) = (median(with), median(without));
+    let part = whole - rest;
     let n = pattern.len();
     let duration = (n - 1) as f64 * dt;
     println!(
         "{{\"robot\": \"{name}\", \"dt\": {dt}, \"samples\": {n}, \"reps\": {reps}, \
          \"generate_ms\": {:.4}, \"dynamics_ms\": {:.4}, \"dynamics_us_per_sample\": {:.4}, \
-         \"dynamics_ms_per_10s\": {:.4}, \"generate_ms_per_10s\": {:.4}, \"added\": {:.4}}}",
+         \"dynamics_ms_per_10s\": {:.4}, \"generate_ms_per_10s\": {:.4}, \"added\": {:.4}, \
+         \"max_tau_diff_from_full_rnea\": {:.3e}, \"max_wrench_diff\": {:.3e}}}",
         1e3 * whole,
         1e3 * part,
         1e6 * part / n as f64,
         1e3 * part * 10.0 / duration,
         1e3 * whole * 10.0 / duration,
-        part / (whole - part)
+        part / rest,
+        tau_diff,
+        wrench_diff
     );
 }

@@ -8,8 +8,9 @@
 //! - in single support the swing foot's wrench is zero (exactly: it is assigned);
 //! - each loaded foot's CoP is inside its sole (the sole frame's rectangle at the sample);
 //! - normal forces are non-negative;
-//! - the torques are the pattern's state's (recomputed with `inverse_dynamics`, equal to the
-//!   last bit) and the base needs no wrench (the residual is round-off, below 1e-8);
+//! - the torques are the pattern's state's (recomputed on the full model with
+//!   `inverse_dynamics`, equal to round-off, 1e-9 N m) and the base needs no wrench (the
+//!   residual is round-off, below 1e-8);
 //! - on the regular walk no torque reaches its URDF effort limit.
 //!
 //! Pinocchio's RNEA with the same wrenches is the independent check, in
@@ -58,8 +59,9 @@ fn regular() -> WalkCommand {
 }
 
 /// Checks every sample of `pattern` (module doc); returns the smallest CoP margin inside a
-/// loaded sole (m) and the largest torque over effort ratio.
-fn check(name: &str, robot: &Robot, pattern: &Pattern) -> (f64, f64) {
+/// loaded sole (m), the largest torque over effort ratio and the largest difference from the
+/// full model's RNEA (N m).
+fn check(name: &str, robot: &Robot, pattern: &Pattern) -> (f64, f64, f64) {
     let model = robot.model();
     let mut data = model.create_data();
     let desc = robot.description();
@@ -71,7 +73,7 @@ fn check(name: &str, robot: &Robot, pattern: &Pattern) -> (f64, f64) {
     let d = &pattern.dynamics;
     let nj = model.njoints();
     assert_eq!(d.tau.len(), pattern.len() * nj);
-    let (mut inside, mut ratio) = (f64::INFINITY, 0.0f64);
+    let (mut inside, mut ratio, mut worst) = (f64::INFINITY, 0.0f64, 0.0f64);
     for k in 0..pattern.len() {
         let (q, v, a) = (pattern.q_at(k), pattern.v_at(k), pattern.a_at(k));
         let total = *multibody_zmp(model, &mut data, q, v, a).expect("zmp");
@@ -113,7 +115,17 @@ fn check(name: &str, robot: &Robot, pattern: &Pattern) -> (f64, f64) {
             Phase::DoubleSupport => Support::Double,
         };
         let out = inverse_dynamics(model, &mut data, q, v, a, &soles, support).expect("id");
-        assert_eq!(out.tau, pattern.tau_at(k), "{name}: sample {k}");
+        // The generator computes them on the one-pass route (`multibody/leg_torques.rs`):
+        // the same RNEA from the filter's own momentum rates, in base axes, the locked joints
+        // as a linear form; equal to the full model's pass to round-off of sums of terms up
+        // to ~1e3 N m (1e-12 N m seen).
+        for (j, (x, y)) in out.tau.iter().zip(pattern.tau_at(k)).enumerate() {
+            worst = worst.max((x - y).abs());
+            assert!(
+                (x - y).abs() <= 1e-9,
+                "{name}: sample {k}, joint {j}: {y} N m, the full model's RNEA {x}"
+            );
+        }
         let r = out.residual;
         assert!(
             r.force.norm() < 1e-8 && r.moment.norm() < 1e-8,
@@ -123,7 +135,7 @@ fn check(name: &str, robot: &Robot, pattern: &Pattern) -> (f64, f64) {
             ratio = ratio.max(t.abs() / l.effort);
         }
     }
-    (inside, ratio)
+    (inside, ratio, worst)
 }
 
 fn check_walk(name: &str, robot: &Robot) {
@@ -133,11 +145,11 @@ fn check_walk(name: &str, robot: &Robot) {
     ] {
         let g = Generator::new(robot, config).expect("generator");
         let pattern = g.generate(&regular().into()).expect("regular walk");
-        let (inside, ratio) = check(name, robot, &pattern);
+        let (inside, ratio, worst) = check(name, robot, &pattern);
         eprintln!(
-            "{name} {setting}: CoPs at least {:.1} mm inside the soles; largest |tau|/effort {:.3}",
+            "{name} {setting}: CoPs at least {:.1} mm inside the soles; largest |tau|/effort \
+             {ratio:.3}; |tau - full-model RNEA| <= {worst:.1e} N m",
             1e3 * inside,
-            ratio
         );
         assert!(
             !pattern.dynamics.effort_exceeded(),

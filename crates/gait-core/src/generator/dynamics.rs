@@ -1,14 +1,18 @@
 //! The pattern's inverse dynamics: joint torques, the two soles' contact wrenches and centres
 //! of pressure of every sample, and the joints whose torque exceeds its effort limit.
 //!
-//! Computed by [`crate::multibody::inverse_dynamics`] on the full model at each final sample
-//! `(q, v, a)` of the pattern, with the stage-1 phase saying which feet carry the robot
-//! ([`crate::multibody::contact`] for the split). The arms, trunk and head are still in the
-//! pattern (at their nominal posture), so their holding torques are there too.
+//! With the whole-body state on its one-pass route (always with the bundled robots), each
+//! sample's torques and wrenches are computed as the filter records the sample, from what its
+//! evaluation kept (`multibody/leg_torques.rs`: the legs' backward pass, the locked joints'
+//! torques as a fixed linear form in the base's motion). Otherwise
+//! [`crate::multibody::inverse_dynamics`] runs on the full model at each final sample
+//! `(q, v, a)` after the filter. Either way the stage-1 phase says which feet carry the robot
+//! ([`crate::multibody::contact`] for the split), and the arms, trunk and head (at their
+//! nominal posture) have their holding torques in `tau` too.
 
 use super::{Generator, Pattern};
 use crate::math::Vec3;
-use crate::multibody::{inverse_dynamics, Data, Support};
+use crate::multibody::{inverse_dynamics, ContactWrenches, Data, Support};
 use crate::stage1::Phase;
 use crate::Error;
 
@@ -54,6 +58,10 @@ pub struct PatternDynamics {
     pub right_cop: Vec<Vec3>,
     /// The joints over their effort limit, one entry per joint (empty when none is).
     pub effort_excesses: Vec<EffortExcess>,
+    /// Whether every torque of the samples finished so far is known to be within its effort
+    /// limit (scanned as they are finished; `false` when not known): the effort check's
+    /// shortcut.
+    within: bool,
 }
 
 impl PatternDynamics {
@@ -67,6 +75,7 @@ impl PatternDynamics {
             left_cop: Vec::with_capacity(capacity),
             right_cop: Vec::with_capacity(capacity),
             effort_excesses: Vec::with_capacity(nj),
+            within: false,
         }
     }
 
@@ -97,6 +106,7 @@ impl PatternDynamics {
         self.left_cop.resize(total, Vec3::zeros());
         self.right_cop.resize(total, Vec3::zeros());
         self.effort_excesses.clear();
+        self.within = old.is_none_or(|(old, _)| old.within);
         if let Some((old, k0)) = old {
             self.tau[..k0 * nj].copy_from_slice(&old.tau[..k0 * nj]);
             self.left_wrench[..6 * k0].copy_from_slice(&old.left_wrench[..6 * k0]);
@@ -104,6 +114,20 @@ impl PatternDynamics {
             self.left_cop[..k0].copy_from_slice(&old.left_cop[..k0]);
             self.right_cop[..k0].copy_from_slice(&old.right_cop[..k0]);
         }
+    }
+
+    /// Writes sample `k`'s sole wrenches and CoPs.
+    pub(super) fn put_contact(&mut self, k: usize, contact: &ContactWrenches) {
+        let [left, right] = &contact.feet;
+        for (dst, w) in [
+            (&mut self.left_wrench, &left.wrench),
+            (&mut self.right_wrench, &right.wrench),
+        ] {
+            dst[6 * k..6 * k + 3].copy_from_slice(w.force.as_slice());
+            dst[6 * k + 3..6 * k + 6].copy_from_slice(w.moment.as_slice());
+        }
+        self.left_cop[k] = left.cop;
+        self.right_cop[k] = right.cop;
     }
 
     /// Whether every array has `n` samples.
@@ -124,7 +148,7 @@ impl Pattern {
 }
 
 /// The feet on the ground in `phase`.
-fn support_of(phase: Phase) -> Support {
+pub(super) fn support_of(phase: Phase) -> Support {
     match phase {
         Phase::LeftSupport => Support::Left,
         Phase::RightSupport => Support::Right,
@@ -133,9 +157,67 @@ fn support_of(phase: Phase) -> Support {
 }
 
 impl Generator {
+    /// A copy that computes no inverse dynamics (the pattern's [`PatternDynamics`] stays
+    /// zero): the benchmarks' reference for what the dynamics adds. Not for other use.
+    #[doc(hidden)]
+    #[must_use]
+    pub fn without_dynamics(&self) -> Generator {
+        Generator {
+            skip_dynamics: true,
+            ..self.clone()
+        }
+    }
+
+    /// Finishes the inverse dynamics of samples `samples` of `pattern` once the filter has
+    /// recorded them: on the one-pass route the recorder computed them (checked finite here),
+    /// otherwise [`Generator::fill_dynamics`] computes them, with the buffers `data`; then
+    /// scans them against the effort limits for [`Generator::check_efforts`].
+    pub(super) fn finish_dynamics(
+        &self,
+        data: &mut Data,
+        pattern: &mut Pattern,
+        samples: std::ops::Range<usize>,
+    ) -> Result<(), Error> {
+        if self.skip_dynamics {
+            return Ok(());
+        }
+        if self.leg_torques.is_none() {
+            self.fill_dynamics(data, pattern, samples.clone())?;
+        }
+        let d = &mut pattern.dynamics;
+        let nj = d.nj;
+        let tau = &d.tau[samples.start * nj..samples.end * nj];
+        // One branch-free pass; a NaN is not within its limit.
+        let efforts = &self.efforts;
+        let within_limit = |t: &f64, l: &f64| t.abs() <= *l;
+        let over = if nj == 0 {
+            0
+        } else {
+            let over_in = |row: &[f64]| -> u64 {
+                let row = row.iter().zip(efforts);
+                row.map(|(t, l)| u64::from(!within_limit(t, l))).sum()
+            };
+            tau.chunks_exact(nj).map(over_in).sum::<u64>()
+        };
+        let within = over == 0;
+        d.within &= within;
+        // Within finite limits for every joint, every torque is finite.
+        let limits_finite = efforts.len() == nj && efforts.iter().all(|l| l.is_finite());
+        if (within && limits_finite) || tau.iter().all(|x| x.is_finite()) {
+            return Ok(());
+        }
+        let k = samples.start + tau.iter().position(|x| !x.is_finite()).unwrap_or(0) / nj;
+        let inputs = [
+            ("q", pattern.q_at(k)),
+            ("v", pattern.v_at(k)),
+            ("a", pattern.a_at(k)),
+        ];
+        Err(crate::multibody::overflow("torques", &inputs).into())
+    }
+
     /// Fills the inverse dynamics of samples `samples` of `pattern` from its final `q`, `v`,
     /// `a` and phases, with the multibody buffers `data` (of the full model).
-    pub(super) fn fill_dynamics(
+    fn fill_dynamics(
         &self,
         data: &mut Data,
         pattern: &mut Pattern,
@@ -156,26 +238,24 @@ impl Generator {
             )?;
             let d = &mut pattern.dynamics;
             d.tau[k * nj..(k + 1) * nj].copy_from_slice(out.tau);
-            let [left, right] = &out.contact.feet;
-            for (dst, w) in [
-                (&mut d.left_wrench, &left.wrench),
-                (&mut d.right_wrench, &right.wrench),
-            ] {
-                dst[6 * k..6 * k + 3].copy_from_slice(w.force.as_slice());
-                dst[6 * k + 3..6 * k + 6].copy_from_slice(w.moment.as_slice());
-            }
-            d.left_cop[k] = left.cop;
-            d.right_cop[k] = right.cop;
+            d.put_contact(k, out.contact);
         }
         Ok(())
     }
 
     /// Lists the joints whose torque exceeds the URDF effort limit over the whole pattern.
     pub(super) fn check_efforts(&self, pattern: &mut Pattern) {
+        if self.skip_dynamics {
+            return;
+        }
         let model = self.robot.model();
         let d = &mut pattern.dynamics;
         d.effort_excesses.clear();
         let n = pattern.stage1.t.len();
+        // Scanned as the samples were finished: usually no torque is over its limit.
+        if d.within {
+            return;
+        }
         for (j, limits) in model.limits.iter().enumerate() {
             let limit = limits.effort;
             let mut excess: Option<EffortExcess> = None;

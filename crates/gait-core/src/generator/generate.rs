@@ -1,13 +1,15 @@
 //! [`Generator::generate_into`]: stage 1, then the dynamics filter, into a pattern; and the
 //! filling of a pattern from the filter's output, shared with the regeneration.
 
-use super::{sole_reference_yawed, Generator, LimitError, Pattern, Workspace};
+use super::dynamics::support_of;
+use super::{sole_reference_yawed, Generator, LimitError, Pattern, PatternDynamics, Workspace};
 use crate::command::Command;
 use crate::filter::{FilterError, FilterInput, FilterStart};
 use crate::math::Vec3;
-use crate::multibody::{BodyReference, Model, Pose3, WholeBodyData};
+use crate::multibody::leg_torques::LegTorques;
+use crate::multibody::{BodyReference, Model, Pose3, Soles, WholeBodyData};
 use crate::preview::PreviewState;
-use crate::stage1::{PlanError, Stage1Plan};
+use crate::stage1::{Phase, PlanError, Stage1Plan};
 use crate::Error;
 
 impl Generator {
@@ -100,7 +102,7 @@ impl Generator {
         ws.streaming = None;
         let k0 = self.prepare_pattern(ws, plan, pattern, prefix)?;
         let input = filter_input(plan, &ws.soles);
-        let mut record = Recorder::new(pattern, k0, self.hands, self.whole_body.reduced_model());
+        let mut record = Recorder::new(self, pattern, k0);
         self.filter.run_into(
             &mut ws.filter,
             self.robot.model(),
@@ -111,7 +113,7 @@ impl Generator {
             &mut ws.out,
             |k, wd| record.record(k, wd),
         )?;
-        self.fill_dynamics(&mut ws.dynamics, pattern, k0..k0 + plan.len())?;
+        self.finish_dynamics(&mut ws.dynamics, pattern, k0..k0 + plan.len())?;
         self.finish_pattern(ws, plan, pattern, prefix)
     }
 
@@ -323,7 +325,8 @@ pub(super) fn filter_input<'a>(
 }
 
 /// Writes a sample's whole-body state into a pattern (`q`, `v`, `a`, CoM, hands), at sample
-/// `k0 + k` for the filter's sample `k`.
+/// `k0 + k` for the filter's sample `k`; on the one-pass route also its torques, sole wrenches
+/// and CoPs (`generator/dynamics.rs`).
 pub(super) struct Recorder<'a> {
     q: &'a mut [f64],
     v: &'a mut [f64],
@@ -334,15 +337,20 @@ pub(super) struct Recorder<'a> {
     k0: usize,
     hands: Option<[usize; 2]>,
     reduced: &'a Model,
+    /// The inverse dynamics on the one-pass route, with the soles it splits the wrench on.
+    torques: Option<(&'a LegTorques, &'a Soles)>,
+    /// The pattern's phases (which feet carry the robot).
+    phase: &'a [Phase],
+    /// Where the torques and wrenches go.
+    dynamics: &'a mut PatternDynamics,
 }
 
 impl<'a> Recorder<'a> {
-    pub(super) fn new(
-        pattern: &'a mut Pattern,
-        k0: usize,
-        hands: Option<[usize; 2]>,
-        reduced: &'a Model,
-    ) -> Self {
+    pub(super) fn new(generator: &'a Generator, pattern: &'a mut Pattern, k0: usize) -> Self {
+        let torques = match (&generator.leg_torques, generator.skip_dynamics) {
+            (Some(t), false) => Some((t, &generator.soles)),
+            _ => None,
+        };
         Recorder {
             q: &mut pattern.q,
             v: &mut pattern.v,
@@ -351,8 +359,11 @@ impl<'a> Recorder<'a> {
             left_hand: &mut pattern.left_hand,
             right_hand: &mut pattern.right_hand,
             k0,
-            hands,
-            reduced,
+            hands: generator.hands,
+            reduced: generator.whole_body.reduced_model(),
+            torques,
+            phase: &pattern.stage1.phase,
+            dynamics: &mut pattern.dynamics,
         }
     }
 
@@ -368,6 +379,13 @@ impl<'a> Recorder<'a> {
         if let Some([l, r]) = self.hands {
             self.left_hand[k] = frame_position(self.reduced, data.world_from_bodies(), l);
             self.right_hand[k] = frame_position(self.reduced, data.world_from_bodies(), r);
+        }
+        if let Some((torques, soles)) = self.torques {
+            let d = &mut *self.dynamics;
+            let nj = d.nj;
+            let support = support_of(self.phase[k]);
+            let contact = torques.compute(wd, soles, support, &mut d.tau[k * nj..(k + 1) * nj]);
+            d.put_contact(k, &contact);
         }
     }
 }

@@ -32,6 +32,7 @@ use crate::filter::{
     CorrectionStart, DynamicsFilter, FilterOutput, FilterWorkspace, ResponseModel,
 };
 use crate::math::{Iso3, Vec3};
+use crate::multibody::leg_torques::LegTorques;
 use crate::multibody::{
     center_of_mass, BodyReference, Data, LegChain, Side, Soles, WholeBody, WholeBodyData,
 };
@@ -67,6 +68,15 @@ pub struct Generator {
     hands: Option<[usize; 2]>,
     /// The soles the contact wrenches act on (the pattern's inverse dynamics).
     soles: Soles,
+    /// The pattern's inverse dynamics on the one-pass route, computed as each sample is
+    /// recorded; `None` when the whole-body state takes the general route (then
+    /// `generator/dynamics.rs` runs [`crate::multibody::inverse_dynamics`] per sample).
+    leg_torques: Option<LegTorques>,
+    /// Each joint's effort limit (N m or N), [`crate::multibody::Model::limits`] in one array
+    /// (the effort scan of `generator/dynamics.rs`).
+    efforts: Vec<f64>,
+    /// No inverse dynamics at all (the benchmarks' reference, [`Generator::without_dynamics`]).
+    skip_dynamics: bool,
     capacity: usize,
     identity: GeneratorId,
 }
@@ -228,6 +238,7 @@ impl Generator {
             width: desc.feet.sole_width,
         };
         let identity = GeneratorId::of(&robot, &config);
+        let leg_torques = LegTorques::new(model, &whole_body, &soles);
         Ok(Generator {
             config,
             planner,
@@ -235,6 +246,9 @@ impl Generator {
             whole_body,
             hands,
             soles,
+            leg_torques,
+            efforts: model.limits.iter().map(|l| l.effort).collect(),
+            skip_dynamics: false,
             capacity,
             identity,
             robot,

@@ -225,7 +225,7 @@ impl Generator {
         }
         let input = filter_input(&ws.plan, &ws.soles);
         let before = pattern.ready;
-        let mut record = Recorder::new(pattern, k0, self.hands, self.whole_body.reduced_model());
+        let mut record = Recorder::new(self, pattern, k0);
         let advanced = self.filter.stream_advance(
             &mut ws.filter,
             self.robot.model(),
@@ -243,7 +243,7 @@ impl Generator {
                 return Err(e.into());
             }
         };
-        if let Err(e) = self.fill_dynamics(&mut ws.dynamics, pattern, before..k0 + done) {
+        if let Err(e) = self.finish_dynamics(&mut ws.dynamics, pattern, before..k0 + done) {
             ws.streaming = None;
             return Err(e);
         }

@@ -88,7 +88,7 @@ impl LegBodies {
 }
 
 /// The base's motion, in its own axes at this instant.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct BaseMotion {
     /// Angular velocity.
     pub(crate) omega: Vec3,
@@ -99,12 +99,13 @@ pub(crate) struct BaseMotion {
 }
 
 /// One leg's bodies after the first pass (`q'' = 0`), base axes, relative to the base origin.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct LegPass {
     omega: [Vec3; 6],
     domega: [Vec3; 6],
     acc: [Vec3; 6],
-    axis: [Vec3; 6],
+    /// Each joint's axis `z_k`.
+    pub(crate) axis: [Vec3; 6],
     /// The sole's classical acceleration with `q'' = 0`.
     pub(crate) sole_acc: Vec3,
     /// The sole's angular acceleration with `q'' = 0`.
@@ -142,6 +143,19 @@ pub(crate) fn first_pass(
     out
 }
 
+/// One leg body's momentum rate (gravity not included), base axes about the base origin,
+/// kept by [`Sums::add_leg`] for the backward pass of the pattern's inverse dynamics
+/// (`leg_torques.rs`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct BodyRate {
+    /// `m c''` (N).
+    pub(crate) force: Vec3,
+    /// `m c x c'' + R (I w'_b + w_b x I w_b)` (N m).
+    pub(crate) moment: Vec3,
+    /// `m c` (kg m), for the moment of the body's weight.
+    pub(crate) mass_com: Vec3,
+}
+
 /// Momentum-rate sums about the base origin, base axes.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Sums {
@@ -173,7 +187,7 @@ impl Sums {
     }
 
     /// Adds one body: rotation `r` and origin `o` (base axes), angular velocity and
-    /// acceleration, classical acceleration of its origin.
+    /// acceleration, classical acceleration of its origin; returns its momentum rate.
     #[inline(always)]
     fn add_body(
         &mut self,
@@ -183,7 +197,7 @@ impl Sums {
         omega: &Vec3,
         domega: &Vec3,
         acc_origin: &Vec3,
-    ) {
+    ) -> BodyRate {
         let m = inertia.mass;
         let rc = r * inertia.com;
         let c = o + rc;
@@ -193,12 +207,20 @@ impl Sums {
         let iw = inertia.inertia * wb;
         let torque = r * (inertia.inertia * dwb + wb.cross(&iw));
         let f = ddc * m;
-        self.mass_com += c * m;
+        let mass_com = c * m;
+        let moment = c.cross(&f) + torque;
+        self.mass_com += mass_com;
         self.momentum_rate += f;
-        self.angular_momentum_rate += c.cross(&f) + torque;
+        self.angular_momentum_rate += moment;
+        BodyRate {
+            force: f,
+            moment,
+            mass_com,
+        }
     }
 
-    /// Pass 2 and the momentum of one leg (module doc) with joint accelerations `qdd`.
+    /// Pass 2 and the momentum of one leg (module doc) with joint accelerations `qdd`; each
+    /// body's momentum rate into `rates`.
     #[inline]
     pub(crate) fn add_leg(
         &mut self,
@@ -207,6 +229,7 @@ impl Sums {
         kin: &LegKinematics,
         pass: &LegPass,
         qdd: &[f64; 6],
+        rates: &mut [BodyRate; 6],
     ) {
         let (mut w, mut u) = (Vec3::zeros(), Vec3::zeros());
         for k in 0..6 {
@@ -217,7 +240,7 @@ impl Sums {
             u += zq.cross(&o);
             let domega = pass.domega[k] + w;
             let acc = pass.acc[k] + w.cross(&o) - u;
-            self.add_body(
+            rates[k] = self.add_body(
                 &model.inertias[bodies[k]],
                 body.rotation.matrix(),
                 &o,

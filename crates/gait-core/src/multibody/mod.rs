@@ -40,6 +40,7 @@ pub mod ik;
 pub mod inverse_dynamics;
 pub mod kinematics;
 mod leg_dynamics;
+pub(crate) mod leg_torques;
 pub mod model;
 pub mod reduced;
 pub mod whole_body;

@@ -47,7 +47,7 @@ pub use state::{whole_body_state, whole_body_trajectory};
 use super::centroidal::Zmp;
 use super::data::Data;
 use super::ik::{IkError, LegChain, LegKinematics, Side};
-use super::leg_dynamics::LegBodies;
+use super::leg_dynamics::{BaseMotion, BodyRate, LegBodies, LegPass};
 use super::model::Model;
 use super::reduced::ReducedModel;
 use super::MultibodyError;
@@ -206,6 +206,11 @@ impl WholeBody {
         })
     }
 
+    /// The leg bodies in the reduced model, on the one-pass route.
+    pub(crate) fn leg_bodies(&self) -> Option<&LegBodies> {
+        self.leg_bodies.as_ref()
+    }
+
     /// The same, always on the general route (for tests of the one-pass route).
     #[cfg(test)]
     pub(crate) fn general_route(mut self) -> Self {
@@ -271,6 +276,13 @@ pub struct WholeBodyData {
     /// The legs' forward kinematics at the last solution (left, right), from the IK's
     /// verification, reused by the Jacobians and the bias accelerations.
     legs: [LegKinematics; 2],
+    /// On the one-pass route: the base's motion of the last sample (base axes).
+    base: BaseMotion,
+    /// On the one-pass route: each leg's first pass of the last sample (its joint axes).
+    passes: [LegPass; 2],
+    /// On the one-pass route: each leg body's momentum rate of the last sample, for the
+    /// pattern's inverse dynamics (`leg_torques.rs`).
+    rates: [[BodyRate; 6]; 2],
 }
 
 impl WholeBodyData {
@@ -290,6 +302,9 @@ impl WholeBodyData {
             a: vec![0.0; model.nv()],
             seeds: whole_body.seeds(),
             legs: [LegKinematics::default(); 2],
+            base: BaseMotion::default(),
+            passes: [LegPass::default(); 2],
+            rates: [[BodyRate::default(); 6]; 2],
         }
     }
 
@@ -324,6 +339,26 @@ impl WholeBodyData {
     /// The acceleration of the last sample (`nv`).
     pub fn a(&self) -> &[f64] {
         &self.a
+    }
+
+    /// The legs' forward kinematics of the last sample (left, right).
+    pub(crate) fn legs(&self) -> &[LegKinematics; 2] {
+        &self.legs
+    }
+
+    /// The base's motion of the last sample, on the one-pass route.
+    pub(crate) fn base(&self) -> &BaseMotion {
+        &self.base
+    }
+
+    /// Each leg's first pass of the last sample, on the one-pass route.
+    pub(crate) fn passes(&self) -> &[LegPass; 2] {
+        &self.passes
+    }
+
+    /// Each leg body's momentum rate of the last sample, on the one-pass route.
+    pub(crate) fn rates(&self) -> &[[BodyRate; 6]; 2] {
+        &self.rates
     }
 
     /// Resets the IK seeds to the nominal posture.

@@ -66,6 +66,7 @@ pub fn whole_body_state<'d>(
         acc: rt * waist.linear_acceleration,
     };
     let mut sums = Sums::of_base(&reduced.model.inertias[1], &base);
+    wd.base = base;
     let upright = world_from_base.rotation.matrix() == &crate::math::Mat3::identity();
     wd.data.world_from_body[1] = world_from_base;
     for (k, (leg, sole)) in whole_body
@@ -88,11 +89,13 @@ pub fn whole_body_state<'d>(
         let qd = solver.solve(&(rt * x), &(rt * w_rel_world));
         let qdd = match one_pass {
             Some(bodies) => {
-                let pass = first_pass(leg, kin, &base, &qd);
+                wd.passes[k] = first_pass(leg, kin, &base, &qd);
+                let pass = &wd.passes[k];
                 let lin = rt * sole.linear_acceleration - pass.sole_acc;
                 let ang = rt * sole.angular_acceleration - pass.sole_domega;
                 let qdd = solver.solve(&lin, &ang);
-                sums.add_leg(&reduced.model, &bodies.index[k], kin, &pass, &qdd);
+                let rates = &mut wd.rates[k];
+                sums.add_leg(&reduced.model, &bodies.index[k], kin, pass, &qdd, rates);
                 for (i, &b) in bodies.index[k].iter().enumerate() {
                     wd.data.world_from_body[b] = if upright {
                         // The same numbers as the product with an identity rotation, for less.
