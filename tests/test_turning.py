@@ -27,6 +27,7 @@ import pinocchio as pin  # type: ignore[import-untyped]
 import pytest
 
 import gait
+from _support import pinocchio_zmp
 
 ROOT = Path(__file__).resolve().parent.parent
 URDF = ROOT / "models" / "gaitbot.urdf"
@@ -90,18 +91,8 @@ def test_pinocchio_fk_of_the_soles_follows_the_planned_feet(patterns, model) -> 
 
 
 def test_pinocchio_zmp_from_q_v_a_follows_the_reference(patterns, model) -> None:
-    data = model.createData()
-    mass = pin.computeTotalMass(model)
-    g = model.gravity.linear
     for case, p in _cases(patterns):
-        zmp = np.empty((len(p), 2))
-        for k in range(len(p)):
-            pin.computeCentroidalMomentumTimeVariation(model, data, p.q[k], p.v[k], p.a[k])
-            c = data.com[0]
-            dhg = data.dhg.vector
-            f = dhg[:3] - mass * g
-            n_o = dhg[3:] + np.cross(c, f)
-            zmp[k] = (-n_o[1] / f[2], n_o[0] / f[2])
+        zmp = pinocchio_zmp(model, p)
         keep = np.ones(len(p), dtype=bool)
         if p.connection is not None:
             keep &= ~((p.t >= p.connection.time) & (p.t < p.connection.time + 0.2))

@@ -22,6 +22,7 @@ import pinocchio as pin  # type: ignore[import-untyped]
 import pytest
 
 import gait
+from _support import pinocchio_zmp
 
 ROOT = Path(__file__).resolve().parent.parent
 URDF = ROOT / "models" / "gaitbot.urdf"
@@ -73,17 +74,7 @@ def test_the_walker_hands_out_the_final_pattern(session) -> None:
 def test_pinocchio_zmp_of_the_session(session) -> None:
     p, handed, _ = session
     model = pin.buildModelFromUrdf(str(URDF), pin.JointModelFreeFlyer())
-    data = model.createData()
-    mass = pin.computeTotalMass(model)
-    g = model.gravity.linear
-    zmp = np.empty((len(p), 2))
-    for k in range(len(p)):
-        pin.computeCentroidalMomentumTimeVariation(model, data, p.q[k], p.v[k], p.a[k])
-        c = data.com[0]
-        dhg = data.dhg.vector
-        f = dhg[:3] - mass * g
-        n_o = dhg[3:] + np.cross(c, f)
-        zmp[k] = (-n_o[1] / f[2], n_o[0] / f[2])
+    zmp = pinocchio_zmp(model, p)
     assert np.abs(zmp - p.zmp_multibody).max() < 1e-6
     err = np.linalg.norm(zmp - p.zmp_reference, axis=1)
     join = np.zeros(len(p), dtype=bool)

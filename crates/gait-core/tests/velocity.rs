@@ -8,20 +8,6 @@ use gait_core::command::{Command, Side, VelocityCommand};
 use gait_core::generator::GeneratorConfig;
 use regen_support::*;
 
-/// A small deterministic generator of uniform numbers (xorshift64*), so that the sets are the
-/// same on every run.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let u = (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * u
-    }
-}
-
 /// Every seeded random velocity within the robot's maxima (`|vx| <= max_stride / step_time`,
 /// `|yaw_rate| <= 0.4 rad/s`, either foot first) yields a pattern from standing: what stage 1
 /// refuses of the expansion is repaired, and where the filter fails or diverges the steps

@@ -12,19 +12,6 @@ use gait_core::regen::Connection;
 use gait_core::walker::Walker;
 use regen_support::*;
 
-/// Deterministic uniform numbers (xorshift64*).
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let u = (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * u
-    }
-}
-
 fn config() -> GeneratorConfig {
     GeneratorConfig {
         max_duration: 60.0,

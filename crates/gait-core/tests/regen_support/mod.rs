@@ -246,3 +246,17 @@ pub fn assert_continuous(old: &Pattern, new: &Pattern, k: usize) -> Jumps {
     );
     jumps
 }
+
+/// Deterministic uniform numbers (xorshift64*), so that a seeded set is the same on every run.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in `[lo, hi)`.
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let u = (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * u
+    }
+}
