@@ -66,8 +66,9 @@ pub const REACH_MARGIN: f64 = 0.08;
 /// support of a straight walk, the feet `L` apart along the walk and `foot_separation`
 /// across, the waist at its nominal height and offset from the CoM, the CoM
 /// [`REACH_MARGIN`] behind and ahead of the feet's middle, either foot ahead; the longest
-/// `L` (in centimetres down from `max_stride`) for which the whole-body state (both legs'
-/// inverse kinematics, their joint limits) exists in all four.
+/// `L` (to a millimetre, by bisection up to `max_stride`) for which the whole-body state
+/// (both legs' inverse kinematics, their joint limits) exists in all four; the creep where
+/// none does.
 pub fn reach_stride(
     model: &Model,
     whole_body: &WholeBody,
@@ -92,12 +93,28 @@ pub fn reach_stride(
             })
         })
     };
-    let mut l = limits.max_stride;
-    while l > velocity::CREEP && !reaches(wd, l) {
-        l -= 0.01;
+    // Bisection to a millimetre between the creep and max_stride (a finite number of probes
+    // whatever the limit: a max_stride of 1e300 is no longer than any leg).
+    let (mut lo, mut hi) = (velocity::CREEP, limits.max_stride.min(MAX_REACH_PROBE));
+    if !(hi > lo) || reaches(wd, hi) {
+        return hi.max(lo);
     }
-    l.max(velocity::CREEP)
+    for _ in 0..64 {
+        if hi - lo <= 1e-3 {
+            break;
+        }
+        let mid = 0.5 * (lo + hi);
+        if reaches(wd, mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
+
+/// The longest stride [`reach_stride`] probes (m): longer than any humanoid's legs reach.
+const MAX_REACH_PROBE: f64 = 5.0;
 
 impl Generator {
     /// The longest steady stride the legs reach ([`reach_stride`]), m: a velocity command's
@@ -403,5 +420,53 @@ fn repair(
             })
         }
         _ => false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generator::nominal_waist_offset;
+    use crate::multibody::{LegChain, Side as Leg};
+
+    /// The reach probe ends whatever `max_stride` (a limit of 1e300 once looped for ever):
+    /// the same stride, to the bisection's millimetre, for 0.35 m and for 1e300 when the legs
+    /// reach less, and a stride the legs do reach, within 1.5 mm of one they do not.
+    #[test]
+    fn the_reach_probe_ends_and_brackets_the_reach() {
+        let robot = crate::test_support::gaitbot();
+        let model = robot.model();
+        let left = LegChain::new(
+            model,
+            Leg::Left,
+            robot.left_leg_joints(),
+            robot.left_sole_frame(),
+        )
+        .expect("left leg");
+        let right = LegChain::new(
+            model,
+            Leg::Right,
+            robot.right_leg_joints(),
+            robot.right_sole_frame(),
+        )
+        .expect("right leg");
+        let whole_body =
+            WholeBody::new(model, left, right, &robot.nominal_joint_positions()).expect("posture");
+        let offset = nominal_waist_offset(&robot).expect("offset");
+        let mut wd = WholeBodyData::new(model, &whole_body);
+        let sep = robot.description().nominal.foot_separation;
+        let at = |wd: &mut WholeBodyData, max: f64| {
+            let limits = StepLimits {
+                max_stride: max,
+                ..StepLimits::default()
+            };
+            reach_stride(model, &whole_body, wd, &offset, &limits, sep)
+        };
+        let reach = at(&mut wd, 0.35);
+        assert!(reach > 0.1 && reach < 0.35, "{reach}");
+        let far = at(&mut wd, 1e300);
+        assert!((far - reach).abs() <= 1e-3, "{far} vs {reach}");
+        let probe = |wd: &mut WholeBodyData, l: f64| at(wd, l) >= l;
+        assert!(probe(&mut wd, reach) && !probe(&mut wd, reach + 1.5e-3));
     }
 }
