@@ -7,8 +7,8 @@ For every bundled turning scenario on gaitbot:
   and a sole on the ground neither slides nor turns;
 * Pinocchio's ZMP recomputed from ``q, v, a`` (Newton-Euler of the whole robot through
   ``computeCentroidalMomentumTimeVariation``, as in ``test_multibody_pinocchio.py``) is within
-  1.2 mm of the reference at every sample outside the 0.2 s after a join (the filter's
-  tolerance is 1 mm; the printed figures say by how much each scenario meets it);
+  the filter's 1 mm tolerance of the reference at every sample outside the 0.2 s after a join
+  (the printed figures say by how much each scenario meets it);
 * every joint stays within its URDF limits;
 * ``gait.sim``'s ideal playback in MuJoCo (joints driven exactly) does not fall and its CoP
   follows the reference within 1 mm RMS away from contact changes.
@@ -101,7 +101,7 @@ def test_pinocchio_zmp_from_q_v_a_follows_the_reference(patterns, model) -> None
         assert np.abs(zmp - p.zmp_multibody).max() < 1e-6, case
         print(f"{case}: Pinocchio ZMP vs reference max {1e3 * err.max():.3f} mm, "
               f"rms {1e3 * np.sqrt(np.mean(err ** 2)):.3f} mm")
-        assert err.max() < 1.2e-3, case
+        assert err.max() < 1e-3, case
 
 
 def test_joints_stay_within_their_urdf_limits(patterns, model) -> None:

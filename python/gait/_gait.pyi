@@ -406,7 +406,7 @@ class Generator:
         qx: float = 0.0,
         r: float = 1e-6,
         tolerance: float = 1e-3,
-        max_passes: int = 5,
+        max_passes: int = 10,
         max_duration: float = 40.0,
         max_steps: int = 64,
         strict: bool = False,

@@ -50,23 +50,25 @@ fn poses(p: &Pattern, k: usize) -> (SolePose, SolePose) {
     )
 }
 
-/// Every turning scenario generates; the filter's last pass brings the multibody ZMP within
-/// 1.2 mm of the reference at every sample (the regular walk's is 0.9 mm; the filter's
-/// tolerance is 1 mm, and 1.2 mm is what the five passes reach on the slowest of these walks,
-/// the side step, whose lateral target moves 5 cm a step). The numbers are printed.
+/// Every turning scenario generates; the returned pass brings the multibody ZMP within the
+/// filter's 1 mm tolerance of the reference outside a regeneration's join window, within the
+/// paper's 3 mm in it (the side step, whose lateral target moves 5 cm a step, needs six
+/// passes: 1.08 mm after five). The numbers are printed.
 #[test]
 fn turning_scenarios_generate_and_the_filter_tracks_the_reference() {
     for name in TURNING {
         for (label, p) in run(name) {
-            let last = p.passes.last().expect("passes");
+            let last = p.passes[p.returned_pass];
             println!(
-                "{name}/{label}: {} samples, {} passes, last max {:.3} mm, rms {:.3} mm",
+                "{name}/{label}: {} samples, {} passes, returned max {:.3} mm (outside the join {:.3} mm), rms {:.3} mm",
                 p.len(),
                 p.passes.len(),
                 1e3 * last.max_error,
+                1e3 * last.outside_max_error,
                 1e3 * last.rms_error
             );
-            assert!(last.max_error < 1.2e-3, "{name}/{label}: {last:?}");
+            assert!(last.outside_max_error < 1e-3, "{name}/{label}: {last:?}");
+            assert!(!(last.join_max_error >= 3e-3), "{name}/{label}: {last:?}");
         }
     }
 }

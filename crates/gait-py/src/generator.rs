@@ -203,7 +203,7 @@ impl Generator {
     ),
     text_signature = "(robot, *, dt=0.01, swing_height=0.05, double_support=0.1, \
         zmp_filter_window=0.1, rest_time=1.6, preview_horizon=1.6, qe=1.0, qx=0.0, r=1e-06, \
-        tolerance=0.001, max_passes=5, max_duration=40.0, max_steps=64, strict=False, join_fix=True, \
+        tolerance=0.001, max_passes=10, max_duration=40.0, max_steps=64, strict=False, join_fix=True, \
         evaluate_unfiltered=True, intermediate_spacing=0.0)")]
     #[allow(clippy::too_many_arguments)]
     fn new(

@@ -20,7 +20,7 @@ pub struct FilterConfig {
     /// Largest multibody ZMP error (m) at which the passes stop. Default 1e-3.
     pub tolerance: f64,
     /// Most filter passes (pass 0, the unfiltered pattern, not counted), at most
-    /// [`FilterConfig::MAX_PASSES`]. Default 5; 0 stops after pass 0 (stage 1 only: the
+    /// [`FilterConfig::MAX_PASSES`]. Default 10; 0 stops after pass 0 (stage 1 only: the
     /// waist on the LIPM CoM, for comparison).
     pub max_passes: usize,
     /// How the preview sum is evaluated. Default [`PreviewSum::WindowedRecursive`] (Kajita's
@@ -63,7 +63,7 @@ impl Default for FilterConfig {
             r: 1e-6,
             horizon: 1.6,
             tolerance: 1e-3,
-            max_passes: 5,
+            max_passes: 10,
             preview_sum: PreviewSum::WindowedRecursive,
             join_fix: true,
             evaluate_unfiltered: true,
