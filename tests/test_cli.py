@@ -135,7 +135,7 @@ def test_converged_is_explained(capsys: pytest.CaptureFixture[str]) -> None:
     assert "within 3 mm in that window" in text
     # The regenerated pattern's passes show the join window apart, and the returned pass.
     assert "join (0.4 s)" in out and "<- returned" in out
-    assert "after the filter's passes (at most 5)" in text
+    assert "after the filter's passes (at most 10)" in text
 
 
 def test_bad_argument_is_one_line(capsys: pytest.CaptureFixture[str]) -> None:

@@ -29,6 +29,9 @@ __all__ = [
     "Robot",
     "Step",
     "WalkCommand",
+    "VelocityCommand",
+    "Walker",
+    "Adjustment",
     "Generator",
     "Pattern",
     "Footstep",
@@ -349,6 +352,7 @@ class Adjustment:
     def reason(self) -> str:
         """Why, in words."""
 
+@final
 class Walker:
     """The online walker (``gait_core::walker``): the pattern being executed, a cursor in
     it, and commands that change at any moment. A command change regenerates from the

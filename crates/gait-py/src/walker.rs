@@ -4,6 +4,8 @@
 use gait_core::command::Command;
 use gait_core::stage1::Phase;
 use gait_core::walker::Walker as CoreWalker;
+use std::sync::{Mutex, MutexGuard};
+
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -17,9 +19,11 @@ use crate::robot::Robot;
 
 /// The online walker: the pattern being executed, a cursor in it, and commands that change
 /// at any moment (a `gait.VelocityCommand` or a `gait.WalkCommand`).
-#[pyclass(module = "gait", name = "Walker")]
+#[pyclass(frozen, module = "gait", name = "Walker")]
 pub struct Walker {
-    inner: CoreWalker,
+    /// The core walker; one call at a time uses it (the lock is held for the call, the GIL
+    /// released).
+    inner: Mutex<CoreWalker>,
     robot: Py<Robot>,
 }
 
@@ -42,6 +46,14 @@ fn phase_code(p: Phase) -> u8 {
 impl Walker {
     fn command(context: &str, command: &Bound<'_, PyAny>) -> PyResult<Command> {
         Generator::command(context, command)
+    }
+
+    /// The core walker (a call that panicked leaves it usable: its state is whole between
+    /// calls).
+    fn core(&self) -> MutexGuard<'_, CoreWalker> {
+        self.inner
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 }
 
@@ -66,21 +78,19 @@ impl Walker {
         let inner = py
             .detach(move || CoreWalker::new(core, &command))
             .map_err(|e| core_error(C, e))?;
-        Ok(Walker { inner, robot })
+        Ok(Walker {
+            inner: Mutex::new(inner),
+            robot,
+        })
     }
 
     /// Walks `command` from now on: regenerates from the earliest admissible connection at or
     /// after the cursor (a later one is listed in the pattern's adjustments) and returns it.
-    fn set_command(
-        &mut self,
-        py: Python<'_>,
-        command: &Bound<'_, PyAny>,
-    ) -> PyResult<ConnectionPoint> {
+    fn set_command(&self, py: Python<'_>, command: &Bound<'_, PyAny>) -> PyResult<ConnectionPoint> {
         const C: &str = "Walker.set_command";
         let command = Self::command(C, command)?;
-        let inner = &mut self.inner;
         let cp = py
-            .detach(move || inner.set_command(&command))
+            .detach(|| self.core().set_command(&command))
             .map_err(|e| core_error(C, e))?;
         Ok(ConnectionPoint { inner: cp })
     }
@@ -88,10 +98,9 @@ impl Walker {
     /// Asks for the quickest stop (the speed ramps down, the walk ends standing); returns
     /// the connection, or None where the walk ends with the stop the executed pattern
     /// already has.
-    fn stop(&mut self, py: Python<'_>) -> PyResult<Option<ConnectionPoint>> {
-        let inner = &mut self.inner;
+    fn stop(&self, py: Python<'_>) -> PyResult<Option<ConnectionPoint>> {
         let cp = py
-            .detach(move || inner.stop())
+            .detach(|| self.core().stop())
             .map_err(|e| core_error("Walker.stop", e))?;
         Ok(cp.map(|inner| ConnectionPoint { inner }))
     }
@@ -100,18 +109,17 @@ impl Walker {
     /// `t` `(n,)`, `q` `(n, nq)`, `v` and `a` `(n, nv)`, `zmp_reference` `(n, 2)`,
     /// `left_foot` and `right_foot` `(n, 3)`, `phase` `(n,)` (0 double support, 1 left
     /// support, 2 right support). Only these samples are copied.
-    fn advance<'py>(
-        &mut self,
-        py: Python<'py>,
-        n: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyDict>> {
+    fn advance<'py>(&self, py: Python<'py>, n: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
         const C: &str = "Walker.advance";
         let n = count(C, "n", n)?;
-        let inner = &mut self.inner;
+        // The lock is taken without the GIL for the work, then again with it to copy: a
+        // lock held across the GIL's release and re-acquisition could deadlock with a thread
+        // that holds the GIL and waits for the lock.
         let range = py
-            .detach(move || inner.advance(n).map(|s| s.range))
+            .detach(|| self.core().advance(n).map(|s| s.range))
             .map_err(|e| core_error(C, e))?;
-        let p = self.inner.pattern();
+        let walker = self.core();
+        let p = walker.pattern();
         let (nq, nv) = (p.nq, p.nv);
         let r = range.clone();
         let d = PyDict::new(py);
@@ -140,37 +148,39 @@ impl Walker {
     /// The next sample `advance` hands out.
     #[getter]
     fn cursor(&self) -> usize {
-        self.inner.cursor()
+        self.core().cursor()
     }
 
     /// The connection sample of every regeneration so far, in order (the joins).
     #[getter]
     fn connections(&self) -> Vec<usize> {
-        self.inner.connections().to_vec()
+        self.core().connections().to_vec()
     }
 
     /// Whether every sample has been handed out (the walk has ended standing).
     #[getter]
     fn finished(&self) -> bool {
-        self.inner.finished()
+        self.core().finished()
     }
 
     /// Samples of the pattern being executed.
     fn __len__(&self) -> usize {
-        self.inner.pattern().len()
+        self.core().pattern().len()
     }
 
     /// A copy of the pattern being executed (every sample, the handed-out ones and those
     /// planned; copies the whole pattern).
     fn pattern(&self, py: Python<'_>) -> PyResult<Pattern> {
-        Pattern::new(py, self.inner.pattern().clone(), self.robot.clone_ref(py))
+        let copy = self.core().pattern().clone();
+        Pattern::new(py, copy, self.robot.clone_ref(py))
     }
 
     fn __repr__(&self) -> String {
+        let w = self.core();
         format!(
             "Walker(cursor={}, samples={})",
-            self.inner.cursor(),
-            self.inner.pattern().len()
+            w.cursor(),
+            w.pattern().len()
         )
     }
 }
