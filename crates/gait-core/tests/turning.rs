@@ -68,7 +68,11 @@ fn turning_scenarios_generate_and_the_filter_tracks_the_reference() {
                 1e3 * last.rms_error
             );
             assert!(last.outside_max_error < 1e-3, "{name}/{label}: {last:?}");
-            assert!(!(last.join_max_error >= 3e-3), "{name}/{label}: {last:?}");
+            // NaN: no join.
+            assert!(
+                last.join_max_error.is_nan() || last.join_max_error < 3e-3,
+                "{name}/{label}: {last:?}"
+            );
         }
     }
 }

@@ -19,7 +19,7 @@
 //!
 //! When stage 2 then fails on a sample of an expanded walk (a leg out of reach, no ZMP: the
 //! steps too long or fast for the robot there), the steps around it are slowed and the walk
-//! re-planned, at most [`MAX_SLOWDOWNS`] times ([`Generator::slow_down_at`]).
+//! re-planned, at most [`MAX_SLOWDOWNS`] times.
 //!
 //! Anything else is refused as for a per-step walk.
 
@@ -43,7 +43,7 @@ pub const MAX_REPAIRS: usize = 12;
 pub const MAX_SLOWDOWNS: usize = 4;
 
 /// A returned pass whose largest error exceeds this many times the filter's tolerance has
-/// diverged ([`Generator::failed_at`]): the regular walk's pass 1 is at 50 times, its
+/// diverged: the regular walk's pass 1 is at 50 times, its
 /// returned pass within 1; a diverged filter returns pass 1 at 75 to 120 times.
 pub const DIVERGED: f64 = 10.0;
 

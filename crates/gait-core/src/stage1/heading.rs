@@ -28,7 +28,7 @@
 //!
 //! # From a turned support (a regeneration)
 //! A regenerated plan continues the path coordinates of the plan that placed its support foot
-//! (each [`Footstep`] keeps its path point, [`Footstep::path`], which with its pose gives
+//! (each [`Footstep`](super::Footstep) keeps its path point, [`Footstep::path`](super::Footstep::path), which with its pose gives
 //! that plan's map, [`Stage1State::support_map`]), and the pendulum's state is taken there,
 //! so that the support foot's heading is `x`, the walking line (and every `lateral_target`)
 //! `y = 0` as before, and the steps chain from the support's map as in a new walk; the
@@ -203,7 +203,7 @@ impl Planner {
 impl Stage1State {
     /// The support foot's map from the path coordinates of the plan that placed it to the
     /// world, `world = R(yaw) p + shift`: its yaw, and the shift that takes its path point
-    /// ([`Footstep::path`]) to its sole. `(0, [0, 0])` exactly for a walk without turns.
+    /// ([`Footstep::path`](super::Footstep::path)) to its sole. `(0, [0, 0])` exactly for a walk without turns.
     pub fn support_map(&self) -> (f64, [f64; 2]) {
         let f = &self.support;
         let r = rotate(f.yaw, f.path);
@@ -214,7 +214,7 @@ impl Stage1State {
 /// A translation added to the CoM of a regenerated plan from the connection on, so that the
 /// world CoM keeps its position, velocity and acceleration there (C2) when the walk being
 /// continued was inside a turn window: the old CoM was the path CoM under a turning map (the
-/// `yaw'` and `yaw''` terms of [`turning_map`]), the new plan's map is still at the
+/// `yaw'` and `yaw''` terms of the turn window's map), the new plan's map is still at the
 /// connection. Per axis the quintic from the difference `(dp, dv, da)` at `t0` to rest at 0
 /// after `duration`.
 #[derive(Debug, Clone, Copy, PartialEq)]
