@@ -81,7 +81,7 @@ fn main() -> Result<(), gait_core::Error> {
             next = 1.0;
         }
     }
-    set_times.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    set_times.sort_by(f64::total_cmp);
     println!(
         "{{\"robot\": \"gaitbot\", \"reach_stride_m\": {:.3}, \"passes\": {passes}, \"changes\": {}, \"refused\": {refused}, \
          \"set_median_ms\": {:.3}, \"set_p90_ms\": {:.3}, \"set_worst_ms\": {:.3}, \

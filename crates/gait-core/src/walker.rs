@@ -27,6 +27,7 @@ use std::ops::Range;
 use std::sync::Arc;
 
 use crate::command::{Adjustment, AdjustmentReason, Command, VelocityCommand};
+use crate::generator::feasible::report;
 use crate::generator::{Generator, Pattern, Workspace};
 use crate::regen::{Connection, ConnectionPoint, RegenError};
 use crate::stage1::Phase;
@@ -252,26 +253,20 @@ impl Walker {
     /// The mean speed of the step in progress at the cursor (m/s), 0 standing.
     fn walked_speed(&self) -> f64 {
         let p = &self.current;
-        let fs = p.footsteps();
         let k = self.cursor.min(p.len().saturating_sub(1));
         let t = p.t().get(k).copied().unwrap_or(0.0);
-        // The footstep landing next and the one before it.
-        match fs.iter().position(|f| f.touchdown > t) {
-            Some(i) if i >= 2 => {
-                let step = p.stage1.steps.get(i - 2).map_or(0.0, |s| s.t_ss);
-                if step > 0.0 {
-                    (fs[i].path[0] - fs[i - 1].path[0]) / step
-                } else {
-                    0.0
-                }
-            }
-            _ => 0.0,
-        }
+        // The footstep landing next is step `i - 2`'s.
+        p.footsteps()
+            .iter()
+            .position(|f| f.touchdown > t)
+            .filter(|&i| i >= 2)
+            .and_then(|i| p.stage1.step_length_and_speed(i - 2))
+            .map_or(0.0, |(_, speed)| speed)
     }
 
     /// Regenerates with `velocity`, the foot in the air at the connection swinging first.
     fn regenerate_velocity(&mut self, velocity: VelocityCommand) -> Result<ConnectionPoint, Error> {
-        // The side is chosen per connection in `regenerate`.
+        // The side is the foot in the air at the connection (`Generator::regenerate_start`).
         self.regenerate(&Command::Velocity(velocity, crate::command::Side::Left))
     }
 
@@ -292,24 +287,22 @@ impl Walker {
                 continue;
             }
             let at = Connection::At(self.current.t()[k]);
-            let Ok(cp) = g.connection_point(&self.current, at) else {
-                continue;
-            };
-            let command = match command {
-                Command::Velocity(v, _) => Command::Velocity(*v, cp.swing),
-                Command::Walk(w) if w.first_swing != cp.swing => continue,
-                other => other.clone(),
-            };
+            // A velocity command swings the foot in the air (`Generator::regenerate_start`
+            // sets its side); a walk given for the other foot is refused there, like any
+            // connection that cannot be used, and the next sample is tried.
             match g.regenerate_start(
                 &mut self.ws,
                 &self.current,
                 at,
-                &command,
+                command,
                 &mut self.previous,
                 k + 1,
             ) {
                 Ok(_) => {
                     std::mem::swap(&mut self.current, &mut self.previous);
+                    let cp = self.current.connection.ok_or(RegenError::Incompatible {
+                        what: "the regenerated pattern has no connection",
+                    })?;
                     self.streaming = self.current.ready < self.current.len();
                     self.planned_step = Some(cp.step);
                     // A regeneration keeps the samples before its connection: the earlier
@@ -322,17 +315,15 @@ impl Walker {
                     }
                     if k > asked {
                         let dt = self.current.dt;
-                        let a = Adjustment::command(
-                            "connection",
-                            asked as f64 * dt,
-                            k as f64 * dt,
-                            AdjustmentReason::LaterConnection,
+                        report(
+                            &mut self.current.adjustments,
+                            Adjustment::command(
+                                "connection",
+                                asked as f64 * dt,
+                                k as f64 * dt,
+                                AdjustmentReason::LaterConnection,
+                            ),
                         );
-                        if self.current.adjustments.len()
-                            < crate::generator::feasible::MAX_ADJUSTMENTS
-                        {
-                            self.current.adjustments.push(a);
-                        }
                     }
                     return Ok(cp);
                 }

@@ -28,7 +28,9 @@
 
 use super::{sole_reference, Generator, Pattern, Workspace};
 use crate::command::velocity::{self, Expansion};
-use crate::command::{Adjustment, AdjustmentReason, Command, Side, StepCommand, WalkCommand};
+use crate::command::{
+    Adjustment, AdjustmentReason, Command, Interval, Side, StepCommand, WalkCommand,
+};
 use crate::filter::FilterError;
 use crate::math::Vec3;
 use crate::multibody::{whole_body_state, Model, WholeBody, WholeBodyData, WholeBodyReference};
@@ -51,7 +53,7 @@ pub const DIVERGED: f64 = 10.0;
 pub const MAX_ADJUSTMENTS: usize = 64;
 
 /// Pushes `a` unless `list` is full ([`MAX_ADJUSTMENTS`]): never allocates past it.
-pub(super) fn report(list: &mut Vec<Adjustment>, a: Adjustment) {
+pub(crate) fn report(list: &mut Vec<Adjustment>, a: Adjustment) {
     if list.len() < MAX_ADJUSTMENTS {
         list.push(a);
     }
@@ -289,6 +291,17 @@ pub(super) enum Steps<'c> {
     Expanded,
 }
 
+/// `value` with its magnitude moved into the inner half of `range` (a range of magnitudes,
+/// as [`crate::stage1::RatioHint`] gives them), its sign kept.
+fn into_inner_half(value: f64, range: Interval) -> f64 {
+    let mid = 0.5 * (range.min + range.max);
+    let magnitude = value.abs().clamp(
+        range.min + 0.25 * (mid - range.min),
+        range.max - 0.25 * (range.max - mid),
+    );
+    value.signum() * magnitude
+}
+
 /// Changes the step `e` names (module docs); whether it could.
 fn repair(
     limits: &StepLimits,
@@ -350,11 +363,7 @@ fn repair(
                     AdjustmentReason::ExchangeRatio,
                     &|s| {
                         let asked = s.apex_velocity;
-                        let mid = 0.5 * (r.min + r.max);
-                        let speed = asked
-                            .abs()
-                            .clamp(r.min + 0.25 * (mid - r.min), r.max - 0.25 * (r.max - mid));
-                        s.apex_velocity = asked.signum() * speed;
+                        s.apex_velocity = into_inner_half(asked, r);
                         (asked, s.apex_velocity)
                     },
                 )
@@ -362,11 +371,7 @@ fn repair(
                 let r = hint.length_range;
                 change(hint.step, "length", AdjustmentReason::ExchangeRatio, &|s| {
                     let asked = s.length;
-                    let mid = 0.5 * (r.min + r.max);
-                    let length = asked
-                        .abs()
-                        .clamp(r.min + 0.25 * (mid - r.min), r.max - 0.25 * (r.max - mid));
-                    s.length = asked.signum() * length;
+                    s.length = into_inner_half(asked, r);
                     (asked, s.length)
                 })
             }

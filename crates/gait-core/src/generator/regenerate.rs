@@ -21,19 +21,18 @@ fn step_in_progress(
         p.footsteps[cp.support_footstep],
         p.footsteps[cp.support_footstep + 1],
     );
-    let length = landing.path[0] - support.path[0];
     let turn = landing.yaw - support.yaw;
-    let Some(info) = p.steps.get(cp.step).filter(|i| i.t_ss > 0.0) else {
+    let Some((length, speed)) = p.step_length_and_speed(cp.step) else {
         return ((0.0, None), turn);
     };
-    let apex = info.apex_time.and_then(|t| {
+    let apex = p.steps[cp.step].apex_time.and_then(|t| {
         let s = pivot_at(&p.pivots_x, t)?;
         Some(
             lipm.sample_about(s.zmp, s.position, s.velocity, t - s.start)
                 .1,
         )
     });
-    ((length / info.t_ss, apex.map(|v| (length, v))), turn)
+    ((speed, apex.map(|v| (length, v))), turn)
 }
 
 /// The pivot segment running at `t` (the last one starting at or before it).

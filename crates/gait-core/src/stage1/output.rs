@@ -339,6 +339,17 @@ impl Stage1Plan {
 }
 
 impl Stage1Plan {
+    /// Step `j` (the one placing footstep `j + 2`): its length along the previous support
+    /// foot's heading (m, path coordinates) and its mean speed, that length over the step's
+    /// single support (m/s); `None` for a step the plan does not have or one without a single
+    /// support (the closing step).
+    pub fn step_length_and_speed(&self, j: usize) -> Option<(f64, f64)> {
+        let (from, to) = (self.footsteps.get(j + 1)?, self.footsteps.get(j + 2)?);
+        let t_ss = self.steps.get(j).map(|s| s.t_ss).filter(|t| *t > 0.0)?;
+        let length = to.path[0] - from.path[0];
+        Some((length, length / t_ss))
+    }
+
     /// Joins `old` (kept before sample `sample`) and `new` (a plan from the state at that
     /// sample, [`super::Planner::plan_from_state_into`]) into `self`: the plan of the whole
     /// regenerated walk. `support_footstep` is the index in `old.footsteps` of the support
