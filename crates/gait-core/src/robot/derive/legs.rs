@@ -254,8 +254,13 @@ pub(crate) fn not_derivable(what: &'static str, reason: String) -> ModelError {
     ModelError::NotDerivable { what, reason }
 }
 
-/// The world position of a body's origin in `frames` (the first frame on it).
-pub(crate) fn body_origin(model: &Model, frames: &[crate::multibody::Pose3], body: usize) -> Vec3 {
+/// The world pose of a body in `frames` (the world poses of the model's frames), from the
+/// first frame on it.
+pub(crate) fn body_pose(
+    model: &Model,
+    frames: &[crate::multibody::Pose3],
+    body: usize,
+) -> crate::multibody::Pose3 {
     let f = model
         .frames
         .iter()
@@ -263,5 +268,10 @@ pub(crate) fn body_origin(model: &Model, frames: &[crate::multibody::Pose3], bod
         .unwrap_or(0);
     let body_from_frame: crate::multibody::Pose3 =
         nalgebra::convert(model.frames[f].body_from_frame);
-    (frames[f] * body_from_frame.inverse()).translation.vector
+    frames[f] * body_from_frame.inverse()
+}
+
+/// The world position of a body's origin in `frames` ([`body_pose`]).
+pub(crate) fn body_origin(model: &Model, frames: &[crate::multibody::Pose3], body: usize) -> Vec3 {
+    body_pose(model, frames, body).translation.vector
 }

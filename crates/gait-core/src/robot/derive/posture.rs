@@ -9,6 +9,8 @@ use crate::math::{Iso3, Quat, Vec3};
 use crate::multibody::{center_of_mass, frame_placements, Data, LegChain, Model};
 use crate::robot::ModelError;
 
+use super::legs::{body_origin, body_pose};
+
 /// The default knee bend: the base lowered by this fraction of the leg length (hip to sole)
 /// below its height in the zero posture (straight legs), 0.08, about TALOS's half-sitting
 /// (0.07) and well inside every leg's reach. Where it leaves a hip or ankle pitch joint
@@ -78,17 +80,7 @@ pub(crate) fn solve_posture(
             -foot_separation
         )));
     }
-    let hip = |leg: &LegChain| {
-        let body = leg.joints()[0] + 2;
-        let f = model
-            .frames
-            .iter()
-            .position(|f| f.body == body)
-            .unwrap_or(0);
-        let body_from_frame: crate::multibody::Pose3 =
-            nalgebra::convert(model.frames[f].body_from_frame);
-        (frames[f] * body_from_frame.inverse()).translation.vector
-    };
+    let hip = |leg: &LegChain| body_origin(model, frames, leg.joints()[0] + 2);
     let leg_length = 0.5 * ((hip(&legs[0]) - left).norm() + (hip(&legs[1]) - right).norm());
     let straight = -0.5 * (left.z + right.z);
     if straight <= 0.0 {
@@ -266,14 +258,7 @@ pub(crate) fn margins(model: &Model, legs: &[LegChain; 2], posture: &Posture) ->
                     crate::multibody::JointKind::Revolute { axis } => axis.into_inner(),
                     _ => Vec3::zeros(),
                 };
-                let f = model
-                    .frames
-                    .iter()
-                    .position(|f| f.body == body)
-                    .unwrap_or(0);
-                let body_from_frame: crate::multibody::Pose3 =
-                    nalgebra::convert(model.frames[f].body_from_frame);
-                (frames[f] * body_from_frame.inverse()).rotation * axis
+                body_pose(model, frames, body).rotation * axis
             })
             .collect(),
         Err(_) => vec![Vec3::zeros(); model.njoints()],
