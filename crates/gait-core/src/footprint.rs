@@ -11,7 +11,7 @@
 //! physically realisable motion lies in it (Vukobratovic's criterion), which is what the
 //! tests, the MCAP scene and the plots draw or check. Everything here allocates nothing.
 
-use crate::math::{Iso3, Quat, Vec3};
+use crate::math::{Iso3, Vec3};
 use crate::stage1::Phase;
 use nalgebra::Translation3;
 
@@ -106,7 +106,7 @@ impl SolePose {
 pub fn world_from_step(x: f64, y: f64, yaw: f64) -> Iso3 {
     Iso3::from_parts(
         Translation3::new(x, y, 0.0),
-        Quat::from_euler_angles(0.0, 0.0, yaw),
+        crate::math::yaw_quaternion(yaw),
     )
 }
 

@@ -49,7 +49,7 @@ use crate::preview::{
 };
 use crate::regen::join::{dense_after_join, join_window, JoinFix, JoinScratch, JOIN_WINDOW_MAX};
 use crate::SizeError;
-use nalgebra::{Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, Translation3, UnitQuaternion, Vector3};
 use thiserror::Error;
 
 mod config;
@@ -232,14 +232,16 @@ fn waist_reference_yawed(
     if *yaw == [0.0; 3] {
         return waist_reference_straight(cart_x, cart_y, offset);
     }
-    let (s, c) = yaw[0].sin_cos();
+    // One `sin_cos`, of the half angle, gives the quaternion and the rotation of the offset.
+    let (sh, ch) = (0.5 * yaw[0]).sin_cos();
+    let (s, c) = (2.0 * sh * ch, 1.0 - 2.0 * sh * sh);
     let o = [c * offset.x - s * offset.y, s * offset.x + c * offset.y];
     let jo = [-o[1], o[0]];
     let (w, dw) = (yaw[1], yaw[2]);
     BodyReference {
         pose: Iso3::from_parts(
             Translation3::new(cart_x[0] + o[0], cart_y[0] + o[1], offset.z),
-            UnitQuaternion::from_euler_angles(0.0, 0.0, yaw[0]),
+            UnitQuaternion::new_unchecked(Quaternion::new(ch, 0.0, 0.0, sh)),
         ),
         linear_velocity: Vec3::new(cart_x[1] + w * jo[0], cart_y[1] + w * jo[1], 0.0),
         angular_velocity: Vec3::new(0.0, 0.0, w),

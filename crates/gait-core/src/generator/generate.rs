@@ -3,7 +3,10 @@
 
 use super::dynamics::support_of;
 use super::feasible::{Steps, MAX_SLOWDOWNS};
-use super::{sole_reference_yawed, Generator, LimitError, Pattern, PatternDynamics, Workspace};
+use super::{
+    sole_reference_turned, sole_reference_yawed, Generator, LimitError, Pattern, PatternDynamics,
+    Workspace,
+};
 use crate::command::Command;
 use crate::filter::{FilterError, FilterInput, FilterStart};
 use crate::math::Vec3;
@@ -159,19 +162,30 @@ impl Generator {
             }
             .into());
         }
-        for k in 0..n {
-            ws.soles[0][k] = sole_reference_yawed(
-                &plan.left_foot[k],
-                &plan.left_foot_vel[k],
-                &plan.left_foot_acc[k],
-                &plan.left_foot_yaw[k],
-            );
-            ws.soles[1][k] = sole_reference_yawed(
-                &plan.right_foot[k],
-                &plan.right_foot_vel[k],
-                &plan.right_foot_acc[k],
-                &plan.right_foot_yaw[k],
-            );
+        let feet = [
+            (
+                &plan.left_foot,
+                &plan.left_foot_vel,
+                &plan.left_foot_acc,
+                &plan.left_foot_yaw,
+            ),
+            (
+                &plan.right_foot,
+                &plan.right_foot_vel,
+                &plan.right_foot_acc,
+                &plan.right_foot_yaw,
+            ),
+        ];
+        for (soles, (p, v, a, yaw)) in ws.soles.iter_mut().zip(feet) {
+            for k in 0..n {
+                soles[k] = if k > 0 && yaw[k][0] == yaw[k - 1][0] {
+                    // A stance sole: the rotation of the sample before.
+                    let rotation = soles[k - 1].pose.rotation;
+                    sole_reference_turned(&p[k], &v[k], &a[k], &yaw[k], rotation)
+                } else {
+                    sole_reference_yawed(&p[k], &v[k], &a[k], &yaw[k])
+                };
+            }
         }
         let model = self.robot.model();
         let (nq, nv) = (model.nq(), model.nv());

@@ -150,8 +150,20 @@ fn sole_reference_yawed(p: &Vec3, v: &Vec3, a: &Vec3, yaw: &[f64; 3]) -> BodyRef
     let rotation = if yaw[0] == 0.0 {
         UnitQuaternion::identity()
     } else {
-        UnitQuaternion::from_euler_angles(0.0, 0.0, yaw[0])
+        crate::math::yaw_quaternion(yaw[0])
     };
+    sole_reference_turned(p, v, a, yaw, rotation)
+}
+
+/// [`sole_reference_yawed`] with the rotation of `yaw[0]` given (a stance sole keeps its
+/// yaw over many samples, and the rotation of the sample before).
+fn sole_reference_turned(
+    p: &Vec3,
+    v: &Vec3,
+    a: &Vec3,
+    yaw: &[f64; 3],
+    rotation: UnitQuaternion<f64>,
+) -> BodyReference {
     BodyReference {
         pose: Iso3::from_parts(Translation3::from(*p), rotation),
         linear_velocity: *v,

@@ -48,13 +48,17 @@ use crate::footprint::world_from_step;
 
 /// `R(yaw) p` (a rotation about world z).
 pub(super) fn rotate(yaw: f64, p: [f64; 2]) -> [f64; 2] {
-    let (s, c) = yaw.sin_cos();
+    rotate_by(yaw.sin_cos(), p)
+}
+
+/// `R(yaw) p` from `yaw.sin_cos()`, for a yaw that rotates several points.
+fn rotate_by((s, c): (f64, f64), p: [f64; 2]) -> [f64; 2] {
     [c * p[0] - s * p[1], s * p[0] + c * p[1]]
 }
 
 /// The map of support `sp` applied to a path point.
 pub(super) fn to_world(sp: &SupportScratch, p: [f64; 2]) -> [f64; 2] {
-    let r = rotate(sp.yaw, p);
+    let r = rotate_by(sp.yaw_sin_cos, p);
     [r[0] + sp.shift[0], r[1] + sp.shift[1]]
 }
 
@@ -69,9 +73,10 @@ pub(super) fn turning_map(
     (c, v, a): ([f64; 2], [f64; 2], [f64; 2]),
 ) -> ([f64; 2], [f64; 2], [f64; 2]) {
     let j = |p: [f64; 2]| [-p[1], p[0]];
-    let d = rotate(yaw, [c[0] - pivot[0], c[1] - pivot[1]]);
-    let rv = rotate(yaw, v);
-    let ra = rotate(yaw, a);
+    let sc = yaw.sin_cos();
+    let d = rotate_by(sc, [c[0] - pivot[0], c[1] - pivot[1]]);
+    let rv = rotate_by(sc, v);
+    let ra = rotate_by(sc, a);
     let (jd, jrv) = (j(d), j(rv));
     let pos = [pivot_world[0] + d[0], pivot_world[1] + d[1]];
     let vel = [rv[0] + rate * jd[0], rv[1] + rate * jd[1]];
@@ -127,12 +132,14 @@ impl Planner {
         match origin {
             Origin::Standing => {
                 sup[0].yaw = 0.0;
+                sup[0].yaw_sin_cos = (0.0, 1.0);
                 sup[0].shift = [0.0; 2];
                 sup[0].world = [sup[0].x, sup[0].y];
             }
             Origin::Moving { state, .. } => {
                 let (yaw, shift) = state.support_map();
                 sup[0].yaw = yaw;
+                sup[0].yaw_sin_cos = yaw.sin_cos();
                 sup[0].world = [state.support.position.x, state.support.position.y];
                 sup[0].shift = shift;
             }
@@ -149,7 +156,8 @@ impl Planner {
             let step = nalgebra::Point3::new(p[0] - prev.x, p[1] - prev.y, 0.0);
             let world = world_from_step(prev.world[0], prev.world[1], prev.yaw) * step;
             let yaw = prev.yaw + turn;
-            let r = rotate(yaw, p);
+            sup[s].yaw_sin_cos = yaw.sin_cos();
+            let r = rotate_by(sup[s].yaw_sin_cos, p);
             sup[s].yaw = yaw;
             sup[s].world = [world.x, world.y];
             sup[s].shift = [world.x - r[0], world.y - r[1]];

@@ -47,6 +47,8 @@ pub(super) struct SupportScratch {
     /// fields above are) to the world while this foot supports: `world = R(yaw) p + shift`,
     /// with `yaw` the foot's heading (rad, [`super::heading`]).
     pub(super) yaw: f64,
+    /// `yaw.sin_cos()`, set with `yaw` (the map is applied at every sample).
+    pub(super) yaw_sin_cos: (f64, f64),
     /// The map's translation (m).
     pub(super) shift: [f64; 2],
     /// The sole centre in the world (m): the step from the previous support placed by

@@ -67,7 +67,7 @@ pub fn whole_body_state<'d>(
     };
     let mut sums = Sums::of_base(&reduced.model.inertias[1], &base);
     wd.base = base;
-    let upright = world_from_base.rotation.matrix() == &crate::math::Mat3::identity();
+    let base_turn = BaseTurn::of(&world_from_base);
     wd.data.world_from_body[1] = world_from_base;
     for (k, (leg, sole)) in whole_body
         .legs
@@ -97,13 +97,7 @@ pub fn whole_body_state<'d>(
                 let rates = &mut wd.rates[k];
                 sums.add_leg(&reduced.model, &bodies.index[k], kin, pass, &qdd, rates);
                 for (i, &b) in bodies.index[k].iter().enumerate() {
-                    wd.data.world_from_body[b] = if upright {
-                        // The same numbers as the product with an identity rotation, for less.
-                        let body = &kin.bodies[i];
-                        Pose3::from_parts((p + body.translation.vector).into(), body.rotation)
-                    } else {
-                        world_from_base * kin.bodies[i]
-                    };
+                    wd.data.world_from_body[b] = base_turn.place(&world_from_base, &kin.bodies[i]);
                 }
                 qdd
             }
@@ -157,6 +151,66 @@ pub fn whole_body_state<'d>(
         a: &wd.a,
         zmp,
     })
+}
+
+/// How the base is rotated in the world, for the placements of the leg bodies
+/// (`world_from_base * base_from_body`): a straight walk's base is upright and unturned, a
+/// turning walk's turned about the vertical only (its waist reference is a yaw: the rotation's
+/// off-axis entries are exact zeros, its `zz` entry one to round-off), and either product
+/// has most of its terms zero.
+#[derive(Debug, Clone, Copy)]
+enum BaseTurn {
+    /// The identity rotation.
+    Upright,
+    /// A rotation about the world z axis by the angle of cosine `c` and sine `s`; `zz` is
+    /// the matrix's `(2, 2)` entry (1 to round-off).
+    Yaw { c: f64, s: f64, zz: f64 },
+    /// Any other rotation.
+    General,
+}
+
+impl BaseTurn {
+    fn of(world_from_base: &Pose3) -> BaseTurn {
+        let r = world_from_base.rotation.matrix();
+        if r == &crate::math::Mat3::identity() {
+            BaseTurn::Upright
+        } else if r[(0, 2)] == 0.0 && r[(1, 2)] == 0.0 && r[(2, 0)] == 0.0 && r[(2, 1)] == 0.0 {
+            BaseTurn::Yaw {
+                c: r[(0, 0)],
+                s: r[(1, 0)],
+                zz: r[(2, 2)],
+            }
+        } else {
+            BaseTurn::General
+        }
+    }
+
+    /// `world_from_base * base_from_body`, the same numbers as the full product (the terms
+    /// left out are products with exact zeros and ones).
+    #[inline]
+    fn place(self, world_from_base: &Pose3, base_from_body: &Pose3) -> Pose3 {
+        let p = world_from_base.translation.vector;
+        let (t, m) = (
+            base_from_body.translation.vector,
+            base_from_body.rotation.matrix(),
+        );
+        match self {
+            BaseTurn::Upright => Pose3::from_parts((p + t).into(), base_from_body.rotation),
+            BaseTurn::Yaw { c, s, zz } => {
+                let turned = |j: usize| {
+                    let col = m.column(j);
+                    Vec3::new(c * col.x - s * col.y, s * col.x + c * col.y, zz * col.z)
+                };
+                let r = crate::math::Mat3::from_columns(&[turned(0), turned(1), turned(2)]);
+                let moved = Vec3::new(c * t.x - s * t.y, s * t.x + c * t.y, zz * t.z);
+                Pose3::from_parts(
+                    (p + moved).into(),
+                    nalgebra::Rotation3::from_matrix_unchecked(r),
+                )
+            }
+            BaseTurn::General => world_from_base * base_from_body,
+        }
+    }
 }
 
 /// [`StateError::Overflow`] naming the reference with the entry of largest magnitude.
@@ -236,4 +290,51 @@ pub fn whole_body_trajectory(
         zmp_out[2 * k + 1] = s.zmp.point.y;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::Rng;
+    use nalgebra::{Rotation3, Translation3};
+
+    /// The placements by `BaseTurn` are the full product's numbers exactly for an upright, a
+    /// yawed and a tilted base (the terms left out are products with exact zeros, summed in
+    /// the same order), and a yaw is recognised from the matrix of a yaw quaternion.
+    #[test]
+    fn base_turn_places_as_the_full_product() {
+        let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+        let mut u = |a: f64| rng.uniform(-a, a);
+        for _ in 0..2000 {
+            let p = Translation3::new(u(2.0), u(2.0), u(1.0));
+            let body = Pose3::from_parts(
+                Translation3::new(u(0.5), u(0.5), u(0.8)),
+                Rotation3::from_euler_angles(u(3.0), u(1.5), u(3.0)),
+            );
+            let bases = [
+                (Pose3::from_parts(p, Rotation3::identity()), "upright"),
+                (
+                    Pose3::from_parts(p, crate::math::yaw_quaternion(u(7.0)).to_rotation_matrix()),
+                    "yaw",
+                ),
+                (
+                    Pose3::from_parts(p, Rotation3::from_euler_angles(u(0.3), u(0.3), u(3.0))),
+                    "tilted",
+                ),
+            ];
+            for (base, kind) in bases {
+                let turn = BaseTurn::of(&base);
+                let recognised = match turn {
+                    BaseTurn::Upright => "upright",
+                    BaseTurn::Yaw { .. } => "yaw",
+                    BaseTurn::General => "tilted",
+                };
+                assert_eq!(recognised, kind);
+                let placed = turn.place(&base, &body);
+                let full = base * body;
+                assert_eq!(placed.translation.vector, full.translation.vector, "{kind}");
+                assert_eq!(placed.rotation.matrix(), full.rotation.matrix(), "{kind}");
+            }
+        }
+    }
 }
