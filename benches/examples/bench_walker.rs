@@ -4,14 +4,19 @@
 //! JSON object (quoted in `BENCHMARKS.md`).
 //!
 //! ```text
-//! cargo run --release -p gait-benches --example bench_walker -- [--changes 200] [--passes 5] [--seed 1]
+//! cargo run --release -p gait-benches --example bench_walker -- [--changes 200] [--passes 5] [--seed 1] [--real-time]
 //! ```
+//!
+//! `--real-time`: the real-time setting (pass 0 not evaluated, pass 1 every 30 ms; with
+//! `--passes 2` the setting of the other benchmarks); otherwise the default filter with
+//! `--passes` passes.
 //!
 //! The session: the walker starts walking at 0.1 m/s; every 0.3 to 1.5 s (uniform) of handed
 //! out samples a new velocity (`vx` in [-0.1, 0.2] m/s, `yaw_rate` in [-0.3, 0.3] rad/s) is
 //! set, until `--changes` changes have been timed; the walker's own re-plans at each new
 //! single support are part of `advance`'s cost. A walk longer than the generator's buffers
-//! is restarted from standing (not timed). `set` includes finishing the stream under way.
+//! is restarted from standing (not timed). `set` includes advancing the stream under way to
+//! the connection.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -46,6 +51,11 @@ fn main() -> Result<(), gait_core::Error> {
         ..GeneratorConfig::default()
     };
     config.filter.max_passes = passes;
+    let real_time = std::env::args().any(|a| a == "--real-time");
+    if real_time {
+        config.filter.evaluate_unfiltered = false;
+        config.filter.intermediate_spacing = 0.03;
+    }
     let g = Arc::new(Generator::new(&robot, config)?);
     let start = Command::Velocity(VelocityCommand::new(0.1, 0.0), Side::Left);
     let mut w = Walker::new(Arc::clone(&g), &start)?;
@@ -83,7 +93,7 @@ fn main() -> Result<(), gait_core::Error> {
     }
     set_times.sort_by(f64::total_cmp);
     println!(
-        "{{\"robot\": \"gaitbot\", \"reach_stride_m\": {:.3}, \"passes\": {passes}, \"changes\": {}, \"refused\": {refused}, \
+        "{{\"robot\": \"gaitbot\", \"reach_stride_m\": {:.3}, \"passes\": {passes}, \"real_time\": {real_time}, \"changes\": {}, \"refused\": {refused}, \
          \"set_median_ms\": {:.3}, \"set_p90_ms\": {:.3}, \"set_worst_ms\": {:.3}, \
          \"advance_per_sample_us\": {:.2}}}",
         g.reach_stride(),

@@ -8,7 +8,11 @@
 //! fast for the new landing, the state not plannable), the next sample is tried, and the
 //! later connection is reported as an [`Adjustment`]. The regeneration is streamed
 //! ([`Generator::regenerate_start`]): the call returns once the first new sample is final,
-//! and [`Walker::advance`] makes the samples it hands out final as it goes.
+//! and [`Walker::advance`] makes the samples it hands out final as it goes. A command may
+//! come while a stream is under way: the new regeneration joins the streamed pattern at a
+//! sample already final (the stream is advanced to it, not finished; a streamed pattern is
+//! whole before [`Pattern::ready`]), and what the old stream had not yet computed is never
+//! computed.
 //!
 //! A velocity command is walked with a receding horizon: it plans
 //! [`VelocityCommand::steps`] steps and a stop, and the walker plans it again from each new
@@ -20,8 +24,10 @@
 //! # Limits
 //! The joined pattern keeps every sample from the start, so a walker walks at most the
 //! generator's `max_duration` and `max_steps` in all ([`crate::generator::LimitError`]
-//! beyond). Allocation-free after construction: the two patterns (the one executed and the
-//! one being regenerated into) and the workspace are sized once.
+//! beyond). Allocation-free after construction: three patterns (the one executed, the one it
+//! was regenerated from while its stream is under way, the one a new regeneration is tried
+//! into) and two workspaces (the stream under way keeps its own while a regeneration is
+//! tried) are sized once.
 
 use std::ops::Range;
 use std::sync::Arc;
@@ -40,9 +46,12 @@ pub struct Walker {
     ws: Workspace,
     /// The pattern being executed.
     current: Pattern,
-    /// The pattern it was regenerated from while a stream is under way; the buffer the next
-    /// regeneration writes.
+    /// The pattern it was regenerated from while a stream is under way.
     previous: Pattern,
+    /// The buffer a regeneration is tried into.
+    spare: Pattern,
+    /// The workspace of a regeneration being tried (`ws` keeps the stream under way).
+    spare_ws: Workspace,
     /// Whether `current` is a streamed regeneration of `previous` not yet finished.
     streaming: bool,
     /// The next sample [`Walker::advance`] hands out.
@@ -113,6 +122,8 @@ impl Walker {
         };
         Ok(Self {
             previous: generator.new_pattern(),
+            spare: generator.new_pattern(),
+            spare_ws: generator.new_workspace(),
             generator,
             ws,
             current,
@@ -192,11 +203,11 @@ impl Walker {
             .ceil()
             .max(1.0) as usize;
         let stop = VelocityCommand::new(0.0, 0.0).with_steps(steps);
-        let result = self.regenerate_velocity(stop);
+        let result = self.connect(&Command::Velocity(stop, crate::command::Side::Left));
         self.velocity = None;
-        match result {
+        match result? {
             Ok(cp) => Ok(Some(cp)),
-            Err(Error::Regen(_) | Error::Plan(_) | Error::Filter(_)) if !self.streaming => Ok(None),
+            Err(Error::Regen(_) | Error::Plan(_) | Error::Filter(_)) => Ok(None),
             Err(e) => Err(e),
         }
     }
@@ -272,13 +283,13 @@ impl Walker {
 
     /// Regenerates `command` from the earliest admissible connection at or after the cursor.
     fn regenerate(&mut self, command: &Command) -> Result<ConnectionPoint, Error> {
+        self.connect(command)?
+    }
+
+    /// [`Walker::regenerate`]: `Ok(Err(refusal))` when no connection admits `command` (the
+    /// walk goes on as it was), `Err` when the stream under way fails.
+    fn connect(&mut self, command: &Command) -> Result<Result<ConnectionPoint, Error>, Error> {
         let g = Arc::clone(&self.generator);
-        if self.streaming {
-            // The pattern the next one joins must be final.
-            let n = self.current.len();
-            g.regenerate_until(&mut self.ws, &self.previous, &mut self.current, n)?;
-            self.streaming = false;
-        }
         let asked = self.cursor.min(self.current.len().saturating_sub(1));
         let mut last = None;
         for k in asked..self.current.len() {
@@ -286,20 +297,29 @@ impl Walker {
             if phase == Phase::DoubleSupport {
                 continue;
             }
+            if self.streaming && self.current.ready <= k {
+                // The connection sample must be final: the stream goes that far, no further.
+                g.regenerate_until(&mut self.ws, &self.previous, &mut self.current, k + 1)?;
+                self.streaming = self.current.ready < self.current.len();
+            }
             let at = Connection::At(self.current.t()[k]);
             // A velocity command swings the foot in the air (`Generator::regenerate_start`
             // sets its side); a walk given for the other foot is refused there, like any
-            // connection that cannot be used, and the next sample is tried.
+            // connection that cannot be used, and the next sample is tried. The stream under
+            // way keeps its workspace and both its patterns until one is admitted.
             match g.regenerate_start(
-                &mut self.ws,
+                &mut self.spare_ws,
                 &self.current,
                 at,
                 command,
-                &mut self.previous,
+                &mut self.spare,
                 k + 1,
             ) {
                 Ok(_) => {
+                    // The new pattern is executed, continuing the one executed until now.
+                    std::mem::swap(&mut self.previous, &mut self.spare);
                     std::mem::swap(&mut self.current, &mut self.previous);
+                    std::mem::swap(&mut self.ws, &mut self.spare_ws);
                     let cp = self.current.connection.ok_or(RegenError::Incompatible {
                         what: "the regenerated pattern has no connection",
                     })?;
@@ -325,24 +345,24 @@ impl Walker {
                             ),
                         );
                     }
-                    return Ok(cp);
+                    return Ok(Ok(cp));
                 }
                 // A refusal of this connection: try the next sample.
                 Err(e @ (Error::Regen(_) | Error::Plan(_) | Error::Filter(_))) => {
                     if let Error::Regen(RegenError::OtherGenerator { .. }) = e {
-                        return Err(e);
+                        return Ok(Err(e));
                     }
                     last = Some(e);
                 }
-                Err(e) => return Err(e),
+                Err(e) => return Ok(Err(e)),
             }
         }
-        Err(last.unwrap_or(
+        Ok(Err(last.unwrap_or(
             RegenError::AfterEnd {
                 time: asked as f64 * self.current.dt,
                 duration: self.current.t().last().copied().unwrap_or(0.0),
             }
             .into(),
-        ))
+        )))
     }
 }

@@ -9,9 +9,10 @@
 
 mod regen_support;
 
-use gait_core::command::Command;
+use gait_core::command::{Command, VelocityCommand};
 use gait_core::generator::{Generator, GeneratorConfig, Pattern};
 use gait_core::regen::{Connection, RegenError};
+use gait_core::stage1::Phase;
 use gait_core::stage1::WalkCommand;
 use gait_core::Error;
 use regen_support::*;
@@ -90,6 +91,37 @@ fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usiz
             &whole.dynamics.tau[..ready * nj],
         );
         assert!(dtau < 1e-6, "{name}: tau ..{ready} differ by {dtau}");
+        // Every other array is whole before `ready` too (a regeneration may start there).
+        let dz = worst2(
+            &streamed.zmp_multibody[..ready],
+            &whole.zmp_multibody[..ready],
+        );
+        let dw = streamed.waist[..ready]
+            .iter()
+            .zip(&whole.waist[..ready])
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).norm()));
+        let d1 = streamed.filter_states.pass1_x[..ready]
+            .iter()
+            .zip(&whole.filter_states.pass1_x[..ready])
+            .fold(0.0f64, |m, (a, b)| m.max((a.x - b.x).norm()));
+        let mut dp = 0.0f64;
+        for p in 0..whole.passes.len() {
+            let r = p * n..p * n + ready;
+            let (s, w) = (&streamed.zmp_passes[r.clone()], &whole.zmp_passes[r]);
+            let d = s.iter().zip(w).fold(0.0f64, |m, (x, y)| {
+                let same = |a: f64, b: f64| (a.is_nan() && b.is_nan()) || (a - b).abs() < 1e-9;
+                m.max(if same(x[0], y[0]) && same(x[1], y[1]) {
+                    0.0
+                } else {
+                    1.0
+                })
+            });
+            dp = dp.max(d);
+        }
+        assert!(
+            dz < 1e-9 && dw < 1e-9 && d1 < 1e-9 && dp == 0.0,
+            "{name}: ..{ready}: zmp {dz}, waist {dw}, pass-1 states {d1}, pass zmp {dp}"
+        );
         if ready == n {
             break;
         }
@@ -223,4 +255,70 @@ fn a_streamed_regeneration_refuses_what_is_not_its_own() {
         &mut p,
         10
     )));
+}
+
+/// A streamed pattern is whole before `ready`, so a regeneration from one of its final
+/// samples (the online walker's use: a command while a stream is under way) is the
+/// regeneration of the same pattern streamed to its end, to the last bit (it reads nothing
+/// after the connection); a connection where it is not final yet is refused.
+#[test]
+fn a_streamed_pattern_regenerates_from_its_final_samples() {
+    let g = generator(real_time());
+    let (old, at, command) = scenario_parts(&g, "step_change");
+    let (mut ws, mut ws_whole) = (g.new_workspace(), g.new_workspace());
+    let (mut partial, mut finished) = (g.new_pattern(), g.new_pattern());
+    g.regenerate_start(&mut ws_whole, &old, at, &command, &mut finished, usize::MAX)
+        .expect("streamed to the end");
+    assert_eq!(finished.ready, finished.len());
+    // The next single support's swing, 0.3 s before its touchdown, and the stream final
+    // just past it.
+    let k1 = finished.connection.expect("joined").sample;
+    let t1 = finished.t()[k1];
+    let land = finished
+        .footsteps()
+        .iter()
+        .find(|f| f.touchdown > t1 + 0.6)
+        .expect("a later step")
+        .touchdown;
+    let k2 = ((land - 0.3) / finished.dt).round() as usize;
+    assert_ne!(finished.phase()[k2], Phase::DoubleSupport);
+    let ready = g
+        .regenerate_start(&mut ws, &old, at, &command, &mut partial, k2 + 1)
+        .expect("streamed start");
+    assert!(ready > k2 && ready < partial.len(), "{k2} {ready}");
+    let new = Command::Velocity(
+        VelocityCommand::new(0.1, 0.2),
+        gait_core::command::Side::Left,
+    );
+    let at2 = Connection::At(finished.t()[k2]);
+    let from_partial = g.regenerate(&partial, at2, &new).expect("from the stream");
+    let from_finished = g
+        .regenerate(&finished, at2, &new)
+        .expect("from the finished");
+    assert_eq!(from_partial.q, from_finished.q);
+    assert_eq!(from_partial.v, from_finished.v);
+    assert_eq!(from_partial.a, from_finished.a);
+    assert_eq!(from_partial.waist, from_finished.waist);
+    assert_eq!(
+        from_partial.filter_states.pass1_x,
+        from_finished.filter_states.pass1_x
+    );
+    let bits = |p: &Pattern| -> Vec<u64> {
+        p.zmp_multibody
+            .iter()
+            .chain(&p.zmp_passes)
+            .flatten()
+            .map(|x| x.to_bits())
+            .collect()
+    };
+    assert_eq!(bits(&from_partial), bits(&from_finished));
+    assert_eq!(from_partial.dynamics.tau, from_finished.dynamics.tau);
+    // Beyond the final samples: refused, naming where the stream is final.
+    let beyond = Connection::At(partial.t()[ready + 5]);
+    match g.regenerate(&partial, beyond, &new) {
+        Err(Error::Regen(RegenError::NotFinal { final_until, .. })) => {
+            assert!((final_until - ready as f64 * partial.dt).abs() < 1e-12)
+        }
+        other => panic!("a connection beyond the final samples: {other:?}"),
+    }
 }

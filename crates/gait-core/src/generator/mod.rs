@@ -50,6 +50,7 @@ mod generate;
 mod identity;
 mod pattern;
 mod regenerate;
+mod streamed;
 
 pub use config::{GeneratorConfig, LimitError};
 pub use dynamics::{EffortExcess, PatternDynamics};

@@ -107,6 +107,13 @@ impl Generator {
         }
         let k = k as usize;
         let t_c = old.t()[k];
+        if k >= old.ready {
+            // A streamed pattern is final up to `ready` only.
+            return Err(RegenError::NotFinal {
+                time: t_c,
+                final_until: old.ready as f64 * old.dt,
+            });
+        }
         let swing = match plan.phase[k] {
             Phase::LeftSupport => Side::Right,
             Phase::RightSupport => Side::Left,
@@ -269,6 +276,7 @@ impl Generator {
             ws.streaming = None;
             return Err(e);
         }
+        self.stream_samples(ws, pattern, k0, before..k0 + done);
         pattern.ready = k0 + done;
         if done < n {
             return Ok(pattern.ready);
@@ -406,6 +414,7 @@ impl Generator {
         let input = filter_input(plan, &ws.soles);
         self.filter
             .stream_start(&mut ws.filter, &input, start, &mut ws.out)?;
+        self.stream_prefix(ws, pattern, old, cp.sample, plan.len());
         ws.streaming = Some(Streaming {
             connection: cp,
             old_len: old.len(),

@@ -110,6 +110,18 @@ pub enum RegenError {
         /// The time asked for (s).
         time: f64,
     },
+    /// The connection lies in the part of a streamed pattern not yet final
+    /// ([`crate::generator::Pattern::ready`]): advance the stream past it first.
+    #[error(
+        "the connection at {time} s lies where the streamed pattern is not final yet (final \
+         before {final_until} s)"
+    )]
+    NotFinal {
+        /// The connection sample's time (s).
+        time: f64,
+        /// The time of the first sample not final (s).
+        final_until: f64,
+    },
     /// The connection lies after the old pattern ends.
     #[error("the connection time {time} s lies after the pattern ends ({duration} s)")]
     AfterEnd {
