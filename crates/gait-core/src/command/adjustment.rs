@@ -28,6 +28,9 @@ pub enum AdjustmentReason {
     /// A leg could not reach its target, or the ZMP left the ground's reach, with the step as
     /// planned: the step was slowed (shorter at the same timing).
     Reach,
+    /// A goal command's layout with fewer steps could not be planned or moved onto the goal
+    /// ([`super::goal`]); `asked` and `applied` are the step counts of the layouts.
+    ExtraSteps,
     /// The new command could not start at the first connection after the cursor (the
     /// regeneration's refusal there); it starts at a later one. `asked` and `applied` are
     /// connection times (s).
@@ -55,6 +58,10 @@ impl fmt::Display for AdjustmentReason {
             AdjustmentReason::Reach => write!(
                 f,
                 "a leg could not reach its target with the step as planned (slowed)"
+            ),
+            AdjustmentReason::ExtraSteps => write!(
+                f,
+                "the way to the goal with fewer steps could not be planned (more steps taken)"
             ),
             AdjustmentReason::LaterConnection => {
                 write!(f, "the new command could not start earlier")

@@ -3,7 +3,7 @@
 //! A [`Command`] is what the generator, the scenario loader and the bindings take: a
 //! [`WalkCommand`] (a list of per-step values) or a [`VelocityCommand`] (a joystick's
 //! velocity, expanded into steps by [`VelocityCommand::expand_into`] with the robot's
-//! limits, [`velocity`]). What the generator changes of a command to make it feasible is
+//! limits, [`velocity`]) or a [`GoalCommand`] (a world pose to stop at, [`goal`]). What the generator changes of a command to make it feasible is
 //! reported as [`Adjustment`]s ([`adjustment`]).
 //!
 //! [`StepCommand`] is the one definition of a step: the scenario loader deserializes it, the
@@ -25,6 +25,7 @@
 //! naming both fields.
 
 pub mod adjustment;
+pub mod goal;
 pub mod velocity;
 
 use serde::{Deserialize, Serialize};
@@ -33,6 +34,7 @@ use thiserror::Error;
 
 pub use crate::side::Side;
 pub use adjustment::{Adjustment, AdjustmentReason};
+pub use goal::GoalCommand;
 pub use velocity::VelocityCommand;
 
 /// Most steps a walking command may have (command steps, without the capture and closing
@@ -117,6 +119,18 @@ pub enum CommandError {
     #[error("velocity command: {name} = {value} is invalid: expected {range}{note}")]
     Velocity {
         /// The field (the keyword of [`VelocityCommand`]).
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is admissible.
+        range: Interval,
+        /// Why, or what else to do (empty or starting with `" "`).
+        note: &'static str,
+    },
+    /// A field of a goal command is not finite or out of its range.
+    #[error("goal command: {name} = {value} is invalid: expected {range}{note}")]
+    Goal {
+        /// The field (the keyword of [`GoalCommand`]).
         name: &'static str,
         /// Its value.
         value: f64,
@@ -359,6 +373,8 @@ pub enum Command {
     /// A walking velocity for [`VelocityCommand::steps`] steps, then a stop; the foot that
     /// swings first.
     Velocity(VelocityCommand, Side),
+    /// A world pose to stop at ([`GoalCommand`], [`goal`]); the foot that swings first.
+    Goal(GoalCommand, Side),
 }
 
 impl Command {
@@ -366,24 +382,27 @@ impl Command {
     pub fn walk(&self) -> Option<&WalkCommand> {
         match self {
             Command::Walk(walk) => Some(walk),
-            Command::Velocity(..) => None,
+            Command::Velocity(..) | Command::Goal(..) => None,
         }
     }
 
     /// Checks the command's values that are wrong whatever the robot
-    /// ([`WalkCommand::validate`], [`VelocityCommand::validate`]).
+    /// ([`WalkCommand::validate`], [`VelocityCommand::validate`], [`GoalCommand::validate`]).
     pub fn validate(&self) -> Result<(), CommandError> {
         match self {
             Command::Walk(walk) => walk.validate(),
             Command::Velocity(v, _) => v.validate(),
+            Command::Goal(g, _) => g.validate(),
         }
     }
 
-    /// Steps of the walk the command asks for (a velocity command's horizon).
+    /// Steps of the walk the command asks for (a velocity command's horizon; 0 for a goal,
+    /// whose steps are known once the generator has planned them).
     pub fn steps(&self) -> usize {
         match self {
             Command::Walk(walk) => walk.steps.len(),
             Command::Velocity(v, _) => v.steps,
+            Command::Goal(..) => 0,
         }
     }
 
@@ -391,7 +410,7 @@ impl Command {
     pub fn first_swing(&self) -> Side {
         match self {
             Command::Walk(walk) => walk.first_swing,
-            Command::Velocity(_, side) => *side,
+            Command::Velocity(_, side) | Command::Goal(_, side) => *side,
         }
     }
 }

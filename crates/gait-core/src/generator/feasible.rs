@@ -26,6 +26,7 @@
 // The checks are written `!(x > limit)` on purpose: a NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+use super::goal::GoalProgress;
 use super::{sole_reference, Generator, Pattern, Workspace};
 use crate::command::velocity::{self, Expansion};
 use crate::command::{
@@ -158,10 +159,15 @@ impl Generator {
         (start, steps_before): ((f64, Option<(f64, f64)>), usize),
     ) -> Result<Steps<'c>, Error> {
         ws.adjustments.clear();
+        ws.goal = None;
         let steps = command.steps();
         self.check_steps(steps.max(steps_before + steps))?;
         match command {
             Command::Walk(walk) => Ok(Steps::Given(walk)),
+            Command::Goal(goal, side) => {
+                self.expand_goal(ws, goal, *side, start, steps_before)?;
+                Ok(Steps::Expanded)
+            }
             Command::Velocity(v, side) => {
                 v.validate().map_err(PlanError::Command)?;
                 v.expand_into(
@@ -190,12 +196,27 @@ impl Generator {
         let mut attempt = 0;
         loop {
             let e = match plan(self, &ws.walk, &mut ws.plan) {
-                Ok(()) => return Ok(()),
+                // A goal's steps are moved until the plan ends on it (`super::goal`).
+                Ok(()) => match self.goal_progress(ws) {
+                    GoalProgress::Done => return Ok(()),
+                    GoalProgress::Moved => continue,
+                    GoalProgress::Expanded => {
+                        attempt = 0;
+                        continue;
+                    }
+                    GoalProgress::Failed(e) => return Err(e),
+                },
                 Err(e) => e,
             };
             attempt += 1;
             let limits = &self.planner.config().limits;
             let repaired = match e {
+                RegenError::Plan(PlanError::SolesOverlap { .. }) if ws.goal.is_some() => {
+                    // A goal turns less a step, in more steps (`super::goal`).
+                    let turned = self.goal_turn_less(ws);
+                    attempt = 0;
+                    turned
+                }
                 RegenError::Plan(p) if attempt <= MAX_REPAIRS => {
                     repair(limits, &p, &mut ws.walk.steps, &mut ws.adjustments)
                 }
@@ -222,6 +243,11 @@ impl Generator {
                 _ => false,
             };
             if !repaired {
+                let too_long = matches!(e, RegenError::Plan(PlanError::TooManySamples { .. }));
+                if !too_long && self.goal_next(ws) {
+                    attempt = 0;
+                    continue;
+                }
                 return Err(error(self, e));
             }
         }
@@ -257,6 +283,10 @@ impl Generator {
     /// (the one landing next and its neighbours: length and apex velocity 0.8 times, the
     /// timing kept) for a re-plan; whether there was one to slow.
     pub(super) fn slow_down_at(&self, ws: &mut Workspace, time: f64) -> bool {
+        if ws.goal.is_some() {
+            // A goal's steps are shortened as a whole, more of them (`super::goal`).
+            return self.goal_slow_down(ws);
+        }
         let fs = &ws.plan.footsteps;
         // Footstep f >= 2 is step f - 2's.
         let Some(landing) = fs.iter().skip(2).position(|f| f.touchdown >= time) else {

@@ -42,6 +42,7 @@ impl Generator {
     ) -> Result<(), Error> {
         self.check_workspace(ws)?;
         ws.streaming = None;
+        ws.goal_origin = None;
         let steps = self.expand(ws, command, ((0.0, None), 0))?;
         ws.kept_turn = None;
         let mut slowdowns = 0;

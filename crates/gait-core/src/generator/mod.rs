@@ -47,6 +47,7 @@ mod config;
 mod dynamics;
 pub mod feasible;
 mod generate;
+pub mod goal;
 mod identity;
 mod pattern;
 mod regenerate;
@@ -113,6 +114,10 @@ pub struct Workspace {
     /// A regeneration's step in progress: its turn as planned, which a repair restores when
     /// the new one would turn the swing foot too fast ([`feasible`]).
     kept_turn: Option<f64>,
+    /// The goal being solved, when the command is a goal ([`goal`]).
+    goal: Option<goal::GoalSolver>,
+    /// Where a regeneration's goal starts ([`goal`]).
+    goal_origin: Option<goal::GoalOrigin>,
     /// The generator it was sized for.
     generator: GeneratorId,
 }
@@ -297,6 +302,8 @@ impl Generator {
             },
             adjustments: Vec::with_capacity(feasible::MAX_ADJUSTMENTS),
             kept_turn: None,
+            goal: None,
+            goal_origin: None,
             generator: self.identity,
         }
     }

@@ -342,15 +342,21 @@ impl Generator {
             swing_yaw,
         };
         // A velocity command swings the foot that is in the air.
-        let velocity;
+        let expanded;
         let new_command = match new_command {
             Command::Velocity(v, _) => {
-                velocity = Command::Velocity(*v, cp.swing);
-                &velocity
+                expanded = Command::Velocity(*v, cp.swing);
+                &expanded
+            }
+            Command::Goal(g, _) => {
+                expanded = Command::Goal(*g, cp.swing);
+                &expanded
             }
             other => other,
         };
         let (start, turn) = step_in_progress(self.planner.lipm(), p, &cp);
+        let support = &state.support;
+        ws.goal_origin = Some(([support.position.x, support.position.y, support.yaw], turn));
         let steps = self.expand(ws, new_command, (start, cp.step))?;
         ws.kept_turn = Some(turn);
         self.plan_steps(

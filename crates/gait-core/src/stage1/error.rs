@@ -196,6 +196,27 @@ pub enum PlanError {
         /// What failed.
         what: &'static str,
     },
+    /// No plan of a goal command ends on the goal (every layout was refused or its steps
+    /// could not be moved onto the goal, [`crate::command::goal`]); the last plan's miss.
+    #[error("the goal ({x}, {y}, yaw {yaw}) was not reached: the best plan ends {distance} m and {yaw_error} rad from it (expected within {tolerance} m and {yaw_tolerance} rad); {why}")]
+    GoalNotReached {
+        /// The goal's `x` (m).
+        x: f64,
+        /// The goal's `y` (m).
+        y: f64,
+        /// The goal's yaw (rad).
+        yaw: f64,
+        /// Distance of the final soles' mid-point from the goal (m; inf: no plan).
+        distance: f64,
+        /// Its heading error (rad).
+        yaw_error: f64,
+        /// The distance reached counts as on the goal (m).
+        tolerance: f64,
+        /// The heading error reached counts as on the goal (rad).
+        yaw_tolerance: f64,
+        /// What stopped the last layout.
+        why: &'static str,
+    },
     /// The pattern would have more samples than the planner accepts.
     #[error("the pattern needs {samples} samples (duration / dt), more than the limit of {max}: fewer or faster steps, or a larger dt")]
     TooManySamples {
