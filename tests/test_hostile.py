@@ -93,7 +93,7 @@ def test_bad_generator_options(robot, kwargs, message) -> None:
 def test_bad_generator_arguments(robot, generator, baseline) -> None:
     with pytest.raises(gait.ParameterError, match="robot must be a gait.Robot"):
         gait.Generator("gaitbot")  # type: ignore[arg-type]
-    with pytest.raises(gait.ParameterError, match="command must be a gait.WalkCommand or a gait.VelocityCommand, got dict"):
+    with pytest.raises(gait.ParameterError, match="command must be a gait.WalkCommand, a gait.VelocityCommand or a gait.GoalCommand, got dict"):
         generator.generate({"steps": 2})  # type: ignore[arg-type]
     with pytest.raises(gait.ParameterError, match="no steps"):
         generator.generate(gait.WalkCommand([]))

@@ -24,6 +24,11 @@ command changes; ``advance`` hands out the next samples:
 >>> samples = walker.advance(10)  # doctest: +SKIP
 >>> walker.set_command(gait.VelocityCommand(vx=0.15, yaw_rate=0.2))  # doctest: +SKIP
 >>> walker.stop()  # doctest: +SKIP
+
+A goal: stop standing at a world pose (x, y in m, yaw in rad), from standing or while walking:
+
+>>> to_goal = gait.Generator(robot).generate(gait.GoalCommand(x=1.0, y=0.5, yaw=1.0))  # doctest: +SKIP
+>>> walker.set_command(gait.GoalCommand(x=2.0, y=0.0, yaw=0.0))  # doctest: +SKIP
 """
 from ._gait import (
     Connection,
@@ -50,6 +55,7 @@ from ._gait import (
     Step,
     WalkCommand,
     VelocityCommand,
+    GoalCommand,
     Walker,
     Adjustment,
     __version__,
@@ -66,6 +72,7 @@ __all__ = [
     "Step",
     "WalkCommand",
     "VelocityCommand",
+    "GoalCommand",
     "Walker",
     "Adjustment",
     "Generator",

@@ -30,6 +30,7 @@ __all__ = [
     "Step",
     "WalkCommand",
     "VelocityCommand",
+    "GoalCommand",
     "Walker",
     "Adjustment",
     "Generator",
@@ -335,6 +336,44 @@ class VelocityCommand:
     def first_swing(self) -> _Side: ...
 
 @final
+class GoalCommand:
+    """A world pose to stop at (``gait_core::command::goal``): the two final soles'
+    mid-point at (``x``, ``y``) (m, world, within 10 m of the origin) and their mean heading
+    ``yaw`` (rad, in [-2 pi, 2 pi], reached modulo a full turn), within 0.1 mm and 1e-6 rad
+    of the plan. The generator walks it with the velocity command's steady steps: turn
+    towards the goal, walk, turn to ``yaw`` (or the turns on the walk's own steps, or
+    backward, whichever takes fewer steps; no side steps: a goal to the side is reached by
+    turning towards it). ``step_time``: apex-to-apex time of a steady step (s, in [0.5, 2]);
+    ``max_speed``: fastest walk (m/s, > 0; None for the robot's own); ``first_swing``: the
+    foot that swings first from standing (a regeneration swings the foot in the air). What
+    the generator changes is listed in ``Pattern.adjustments``. Immutable; compares by
+    value."""
+
+    def __new__(
+        cls,
+        *,
+        x: float = 0.0,
+        y: float = 0.0,
+        yaw: float = 0.0,
+        step_time: float = 1.07,
+        max_speed: Optional[float] = None,
+        first_swing: _Side = "left",
+    ) -> "GoalCommand":
+        """Raises ParameterError naming the keyword, its value and the range."""
+    @property
+    def x(self) -> float: ...
+    @property
+    def y(self) -> float: ...
+    @property
+    def yaw(self) -> float: ...
+    @property
+    def step_time(self) -> float: ...
+    @property
+    def max_speed(self) -> Optional[float]: ...
+    @property
+    def first_swing(self) -> _Side: ...
+
+@final
 class Adjustment:
     """One change the generator made to a command to make it feasible."""
 
@@ -360,9 +399,9 @@ class Walker:
     the first new sample is final); a velocity command is re-planned at every new single
     support, so that its horizon's stop is never reached while it holds."""
 
-    def __new__(cls, generator: Generator, initial: Union[WalkCommand, VelocityCommand]) -> "Walker":
+    def __new__(cls, generator: Generator, initial: Union[WalkCommand, VelocityCommand, GoalCommand]) -> "Walker":
         """Generates ``initial`` from standing."""
-    def set_command(self, command: Union[WalkCommand, VelocityCommand]) -> ConnectionPoint:
+    def set_command(self, command: Union[WalkCommand, VelocityCommand, GoalCommand]) -> ConnectionPoint:
         """Walks ``command`` from now on; returns the connection. Raises PlanError when no
         connection up to the pattern's end admits it."""
     def stop(self) -> Optional[ConnectionPoint]:
@@ -440,7 +479,7 @@ class Generator:
     def new_pattern(self) -> "Pattern":
         """An empty pattern (no samples) with this generator's buffers, to pass as ``out=``."""
     def generate(
-        self, command: Union[WalkCommand, VelocityCommand], *, out: Optional["Pattern"] = None
+        self, command: Union[WalkCommand, VelocityCommand, GoalCommand], *, out: Optional["Pattern"] = None
     ) -> "Pattern":
         """The pattern of ``command``.
 
@@ -459,7 +498,7 @@ class Generator:
         self,
         pattern: "Pattern",
         at: Union[float, "Connection"],
-        command: Union[WalkCommand, VelocityCommand],
+        command: Union[WalkCommand, VelocityCommand, GoalCommand],
         *,
         out: Optional["Pattern"] = None,
     ) -> "Pattern":

@@ -19,6 +19,7 @@ use pyo3::types::PyDict;
 use crate::command::WalkCommand;
 use crate::convert::{boolean_or, count_or, describe, real_or};
 use crate::errors::{core_error, parameter_error, GaitPyError};
+use crate::goal::GoalCommand;
 use crate::pattern::Pattern;
 use crate::regen::{connection_from, ConnectionPoint};
 use crate::robot::Robot;
@@ -168,7 +169,8 @@ impl Generator {
         Ok((pattern.clone(), core))
     }
 
-    /// The core command of `command`, a `gait.WalkCommand` or a `gait.VelocityCommand`.
+    /// The core command of `command`, a `gait.WalkCommand`, a `gait.VelocityCommand` or a
+    /// `gait.GoalCommand`.
     pub(crate) fn command(
         context: &str,
         command: &Bound<'_, PyAny>,
@@ -176,9 +178,12 @@ impl Generator {
         if let Ok(v) = command.cast::<VelocityCommand>() {
             return Ok(v.get().command());
         }
+        if let Ok(g) = command.cast::<GoalCommand>() {
+            return Ok(g.get().command());
+        }
         let walk = command.cast::<WalkCommand>().map_err(|_| {
             parameter_error(format!(
-                "{context}: command must be a gait.WalkCommand or a gait.VelocityCommand, got {}",
+                "{context}: command must be a gait.WalkCommand, a gait.VelocityCommand or a gait.GoalCommand, got {}",
                 describe(command)
             ))
         })?;

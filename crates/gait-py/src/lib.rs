@@ -8,6 +8,7 @@ mod convert;
 mod derive;
 mod errors;
 mod generator;
+mod goal;
 mod multibody;
 mod pattern;
 mod regen;
@@ -26,6 +27,7 @@ fn _gait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<command::Step>()?;
     m.add_class::<command::WalkCommand>()?;
     m.add_class::<velocity::VelocityCommand>()?;
+    m.add_class::<goal::GoalCommand>()?;
     m.add_class::<walker::Walker>()?;
     m.add_class::<pattern::Adjustment>()?;
     m.add_class::<generator::Generator>()?;

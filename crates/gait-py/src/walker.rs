@@ -18,7 +18,7 @@ use crate::regen::ConnectionPoint;
 use crate::robot::Robot;
 
 /// The online walker: the pattern being executed, a cursor in it, and commands that change
-/// at any moment (a `gait.VelocityCommand` or a `gait.WalkCommand`).
+/// at any moment (a `gait.VelocityCommand`, a `gait.GoalCommand` or a `gait.WalkCommand`).
 #[pyclass(frozen, module = "gait", name = "Walker")]
 pub struct Walker {
     /// The core walker; one call at a time uses it (the lock is held for the call, the GIL
