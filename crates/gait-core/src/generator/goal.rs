@@ -52,8 +52,10 @@ pub const MAX_ITERATIONS: usize = 16;
 pub(super) struct GoalSolver {
     goal: GoalCommand,
     at: Expansion,
-    /// Steps before the layout (a regeneration's prefix).
+    /// Steps before the layout (a regeneration's prefix, or the detour).
     prefix: usize,
+    /// Steps of the walk before the command's (a regeneration's).
+    steps_before: usize,
     /// The command's own adjustments (kept when a layout is expanded again).
     kept: usize,
     /// Those of the command before any layout's (kept when the next layout is tried).
@@ -143,6 +145,7 @@ impl Generator {
             goal: *goal,
             at,
             prefix,
+            steps_before,
             kept: ws.adjustments.len(),
             kept_command: ws.adjustments.len(),
             layouts,
@@ -285,6 +288,12 @@ impl GoalSolver {
         self.layout.count_steps(self.turn_limit);
     }
 
+    /// Whether the layout in use fits the generator's `max_steps` after what comes before.
+    fn fits(&self, g: &Generator) -> bool {
+        g.check_steps(self.steps_before + self.prefix + self.layout.steps())
+            .is_ok()
+    }
+
     /// The next layout expanded (`true`), or none left (after the detour).
     fn next(&mut self, g: &Generator, ws: &mut Workspace) -> bool {
         if self.index + 1 >= LAYOUTS && !self.detoured && self.travel == 0.0 {
@@ -298,6 +307,9 @@ impl GoalSolver {
                     .layouts([walked, 0.0, 0.0], -1.0, self.stride, self.first_turn_limit);
             self.index = 0;
             self.layout = self.layouts[0];
+            if !self.fits(g) {
+                return false;
+            }
             self.turn_limit = self.first_turn_limit;
             self.kept = self.kept_command;
             self.iterations = 0;
@@ -314,8 +326,7 @@ impl GoalSolver {
             self.turn_limit = self.first_turn_limit;
             self.kept = self.kept_command;
             self.recount();
-            let steps = self.prefix + self.layout.steps();
-            if g.check_steps(steps).is_err() {
+            if !self.fits(g) {
                 continue;
             }
             self.iterations = 0;
@@ -454,7 +465,7 @@ impl GoalSolver {
             return self.next_or_fail(g, ws);
         }
         self.recount();
-        if g.check_steps(self.prefix + self.layout.steps()).is_err() {
+        if !self.fits(g) {
             self.why = "its moved steps left the robot's limits";
             return self.next_or_fail(g, ws);
         }
