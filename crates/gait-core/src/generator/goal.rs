@@ -217,8 +217,9 @@ impl Generator {
 }
 
 impl Generator {
-    /// After stage 1 found the soles of a goal's steps overlapping: the layout in use turning
-    /// at most 0.75 times as much a step (more steps), reported; whether it still turns.
+    /// After stage 1 found the soles of a goal's steps overlapping: a merged layout from
+    /// standing gives way to the next one; any other turns at most 0.75 times as much a step
+    /// (more steps), reported; whether there is a layout to plan.
     pub(super) fn goal_turn_less(&self, ws: &mut Workspace) -> bool {
         let Some(mut solver) = ws.goal else {
             return false;
@@ -230,6 +231,15 @@ impl Generator {
 
     /// [`Generator::goal_turn_less`] on `solver` (the workspace's, taken out of it).
     fn goal_turn_less_solver(&self, solver: &mut GoalSolver, ws: &mut Workspace) -> bool {
+        if solver.layout.merged && solver.prefix == 0 {
+            // Turning on the walk's long strides from standing: the creeps of turn-walk-turn
+            // turn instead (turning less on the strides would lengthen the walk to carry the
+            // turns). From a running walk the merged layout turns less instead: there the
+            // creeps right after the ramp down left the filter 2 to 4 mm off (measured on
+            // `tests/goal.rs`'s walker goals), the merged walk within 1.6 mm.
+            solver.why = "its soles overlapped turning on the walk's strides";
+            return solver.next(self, ws);
+        }
         let asked = solver.turn_limit;
         solver.turn_limit *= 0.75;
         if solver.turn_limit < 0.05 || solver.layout.n1 + solver.layout.n2 == 0 {
