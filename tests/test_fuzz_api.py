@@ -219,6 +219,7 @@ GENERATOR_OPTIONS: Dict[str, st.SearchStrategy[Any]] = {
     "join_fix": st.one_of(st.booleans(), wrong_type),
     "evaluate_unfiltered": st.one_of(st.booleans(), wrong_type),
     "intermediate_spacing": around(0.0, 0.1),
+    "correction_r": around(1e-10, 1e-4),
 }
 SHORT_WALK = gait.WalkCommand.uniform(steps=2, step_length=0.12, step_width=0.19, apex_velocity=0.08)
 

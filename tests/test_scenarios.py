@@ -218,7 +218,12 @@ def test_regenerating_the_same_walk_reproduces_it(regular, generator) -> None:
     # Round-off (measured: 1.4e-12 m, the x drift of the restarted pendulum over 12 s).
     for name in ("com_lipm", "left_foot", "right_foot", "zmp_reference", "waist", "com", "zmp_multibody", "q"):
         np.testing.assert_allclose(getattr(again, name), getattr(regular, name), rtol=0, atol=1e-10, err_msg=name)
-    assert again.passes[-1].max_error == pytest.approx(regular.passes[-1].max_error, rel=1e-9)
+    # The regeneration's statistics are over its regenerated samples: the old pattern's
+    # error over the same samples (its own largest error may lie before the connection,
+    # without the join fix at the start's sample 1).
+    k = again.connection.sample
+    old = np.linalg.norm(regular.zmp_multibody[k:] - regular.zmp_reference[k:], axis=1).max()
+    assert again.passes[-1].max_error == pytest.approx(old, rel=1e-9)
 
 
 def test_connection_given_as_a_time(regular, generator) -> None:

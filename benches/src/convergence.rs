@@ -4,7 +4,7 @@
 //! whether a pass better than the returned one was run).
 
 use gait_core::generator::{Generator, Pattern};
-use gait_core::regen::Connection;
+use gait_core::regen::{Connection, CONTINUED_PASSES};
 use gait_core::stage1::{Side, StepCommand, WalkCommand};
 use gait_core::Error;
 
@@ -86,14 +86,16 @@ pub struct Outcome {
     pub join: f64,
     /// Filter passes run.
     pub passes: usize,
-    /// The smallest largest error over the passes that could be returned (m).
+    /// The smallest largest error over the passes that could be returned (m), over those
+    /// that meet the tolerance if any does (the filter's order).
     pub best: f64,
 }
 
 impl Outcome {
     /// The summary of pattern `p` made by `g`; `first` is the first pass it could return
-    /// (0 for a walk from rest, the old pattern's returned pass for a regeneration, which
-    /// continues every correction of it); with a spacing only the last pass is exact.
+    /// (0 for a walk from rest; for a regeneration, which continues every correction of the
+    /// old pattern, its returned pass, at least `CONTINUED_PASSES` with the join fix); with
+    /// a spacing only the last pass is exact.
     pub fn of(g: &Generator, p: &Pattern, first: usize) -> Self {
         let returned = p.returned_stats();
         let (error, join) = (returned.outside_max_error, returned.join_max_error);
@@ -103,8 +105,14 @@ impl Outcome {
         } else {
             first
         };
-        let best = p.passes[first.min(last)..]
+        // The filter's order: a pass that meets the tolerance before one that does not,
+        // then the smallest largest error.
+        let candidates = &p.passes[first.min(last)..];
+        let tolerance = g.config().filter.tolerance;
+        let any_meets = candidates.iter().any(|s| s.meets(tolerance));
+        let best = candidates
             .iter()
+            .filter(|s| !any_meets || s.meets(tolerance))
             .map(|s| s.max_error)
             .filter(|e| !e.is_nan())
             .fold(f64::INFINITY, f64::min);
@@ -237,9 +245,18 @@ pub fn regenerations(g: &Generator, count: usize, seed: u64) -> Result<SetResult
             steps,
         };
         let label = format!("{at:?} {}", label(&command));
+        // A regeneration returns a pass that continues every correction of the old pattern,
+        // from CONTINUED_PASSES on with the join fix.
+        let f = &g.config().filter;
+        let first = if f.join_fix {
+            old.returned_pass.max(CONTINUED_PASSES)
+        } else {
+            old.returned_pass
+        }
+        .min(f.max_passes);
         let r = g
             .regenerate_into(&mut ws, &old, at, &command.into(), &mut p)
-            .map(|()| Outcome::of(g, &p, old.returned_pass));
+            .map(|()| Outcome::of(g, &p, first));
         set.push(label, r);
     }
     Ok(set)

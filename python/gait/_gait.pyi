@@ -417,15 +417,19 @@ class Generator:
         join_fix: bool = True,
         evaluate_unfiltered: bool = True,
         intermediate_spacing: float = 0.0,
+        correction_r: float = 1e-8,
     ) -> "Generator":
         """Times in seconds, lengths in metres. ``qe``, ``qx``, ``r``: preview-control
-        weights (Kajita 2003); ``tolerance``: largest multibody ZMP error (m) at which the
+        weights (Kajita 2003) of pass 1; ``correction_r``: the jerk weight of the correction
+        passes (smaller than ``r``: a correction tracks the residual's fast part, the swing
+        leg's ZMP at lift-off and touchdown); ``tolerance``: largest multibody ZMP error (m) at which the
         filter stops; ``max_passes``: most filter passes (0 to 100; 0 gives the unfiltered
         stage-1 pattern, pass 0, the waist on the LIPM CoM); ``max_duration``,
         ``max_steps``: the longest pattern and command the buffers are sized for;
         ``strict``: raise ConvergenceError instead of returning an unconverged pattern;
-        ``join_fix``: the least-squares fix of a regenerated pattern's first samples after
-        the join (off, regenerating with the old command reproduces the old pattern);
+        ``join_fix``: the least-squares fix of the correction passes' first samples after a
+        regenerated pattern's join and after the start from rest (off, regenerating with the
+        old command reproduces the old pattern);
         ``evaluate_unfiltered``: evaluate pass 0 (the unfiltered pattern) on the multibody
         model; off saves a third of the time with two passes, and pass 0's statistics and
         ZMP are then NaN (not computed); ``intermediate_spacing``: evaluate every pass but

@@ -95,11 +95,11 @@ fn regen_sudden_stop_reverses_and_ends_standing_behind() {
     // ZMP: RMS over the regenerated part within 3 mm; the largest error sits in the
     // samples right after the connection (see the design notes: the filter cannot act on
     // the waist before the connection, and the swing's new motion starts there).
-    // The README's figure (2.6 mm after 5 passes) must stay true to its printed digit: below
-    // 2.65 mm. A larger error means the README (and docs/method.md) must change with it.
+    // The README's figure (2.7 mm after 5 passes) must stay true to its printed digit: below
+    // 2.75 mm. A larger error means the README (and docs/method.md) must change with it.
     let last = regen.passes.last().expect("passes");
     assert!(last.rms_error < 3e-3, "{last:?}");
-    assert!(last.max_error < 2.65e-3, "{last:?}");
+    assert!(last.max_error < 2.75e-3, "{last:?}");
     assert!(regen.passes[1].rms_error > 10.0 * last.rms_error);
 }
 
@@ -135,10 +135,10 @@ fn regen_step_change_reaches_the_new_length_and_adapts_laterally() {
     // Then it walks on and ends standing.
     assert!(regen.footsteps().len() == base.footsteps().len());
     assert_ends_standing(&regen);
-    // The README's figure (2.8 mm after 5 passes), true to its printed digit: below 2.85 mm.
+    // The README's figure (2.9 mm after 5 passes), true to its printed digit: below 2.95 mm.
     let last = regen.passes.last().expect("passes");
     assert!(last.rms_error < 3e-3, "{last:?}");
-    assert!(last.max_error < 2.85e-3, "{last:?}");
+    assert!(last.max_error < 2.95e-3, "{last:?}");
 }
 
 #[test]

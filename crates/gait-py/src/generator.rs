@@ -199,12 +199,12 @@ impl Generator {
         zmp_filter_window = None, rest_time = None, preview_horizon = None, qe = None,
         qx = None, r = None, tolerance = None, max_passes = None, max_duration = None,
         max_steps = None, strict = None, join_fix = None, evaluate_unfiltered = None,
-        intermediate_spacing = None,
+        intermediate_spacing = None, correction_r = None,
     ),
     text_signature = "(robot, *, dt=0.01, swing_height=0.05, double_support=0.1, \
         zmp_filter_window=0.1, rest_time=1.6, preview_horizon=1.6, qe=1.0, qx=0.0, r=1e-06, \
         tolerance=0.001, max_passes=10, max_duration=40.0, max_steps=64, strict=False, join_fix=True, \
-        evaluate_unfiltered=True, intermediate_spacing=0.0)")]
+        evaluate_unfiltered=True, intermediate_spacing=0.0, correction_r=1e-08)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -226,6 +226,7 @@ impl Generator {
         join_fix: Option<&Bound<'_, PyAny>>,
         evaluate_unfiltered: Option<&Bound<'_, PyAny>>,
         intermediate_spacing: Option<&Bound<'_, PyAny>>,
+        correction_r: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         const C: &str = "Generator";
         let robot = robot.cast::<Robot>().map_err(|_| {
@@ -253,6 +254,7 @@ impl Generator {
                 qe: real_or(C, "qe", qe, "weight", f.qe)?,
                 qx: real_or(C, "qx", qx, "weight", f.qx)?,
                 r: real_or(C, "r", r, "weight", f.r)?,
+                correction_r: real_or(C, "correction_r", correction_r, "weight", f.correction_r)?,
                 tolerance: real_or(C, "tolerance", tolerance, "m", f.tolerance)?,
                 max_passes: count_or(C, "max_passes", max_passes, f.max_passes)?,
                 preview_sum: f.preview_sum,
@@ -414,6 +416,7 @@ impl Generator {
         d.set_item("join_fix", c.filter.join_fix)?;
         d.set_item("evaluate_unfiltered", c.filter.evaluate_unfiltered)?;
         d.set_item("intermediate_spacing", c.filter.intermediate_spacing)?;
+        d.set_item("correction_r", c.filter.correction_r)?;
         Ok(d)
     }
 

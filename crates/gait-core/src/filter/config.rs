@@ -13,8 +13,15 @@ pub struct FilterConfig {
     /// Weight of the squared state increments, times the identity, finite and `>= 0`.
     /// Default 0.
     pub qx: f64,
-    /// Weight of the squared jerk increment, finite and `> 0`. Default 1e-6.
+    /// Weight of the squared jerk increment of pass 1, finite and `> 0`. Default 1e-6.
     pub r: f64,
+    /// Weight of the squared jerk increment of the correction passes (eq. 14), finite and
+    /// `> 0`. Default 1e-8. A correction's fixed point (the multibody ZMP on the reference)
+    /// does not depend on it, only how much of the residual one pass removes: most of what
+    /// pass 2 leaves is the swing leg's ZMP at lift-off and touchdown, a few samples wide,
+    /// which a servo weighing the jerk as pass 1 does tracks to a tenth per pass
+    /// (docs/method.md, "Correction weight").
+    pub correction_r: f64,
     /// Preview horizon (s). Default 1.6.
     pub horizon: f64,
     /// Largest multibody ZMP error (m) at which the passes stop. Default 1e-3.
@@ -26,10 +33,12 @@ pub struct FilterConfig {
     /// How the preview sum is evaluated. Default [`PreviewSum::WindowedRecursive`] (Kajita's
     /// window of `horizon`, at a cost independent of the horizon).
     pub preview_sum: PreviewSum,
-    /// Whether correction passes of a regenerated pattern get the least-squares fix of their
-    /// first samples after the join ([`crate::regen::join`]). Default true. Without it a
-    /// regeneration with the old command reproduces the old pattern to round-off; with it,
-    /// the join's ZMP transient is several times smaller (docs/method.md).
+    /// Whether correction passes get the least-squares fix of their first samples
+    /// ([`crate::regen::join`]): after a regenerated pattern's join and after the start of a
+    /// walk from rest. Default true. Without it a regeneration with the old command
+    /// reproduces the old pattern to round-off; with it, the join's ZMP transient is several
+    /// times smaller, and the start's spike at sample 1 is spread over the fix's window
+    /// (docs/method.md).
     pub join_fix: bool,
     /// Whether pass 0 (the unfiltered pattern: the waist on the LIPM CoM) is evaluated on the
     /// multibody model. Default true: its error is reported (`passes[0]`) and its ZMP gives
@@ -61,6 +70,7 @@ impl Default for FilterConfig {
             qe: 1.0,
             qx: 0.0,
             r: 1e-6,
+            correction_r: 1e-8,
             horizon: 1.6,
             tolerance: 1e-3,
             max_passes: 10,
@@ -117,11 +127,37 @@ impl FilterConfig {
                 "a finite weight > 0 of the jerk increment (default 1e-6)",
             ));
         }
+        if !(self.correction_r.is_finite() && self.correction_r > 0.0) {
+            return Err(bad(
+                "correction_r",
+                self.correction_r,
+                "a finite weight > 0 of the correction passes' jerk increment (default 1e-8)",
+            ));
+        }
         if !(self.qx.is_finite() && self.qx >= 0.0) {
             return Err(bad(
                 "qx",
                 self.qx,
                 "a finite weight >= 0 of the state increments (default 0)",
+            ));
+        }
+        // The correction passes' Riccati equation sees the weights through these ratios
+        // (pass 1's are checked by its preview gains, naming `r`).
+        let (low, high) = PreviewConfig::WEIGHT_RATIO;
+        let ratio = self.qe / self.correction_r;
+        if !(low..=high).contains(&ratio) {
+            return Err(bad(
+                "qe / correction_r",
+                ratio,
+                "between 1e-12 and 1e12 (the weights' range over which the Riccati solver is tested)",
+            ));
+        }
+        let ratio = self.qx / self.correction_r;
+        if ratio > high {
+            return Err(bad(
+                "qx / correction_r",
+                ratio,
+                "at most 1e12 (the weights' range over which the Riccati solver is tested)",
             ));
         }
         if !(self.intermediate_spacing.is_finite()
@@ -150,7 +186,8 @@ impl FilterConfig {
     }
 
     /// The preview controller's parameters of pass 1 for sampling period `dt` (s) and LIPM
-    /// height `com_height` (m).
+    /// height `com_height` (m); the correction passes use them with
+    /// [`FilterConfig::correction_r`] and the response model's height.
     pub fn preview(&self, dt: f64, com_height: f64) -> PreviewConfig {
         PreviewConfig {
             dt,

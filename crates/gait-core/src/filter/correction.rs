@@ -36,6 +36,12 @@ impl DynamicsFilter {
         let continued = start.corrections.get(pass - 2);
         let (gain_x, gain_y) = match continued {
             Some(c) => (c.gain[0], c.gain[1]),
+            // A pass the old pattern did not run: its gains fixed up front, as a streamed
+            // run, which may run it (regen::join::CONTINUED_PASSES), must.
+            None if !start.from_rest => {
+                let [gx, gy] = start.added_pass_gain(self.response.gain);
+                (gx, gy)
+            }
             // Pass 0 not evaluated: no measured response for pass 2.
             None if pass == 2 && !self.config.evaluate_unfiltered => {
                 (self.response.gain[0], self.response.gain[1])
@@ -82,9 +88,13 @@ impl DynamicsFilter {
             sum,
             &mut sc.correction_y[..n],
         )?;
-        if !start.from_rest && self.config.join_fix {
-            // Joined to an old pattern: the preview servo answers a disturbance that starts
-            // at the join too smoothly (it weighs the whole horizon); fix its first samples.
+        if self.config.join_fix {
+            // The correction starts from a fixed state: the old pattern's at a join, rest at
+            // the start of a walk. Joined, the servo answers a disturbance that starts at the
+            // join too smoothly (it weighs the whole horizon); from rest, it jumps onto the
+            // path the preview asks for in one sample (the first step, a horizon ahead, needs
+            // a motion already under way), a spike in the ZMP at sample 1 that grows pass by
+            // pass (docs/method.md, "Correction weight"). Both are fixed on the first samples.
             let [jx, jy] = &mut ws.join;
             self.join_fix[0].apply(jx, &sc.reference_x[..n], &mut sc.correction_x[..n]);
             self.join_fix[1].apply(jy, &sc.reference_y[..n], &mut sc.correction_y[..n]);

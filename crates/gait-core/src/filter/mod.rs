@@ -23,9 +23,11 @@
 //! The passes stop at the first whose largest error is below [`FilterConfig::tolerance`],
 //! after [`FilterConfig::max_passes`], or when two passes in a row were not better than the
 //! best. Every pass's largest and RMS error are kept, and the pattern is the **best** exact
-//! pass ([`FilterOutput::returned`]; pass 0 among them for a walk from rest, and for a
+//! pass (one that meets the tolerance before one that does not, then the smallest largest
+//! error; [`FilterOutput::returned`]; pass 0 among them for a walk from rest, and for a
 //! continued run only the passes that continue every correction of the old pattern, which
-//! the join's continuity needs), never a worse one: when the last pass is not the best, the best pass's waist is evaluated once more for
+//! the join's continuity needs, from [`crate::regen::CONTINUED_PASSES`] on with the join
+//! fix), never a worse one: when the last pass is not the best, the best pass's waist is evaluated once more for
 //! the whole-body states. A correction pass whose sample fails (an unreachable leg pose, no
 //! ZMP) ends the passes with infinite errors and the best earlier pass is returned.
 //!
@@ -298,6 +300,7 @@ impl DynamicsFilter {
         let axis_gains = |axis: usize| {
             PreviewGains::new(&PreviewConfig {
                 com_height: response.height[axis],
+                r: config.correction_r,
                 ..preview
             })
         };
@@ -417,8 +420,9 @@ impl DynamicsFilter {
         out.len = n;
         out.passes.clear();
         out.correction_gains.clear();
-        // A continued start must keep the corrections it continues (module docs).
-        let min_passes = (start.corrections.len() + 1).min(self.config.max_passes);
+        // A continued start must keep the corrections it continues, and with the join fix
+        // runs at least CONTINUED_PASSES (module docs).
+        let min_passes = start.min_passes(self.config.max_passes, self.config.join_fix);
         out.converged = false;
 
         let dense = dense_after_join(&start, self.gains.config().dt, n);
@@ -445,7 +449,7 @@ impl DynamicsFilter {
         // returned unfiltered), a continued run's must keep the corrections it continues.
         let mut best = Best::default();
         if start.from_rest {
-            best.offer(0, stats, out, &mut ws.scratch);
+            best.offer(0, stats, self.config.tolerance, out, &mut ws.scratch);
         }
 
         // Pass 1 (eq. 13): the multibody ZMP error of the current sample in the integral.
@@ -458,7 +462,7 @@ impl DynamicsFilter {
         }
         let exact = self.stride == 1 || self.config.max_passes == 1;
         if exact && min_passes <= 1 {
-            best.offer(1, stats, out, &mut ws.scratch);
+            best.offer(1, stats, self.config.tolerance, out, &mut ws.scratch);
         }
 
         // Passes >= 2 (eq. 14): a cart-table correction of the previous pass's error. With a
@@ -476,7 +480,7 @@ impl DynamicsFilter {
                 out.zmp_passes[base..base + n].fill([f64::NAN; 2]);
             }
             if pass >= min_passes && !self.thinned(pass) {
-                best.offer(pass, stats, out, &mut ws.scratch);
+                best.offer(pass, stats, self.config.tolerance, out, &mut ws.scratch);
             }
             if !stats.max_error.is_finite() {
                 break;

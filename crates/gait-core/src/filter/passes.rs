@@ -67,6 +67,8 @@ pub(super) struct Best {
     pub(super) pass: Option<usize>,
     /// Its largest error (m).
     max_error: f64,
+    /// Whether it met the tolerance ([`PassStats::meets`]).
+    meets: bool,
     /// Its statistics.
     pub(super) stats: PassStats,
     /// Passes offered since the best one that were not better.
@@ -80,19 +82,27 @@ impl Best {
     const PATIENCE: usize = 2;
 
     /// Offers exact pass `pass` with `stats`: kept (its waist copied into the scratch) when
-    /// its largest error is below the best's.
+    /// it is better than the best: it meets `tolerance` (m, [`PassStats::meets`]) and the
+    /// best does not, or both or neither do and its largest error is below the best's. (A
+    /// regenerated pattern's largest error is mostly its join window's, so a pass with a
+    /// smaller one may still miss the tolerance outside it.)
     pub(super) fn offer(
         &mut self,
         pass: usize,
         stats: PassStats,
+        tolerance: f64,
         out: &FilterOutput,
         sc: &mut Scratch,
     ) {
-        let better = self.pass.is_none() || stats.max_error < self.max_error;
+        let meets = stats.meets(tolerance);
+        let better = self.pass.is_none()
+            || (meets && !self.meets)
+            || (meets == self.meets && stats.max_error < self.max_error);
         if better && stats.max_error.is_finite() {
             *self = Best {
                 pass: Some(pass),
                 max_error: stats.max_error,
+                meets,
                 stats,
                 not_better: 0,
             };

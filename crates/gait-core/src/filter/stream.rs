@@ -8,13 +8,14 @@
 //! per-sample steps as [`DynamicsFilter::run_into`] (`pass1_step`, `correction_step`); the
 //! correction servo sums its preview window per sample (Kajita's window, as
 //! [`PreviewSum::Windowed`]) instead of by the backward recursion over the whole pass, which
-//! is equal to round-off. A streamed run runs the passes it continues and no more: the old
-//! pattern's number of passes (at most `max_passes`), where [`DynamicsFilter::run_into`]
-//! would add passes while the tolerance is missed.
+//! is equal to round-off. A streamed run runs a fixed number of passes, the fewest a
+//! continued [`DynamicsFilter::run_into`] runs (the old pattern's, with the join fix at least
+//! [`crate::regen::join::CONTINUED_PASSES`], at most `max_passes`), where that one would add
+//! passes while the tolerance is missed.
 
 use super::{
-    lipm_cart, CartState, DynamicsFilter, Evaluations, FilterError, FilterInput, FilterOutput,
-    FilterStart, FilterWorkspace, Pass1, PassStats, PreviewState, PreviewSum, Run,
+    lipm_cart, CartState, CorrectionStart, DynamicsFilter, Evaluations, FilterError, FilterInput,
+    FilterOutput, FilterStart, FilterWorkspace, Pass1, PassStats, PreviewState, PreviewSum, Run,
 };
 use crate::multibody::{Model, WholeBody, WholeBodyData};
 use crate::preview::{windowed_preview, PreviewGains};
@@ -132,7 +133,7 @@ impl DynamicsFilter {
                 "Windowed or WindowedRecursive for a streamed run (it sums Kajita's window)",
             ));
         }
-        let passes = (start.corrections.len() + 1).min(self.config.max_passes);
+        let passes = start.min_passes(self.config.max_passes, self.config.join_fix);
         if passes == 1 && self.stride > 1 {
             return Err(refused(
                 "intermediate_spacing",
@@ -148,7 +149,17 @@ impl DynamicsFilter {
         let dense = dense_after_join(&start, self.gains.config().dt, n);
         let st = &mut ws.stream;
         st.servos.clear();
-        for c in &start.corrections[..passes - 1] {
+        for p in 2..=passes {
+            // A pass the old pattern did not run starts at zero with fixed gains, as in
+            // DynamicsFilter::run_into.
+            let c = start
+                .corrections
+                .get(p - 2)
+                .copied()
+                .unwrap_or(CorrectionStart {
+                    gain: start.added_pass_gain(self.response.gain),
+                    ..CorrectionStart::default()
+                });
             st.servos.push(Servo {
                 x: c.x,
                 y: c.y,

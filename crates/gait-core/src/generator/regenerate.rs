@@ -189,8 +189,9 @@ impl Generator {
     /// preview window, `W` the join fix's; `W + 2N` with three passes), so the call returns
     /// well before a whole regeneration would, and each later sample costs one evaluation
     /// per pass. The finished pattern is
-    /// [`Generator::regenerate_into`]'s to round-off, with the passes the old pattern had
-    /// (no more are added if the tolerance is missed). Until it is finished, only the
+    /// [`Generator::regenerate_into`]'s to round-off, with the passes the old pattern had, at
+    /// least five with the join fix ([`crate::regen::CONTINUED_PASSES`], at most
+    /// `max_passes`; no more are added if the tolerance is missed). Until it is finished, only the
     /// arrays [`Pattern::ready`] names are whole; any other call with this workspace that
     /// generates abandons it. Allocation-free as [`Generator::regenerate_into`].
     ///

@@ -108,6 +108,41 @@ impl FilterStates {
     }
 }
 
+/// Fewest filter passes a regeneration runs with the join fix
+/// ([`crate::filter::FilterConfig::join_fix`]), at most
+/// [`crate::filter::FilterConfig::max_passes`], when its old pattern had fewer: a streamed
+/// regeneration cannot add a pass once its first samples are final, and the new swing's
+/// disturbance after a join needs five (the paper's step change: 5.99, 1.18, 0.75 mm outside
+/// its join window after passes 3, 4 and 5, docs/method.md), more than a walk from rest that
+/// converges by pass 3. Without the join fix a regeneration continues the old pattern's
+/// passes only (with the old command it reproduces the old pattern).
+pub const CONTINUED_PASSES: usize = 5;
+
+impl FilterStart<'_> {
+    /// The passes a run from this start runs at least, and the first it may return, with at
+    /// most `max_passes`: 1 from rest; for a continued start every pass it continues and,
+    /// with the join fix (`join_fix`), at least [`CONTINUED_PASSES`]. A streamed run runs
+    /// exactly these.
+    pub(crate) fn min_passes(&self, max_passes: usize, join_fix: bool) -> usize {
+        let continued = self.corrections.len() + 1;
+        let least = if self.from_rest {
+            1
+        } else if join_fix {
+            continued.max(CONTINUED_PASSES)
+        } else {
+            continued
+        };
+        least.min(max_passes)
+    }
+
+    /// The response gains `[x, y]` of a continued start's correction pass `pass >= 2` that
+    /// the old pattern did not run: the old pattern's last correction gains, else
+    /// `response`. Fixed before the pass runs (a streamed run cannot measure them first).
+    pub(crate) fn added_pass_gain(&self, response: [f64; 2]) -> [f64; 2] {
+        self.corrections.last().map_or(response, |c| c.gain)
+    }
+}
+
 /// Samples after a join that [`JoinFix`] adjusts: the preview horizon, at most
 /// [`JOIN_WINDOW_MAX`]. The remaining error falls with the window up to about the horizon
 /// (docs/method.md, "The join").
@@ -134,12 +169,15 @@ pub(crate) fn dense_after_join(start: &FilterStart<'_>, dt: f64, n: usize) -> us
     }
 }
 
-/// A least-squares fix of a correction pass's first samples after a join to an old pattern.
+/// A least-squares fix of a correction pass's first samples after a join to an old pattern
+/// or after the start of a walk from rest.
 ///
 /// A regeneration fixes the waist's state at the join, and the new swing disturbs the
 /// multibody ZMP right from there. The preview servo weighs its whole horizon and answers such
 /// a short, early disturbance too smoothly, leaving errors of tens of mm in the first samples;
-/// iterating does not remove them. This adds jerks `u(0..W)` from a zero state that minimise
+/// iterating does not remove them. From rest the servo errs the other way: it leaves the
+/// state of rest for the path its preview asks for within one sample, a ZMP spike at
+/// sample 1. This adds jerks `u(0..W)` from a zero state that minimise
 /// the servo's residual `target - C x` over samples `1..=W` of the cart-table model, with the
 /// state brought back to zero at sample `W` (so nothing changes after it) and a small weight on
 /// the jerks. Its matrix `(H^T H + λ I)^{-1} H^T` depends on the model only, so it is formed

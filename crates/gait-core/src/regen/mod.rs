@@ -53,7 +53,7 @@ pub mod join;
 pub mod restart;
 pub mod swing;
 
-pub use join::{CorrectionStart, FilterStart, FilterStates};
+pub use join::{CorrectionStart, FilterStart, FilterStates, CONTINUED_PASSES};
 pub use swing::SwingPolynomial;
 
 use crate::stage1::{PlanError, Side};
