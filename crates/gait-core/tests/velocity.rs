@@ -82,3 +82,61 @@ fn random_velocities_from_standing_all_yield_patterns() {
     assert!(failed.is_empty());
     assert!(worst < 2e-3, "{worst}");
 }
+
+/// A velocity command that reverses the walk plans a turn-around step (the CoM comes to rest
+/// short of the foot and returns). In the swing of that step a new velocity command is
+/// refused at once with `RegenError::RestInProgress` (the step in progress is kept as
+/// planned, and from rest the pendulum cannot be planned again: it used to be planned with an
+/// apex velocity of round-off, a single support of about 19 s, and refused only after the
+/// whole stage 1); after its touchdown the command connects.
+#[test]
+fn a_turn_around_step_in_progress_is_refused_at_once() {
+    use gait_core::regen::{Connection, RegenError};
+    use gait_core::stage1::Phase;
+    use gait_core::Error;
+    let g = generator(GeneratorConfig::default());
+    let forward = g
+        .generate(&Command::Velocity(
+            VelocityCommand::new(0.1, 0.0),
+            Side::Left,
+        ))
+        .expect("forward");
+    let cp = g
+        .connection_point(&forward, Connection::At(3.0))
+        .expect("a swing at 3 s");
+    let back = Command::Velocity(VelocityCommand::new(-0.1, 0.0), Side::Left);
+    let reversed = g
+        .regenerate(&forward, Connection::At(cp.time), &back)
+        .expect("the reversal");
+    // The first turn-around step after the connection: the footstep nearest the CoM's
+    // turning point (where its velocity along x changes sign).
+    let k0 = cp.sample;
+    let com = &reversed.com;
+    let turn = (k0 + 1..reversed.len())
+        .find(|&k| com[k].x < com[k - 1].x)
+        .expect("the CoM comes back");
+    let t_turn = reversed.t()[turn];
+    let (mut refused, mut connected) = (0, false);
+    for k in (k0 + 1..reversed.len()).step_by(5) {
+        let t = reversed.t()[k];
+        if reversed.phase()[k] == Phase::DoubleSupport || t < t_turn - 1.5 || t > t_turn + 1.5 {
+            continue;
+        }
+        match g.regenerate(&reversed, Connection::At(t), &back) {
+            Err(Error::Regen(RegenError::RestInProgress { time })) => {
+                assert!((time - t).abs() < 1e-9);
+                refused += 1;
+            }
+            Ok(_) => connected = true,
+            Err(_) => {}
+        }
+    }
+    assert!(
+        refused > 0,
+        "no connection in the turn-around swing was refused as such"
+    );
+    assert!(
+        connected,
+        "no connection around the turn-around admitted the command"
+    );
+}

@@ -35,6 +35,12 @@ fn step_in_progress(
     ((speed, apex.map(|v| (length, v))), turn)
 }
 
+/// Below this apex velocity (m/s) the step in progress brings the CoM to rest over its foot
+/// (a turn-around step, the capture step): a velocity or goal command, which keeps the step
+/// in progress as planned, cannot plan it again from the connection state (the pendulum would
+/// take unboundedly long to leave the apex).
+const REST_APEX_VELOCITY: f64 = 1e-9;
+
 /// The pivot segment running at `t` (the last one starting at or before it).
 fn pivot_at(segments: &[PivotSegment], t: f64) -> Option<PivotSegment> {
     segments.iter().take_while(|s| s.start <= t).last().copied()
@@ -364,6 +370,13 @@ impl Generator {
             other => other,
         };
         let (start, turn) = step_in_progress(self.planner.lipm(), p, &cp);
+        if let (Command::Velocity(..) | Command::Goal(..), (_, Some((_, apex)))) =
+            (new_command, start)
+        {
+            if apex.abs() < REST_APEX_VELOCITY {
+                return Err(RegenError::RestInProgress { time: cp.time }.into());
+            }
+        }
         let support = &state.support;
         ws.goal_origin = Some(([support.position.x, support.position.y, support.yaw], turn));
         let steps = self.expand(ws, new_command, (start, cp.step))?;

@@ -110,6 +110,18 @@ pub enum RegenError {
         /// The time asked for (s).
         time: f64,
     },
+    /// A velocity or goal command while the step in progress brings the CoM to rest over the
+    /// foot in the air (a turn-around step, the capture step of a stop): the command keeps
+    /// the step in progress as planned, and from rest it goes on after this swing.
+    #[error(
+        "the connection at {time} s falls in the swing of a step whose CoM comes to rest over \
+         the foot (a turn-around or a stop): a velocity or goal command connects after its \
+         touchdown"
+    )]
+    RestInProgress {
+        /// The connection sample's time (s).
+        time: f64,
+    },
     /// The connection lies in the part of a streamed pattern not yet final
     /// ([`crate::generator::Pattern::ready`]): advance the stream past it first.
     #[error(
