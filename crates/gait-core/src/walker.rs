@@ -219,8 +219,10 @@ impl Walker {
     /// A failure of the streamed regeneration, or of the re-plan when no connection admits it.
     pub fn advance(&mut self, n: usize) -> Result<Samples<'_>, Error> {
         if let Some(v) = self.velocity {
+            // A single support after the one last planned from (a connection may lie a step
+            // after the cursor: until the cursor gets there, nothing is new).
             let step = self.step_at(self.cursor);
-            if step.is_some() && step != self.planned_step {
+            if step.is_some_and(|s| self.planned_step.is_none_or(|p| s > p)) {
                 self.regenerate_velocity(v)?;
             }
         }
@@ -292,9 +294,11 @@ impl Walker {
         let g = Arc::clone(&self.generator);
         let asked = self.cursor.min(self.current.len().saturating_sub(1));
         let mut last = None;
+        // Samples before this one are of a swing already refused as a whole.
+        let mut next_swing = asked;
         for k in asked..self.current.len() {
             let phase = self.current.phase()[k];
-            if phase == Phase::DoubleSupport {
+            if phase == Phase::DoubleSupport || k < next_swing {
                 continue;
             }
             if self.streaming && self.current.ready <= k {
@@ -351,6 +355,11 @@ impl Walker {
                 Err(e @ (Error::Regen(_) | Error::Plan(_) | Error::Filter(_))) => {
                     if let Error::Regen(RegenError::OtherGenerator { .. }) = e {
                         return Ok(Err(e));
+                    }
+                    if let Error::Regen(RegenError::RestInProgress { .. }) = e {
+                        // Every sample of this swing has the same step in progress.
+                        let phases = &self.current.phase()[k..];
+                        next_swing = k + phases.iter().take_while(|&&p| p == phase).count();
                     }
                     last = Some(e);
                 }
