@@ -5,8 +5,10 @@
 //! [`Walker::set_command`] regenerates from the earliest admissible connection at or after
 //! the cursor: a sample in a single support whose swing the new command can still redirect
 //! ([`crate::regen`]); where the regeneration is refused there (the swing too short or too
-//! fast for the new landing, the state not plannable), the next sample is tried, and the
-//! later connection is reported as an [`Adjustment`]. The regeneration is streamed
+//! fast for the new landing, the state not plannable), the next sample is tried (the next
+//! single support when the step in progress brings the CoM to rest, a turn-around or a stop:
+//! [`RegenError::RestInProgress`] holds for its whole swing), and the later connection is
+//! reported as an [`Adjustment`]. The regeneration is streamed
 //! ([`Generator::regenerate_start`]): the call returns once the first new sample is final,
 //! and [`Walker::advance`] makes the samples it hands out final as it goes. A command may
 //! come while a stream is under way: the new regeneration joins the streamed pattern at a
@@ -15,8 +17,8 @@
 //! computed.
 //!
 //! A velocity command is walked with a receding horizon: it plans
-//! [`VelocityCommand::steps`] steps and a stop, and the walker plans it again from each new
-//! single support, so that the stop at the horizon's end is never reached while the command
+//! [`VelocityCommand::steps`] steps and a stop, and the walker plans it again once the
+//! cursor enters a single support after the one it was last planned from, so that the stop at the horizon's end is never reached while the command
 //! holds. [`Walker::stop`] asks for the quickest stop the state admits (at worst, the stop
 //! the executed pattern already ends with). A command no connection admits is refused with
 //! the last connection's reason, and the walk goes on with the command it had.
