@@ -202,3 +202,26 @@ pub fn error(name: &str, message: impl Into<String>) -> PyErr {
 pub fn parameter_error(message: impl Into<String>) -> PyErr {
     Python::attach(|py| raise(py, "ParameterError", message.into()))
 }
+
+/// A velocity or goal command's refused field as `gait.ParameterError`, prefixed with the
+/// class `command` (its keyword, value and admissible range).
+pub fn command_parameter_error(command: &str, e: gait_core::command::CommandError) -> PyErr {
+    use gait_core::command::CommandError;
+    match e {
+        CommandError::Velocity {
+            name,
+            value,
+            range,
+            note,
+        }
+        | CommandError::Goal {
+            name,
+            value,
+            range,
+            note,
+        } => parameter_error(format!(
+            "{command}: {name} = {value} is invalid: expected {range}{note}"
+        )),
+        other => parameter_error(format!("{command}: {other}")),
+    }
+}

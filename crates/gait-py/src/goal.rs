@@ -1,10 +1,10 @@
 //! `gait.GoalCommand`: a frozen wrapper of the core's goal command.
 
-use gait_core::command::{Command, CommandError, GoalCommand as CoreGoal, Side};
+use gait_core::command::{Command, GoalCommand as CoreGoal, Side};
 use pyo3::prelude::*;
 
 use crate::convert::{real_or, side_name, side_or};
-use crate::errors::parameter_error;
+use crate::errors::command_parameter_error;
 
 /// A world pose to stop at (`gait_core::command::goal`).
 #[pyclass(frozen, eq, module = "gait", name = "GoalCommand")]
@@ -50,17 +50,9 @@ impl GoalCommand {
         )
         .with_step_time(real_or(C, "step_time", step_time, "s", d.step_time)?)
         .with_max_speed(max_speed);
-        inner.validate().map_err(|e| match e {
-            CommandError::Goal {
-                name,
-                value,
-                range,
-                note,
-            } => parameter_error(format!(
-                "{C}: {name} = {value} is invalid: expected {range}{note}"
-            )),
-            other => parameter_error(format!("{C}: {other}")),
-        })?;
+        inner
+            .validate()
+            .map_err(|e| command_parameter_error(C, e))?;
         Ok(Self {
             inner,
             first_swing: side_or(C, "first_swing", first_swing, Side::Left)?,

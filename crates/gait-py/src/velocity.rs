@@ -1,10 +1,10 @@
 //! `gait.VelocityCommand`: a frozen wrapper of the core's velocity command.
 
-use gait_core::command::{Command, CommandError, Side, VelocityCommand as CoreVelocity};
+use gait_core::command::{Command, Side, VelocityCommand as CoreVelocity};
 use pyo3::prelude::*;
 
 use crate::convert::{count_or, real_or, side_name, side_or};
-use crate::errors::parameter_error;
+use crate::errors::command_parameter_error;
 
 /// A walking velocity in the robot's heading frame (`gait_core::command::velocity`).
 #[pyclass(frozen, eq, module = "gait", name = "VelocityCommand")]
@@ -46,17 +46,9 @@ impl VelocityCommand {
         .with_step_time(real_or(C, "step_time", step_time, "s", d.step_time)?)
         .with_steps(count_or(C, "steps", steps, d.steps)?);
         inner.vy = real_or(C, "vy", vy, "m/s", d.vy)?;
-        inner.validate().map_err(|e| match e {
-            CommandError::Velocity {
-                name,
-                value,
-                range,
-                note,
-            } => parameter_error(format!(
-                "{C}: {name} = {value} is invalid: expected {range}{note}"
-            )),
-            other => parameter_error(format!("{C}: {other}")),
-        })?;
+        inner
+            .validate()
+            .map_err(|e| command_parameter_error(C, e))?;
         Ok(Self {
             inner,
             first_swing: side_or(C, "first_swing", first_swing, Side::Left)?,
