@@ -7,12 +7,14 @@ MuJoCo.
   ZMP recomputed from their ``q, v, a`` is the pattern's multibody ZMP (1e-6 m) and follows
   the reference (the bound and the figure are printed; the filter's 1 mm tolerance is issue
   16's).
-* ``gait.sim``'s ideal playback of the session in MuJoCo does not fall and its CoP follows
-  the reference within 1 mm RMS away from contact changes.
+* ``gait.sim``'s ideal playback of the session in MuJoCo, and of 20 shorter seeded random
+  sessions, does not fall and its CoP follows the reference within 1 mm RMS away from
+  contact changes.
 * Bad values are ``gait.ParameterError`` naming the keyword, the value and the range.
 """
 from __future__ import annotations
 
+import multiprocessing
 import random
 import tomllib
 from pathlib import Path
@@ -101,6 +103,55 @@ def test_ideal_playback_of_the_session_in_mujoco(session) -> None:
           f"RMS away from contact changes; fell: {res.fell}")
     assert not res.fell
     assert away["rms"] < 1e-3, res.summary()
+
+
+def _random_sequence(generator: gait.Generator, seed: int) -> gait.Pattern:
+    """A short joystick session: a random start, a new random velocity command every 1 to 3
+    s over 5 s (forward and backward, turning either way), then the quickest stop."""
+    rng = random.Random(seed)
+    walker = gait.Walker(generator, gait.VelocityCommand(vx=rng.uniform(0.05, 0.15)))
+    t, change = 0.0, rng.uniform(1.0, 3.0)
+    while t < 5.0:
+        if t >= change:
+            walker.set_command(
+                gait.VelocityCommand(vx=rng.uniform(-0.12, 0.18), yaw_rate=rng.uniform(-0.3, 0.3))
+            )
+            change += rng.uniform(1.0, 3.0)
+        walker.advance(10)
+        t += 10 * generator.dt
+    walker.stop()
+    while not walker.finished:
+        walker.advance(100)
+    return walker.pattern()
+
+
+def _play_random_sequence(seed: int) -> tuple[bool, float]:
+    """Generates and plays back one random sequence: (fell, CoP RMS error away from contact
+    changes, m)."""
+    from gait import sim
+
+    with (ROOT / "models" / "gaitbot.toml").open("rb") as f:
+        desc = tomllib.load(f)
+    generator = gait.Generator(gait.Robot.load("gaitbot"), max_duration=60.0)
+    res = sim.simulate(_random_sequence(generator, seed), urdf_path=URDF, description=desc, mode="ideal")
+    return bool(res.fell), float(res.errors["reference"]["away"]["rms"])
+
+
+def test_ideal_playback_of_twenty_random_sequences_in_mujoco() -> None:
+    """Issue 15: ``gait.sim``'s ideal playback of 20 seeded random velocity sequences through
+    the walker, each regenerated at every command change and at every single support: none
+    falls, and the measured CoP follows the reference ZMP within 1 mm RMS away from contact
+    changes (the physics of the patterns as a whole, joins included; the single session above
+    measures 0.5 mm, the regular walk 0.27 mm). Two processes share the 20 playbacks."""
+    pytest.importorskip("mujoco")
+    seeds = [2026121800 + k for k in range(20)]
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        results = pool.map(_play_random_sequence, seeds)
+    rms = [r for _, r in results]
+    failures = [(seed, fell, r) for seed, (fell, r) in zip(seeds, results) if fell or not r < 1e-3]
+    print(f"20 random velocity sequences: MuJoCo ideal CoP vs reference away from contact "
+          f"changes, RMS median {1e3 * np.median(rms):.3f} mm, worst {1e3 * max(rms):.3f} mm")
+    assert not failures, failures
 
 
 def test_velocity_commands_report_their_adjustments() -> None:
