@@ -10,11 +10,12 @@
 //! [`RegenError::RestInProgress`] holds for its whole swing), and the later connection is
 //! reported as an [`Adjustment`]. The regeneration is streamed
 //! ([`Generator::regenerate_start`]): the call returns once the first new sample is final,
-//! and [`Walker::advance`] makes the samples it hands out final as it goes. A command may
-//! come while a stream is under way: the new regeneration joins the streamed pattern at a
-//! sample already final (the stream is advanced to it, not finished; a streamed pattern is
-//! whole before [`Pattern::ready`]), and what the old stream had not yet computed is never
-//! computed.
+//! before the walk so far is copied into the new pattern ([`Pattern::history_pending`]), and
+//! [`Walker::advance`] copies it, then makes the samples it hands out final as it goes. A
+//! command may come while a stream is under way: the new regeneration joins the streamed
+//! pattern at a sample already final (the stream is advanced to it, not finished; a streamed
+//! pattern whose history is copied is whole before [`Pattern::ready`]), and what the old
+//! stream had not yet computed is never computed.
 //!
 //! A velocity command is walked with a receding horizon: it plans
 //! [`VelocityCommand::steps`] steps and a stop, and the walker plans it again once the
@@ -138,9 +139,31 @@ impl Walker {
     }
 
     /// The pattern being executed (its samples before [`Walker::cursor`] handed out; those
-    /// up to [`Pattern::ready`] final).
+    /// up to [`Pattern::ready`] final, those before the last connection only once the
+    /// regeneration's history is copied: [`Pattern::history_pending`], [`Walker::settle`]).
     pub fn pattern(&self) -> &Pattern {
         &self.current
+    }
+
+    /// Copies the walk so far into the pattern being executed where a command change left
+    /// it to the next call ([`Pattern::history_pending`]), so that every sample of
+    /// [`Walker::pattern`] before [`Pattern::ready`] is final. [`Walker::advance`] and the
+    /// command changes do it first.
+    ///
+    /// # Errors
+    /// A failure of the streamed regeneration under way.
+    pub fn settle(&mut self) -> Result<(), Error> {
+        if self.current.history_pending {
+            let ready = self.current.ready;
+            self.generator.regenerate_until(
+                &mut self.ws,
+                &self.previous,
+                &mut self.current,
+                ready,
+            )?;
+            self.streaming = self.current.ready < self.current.len();
+        }
+        Ok(())
     }
 
     /// The next sample [`Walker::advance`] hands out.
@@ -200,6 +223,7 @@ impl Walker {
     /// # Errors
     /// A failure to finish the streamed regeneration under way.
     pub fn stop(&mut self) -> Result<Option<ConnectionPoint>, Error> {
+        self.settle()?;
         let speed = self.walked_speed().abs();
         let steps = (speed / crate::command::velocity::MAX_SPEED_CHANGE)
             .ceil()
@@ -220,6 +244,7 @@ impl Walker {
     /// # Errors
     /// A failure of the streamed regeneration, or of the re-plan when no connection admits it.
     pub fn advance(&mut self, n: usize) -> Result<Samples<'_>, Error> {
+        self.settle()?;
         if let Some(v) = self.velocity {
             // A single support after the one last planned from (a connection may lie a step
             // after the cursor: until the cursor gets there, nothing is new).
@@ -229,7 +254,8 @@ impl Walker {
             }
         }
         let end = (self.cursor + n).min(self.current.len());
-        if self.streaming && self.current.ready < end {
+        // A re-plan above leaves the walk before its connection to copy.
+        if self.streaming && (self.current.ready < end || self.current.history_pending) {
             self.generator.regenerate_until(
                 &mut self.ws,
                 &self.previous,
@@ -293,6 +319,7 @@ impl Walker {
     /// [`Walker::regenerate`]: `Ok(Err(refusal))` when no connection admits `command` (the
     /// walk goes on as it was), `Err` when the stream under way fails.
     fn connect(&mut self, command: &Command) -> Result<Result<ConnectionPoint, Error>, Error> {
+        self.settle()?;
         let g = Arc::clone(&self.generator);
         let asked = self.cursor.min(self.current.len().saturating_sub(1));
         let mut last = None;

@@ -74,39 +74,51 @@ fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usiz
         "{ready} < {k0} + {first}"
     );
     assert_eq!(streamed.len(), n);
-    assert_eq!(streamed.t(), whole.t());
-    assert_eq!(streamed.zmp_reference(), whole.zmp_reference());
+    // The walk so far is copied at the next call (or the end): until then only the samples
+    // from the connection on are final, the stage-1 references included.
+    assert_eq!(streamed.history_pending, ready < n);
+    assert_eq!(streamed.t()[k0..], whole.t()[k0..]);
+    assert_eq!(streamed.zmp_reference()[k0..], whole.zmp_reference()[k0..]);
     assert_eq!(streamed.connection, whole.connection);
     loop {
-        let dq = worst(&streamed.q[..ready * nq], &whole.q[..ready * nq]);
+        let from = if streamed.history_pending { k0 } else { 0 };
+        if from == 0 {
+            assert_eq!(streamed.t(), whole.t());
+            assert_eq!(streamed.zmp_reference(), whole.zmp_reference());
+            assert_eq!(streamed.stage1.phase, whole.stage1.phase);
+        }
+        let dq = worst(
+            &streamed.q[from * nq..ready * nq],
+            &whole.q[from * nq..ready * nq],
+        );
         assert!(
             dq < 1e-9,
-            "{name}: q of the final samples ..{ready} differ by {dq}"
+            "{name}: q of the final samples {from}..{ready} differ by {dq}"
         );
         // The torques of the final samples are there too (1e-9 in q and a moves them by
         // far less than 1e-6 N m).
         let nj = whole.dynamics.nj;
         let dtau = worst(
-            &streamed.dynamics.tau[..ready * nj],
-            &whole.dynamics.tau[..ready * nj],
+            &streamed.dynamics.tau[from * nj..ready * nj],
+            &whole.dynamics.tau[from * nj..ready * nj],
         );
-        assert!(dtau < 1e-6, "{name}: tau ..{ready} differ by {dtau}");
+        assert!(dtau < 1e-6, "{name}: tau {from}..{ready} differ by {dtau}");
         // Every other array is whole before `ready` too (a regeneration may start there).
         let dz = worst2(
-            &streamed.zmp_multibody[..ready],
-            &whole.zmp_multibody[..ready],
+            &streamed.zmp_multibody[from..ready],
+            &whole.zmp_multibody[from..ready],
         );
-        let dw = streamed.waist[..ready]
+        let dw = streamed.waist[from..ready]
             .iter()
-            .zip(&whole.waist[..ready])
+            .zip(&whole.waist[from..ready])
             .fold(0.0f64, |m, (a, b)| m.max((a - b).norm()));
-        let d1 = streamed.filter_states.pass1_x[..ready]
+        let d1 = streamed.filter_states.pass1_x[from..ready]
             .iter()
-            .zip(&whole.filter_states.pass1_x[..ready])
+            .zip(&whole.filter_states.pass1_x[from..ready])
             .fold(0.0f64, |m, (a, b)| m.max((a.x - b.x).norm()));
         let mut dp = 0.0f64;
         for p in 0..whole.passes.len() {
-            let r = p * n..p * n + ready;
+            let r = p * n + from..p * n + ready;
             let (s, w) = (&streamed.zmp_passes[r.clone()], &whole.zmp_passes[r]);
             let d = s.iter().zip(w).fold(0.0f64, |m, (x, y)| {
                 let same = |a: f64, b: f64| (a.is_nan() && b.is_nan()) || (a - b).abs() < 1e-9;
@@ -120,7 +132,7 @@ fn check_streamed(config: GeneratorConfig, name: &str, first: usize, chunk: usiz
         }
         assert!(
             dz < 1e-9 && dw < 1e-9 && d1 < 1e-9 && dp == 0.0,
-            "{name}: ..{ready}: zmp {dz}, waist {dw}, pass-1 states {d1}, pass zmp {dp}"
+            "{name}: {from}..{ready}: zmp {dz}, waist {dw}, pass-1 states {d1}, pass zmp {dp}"
         );
         if ready == n {
             break;
@@ -257,7 +269,7 @@ fn a_streamed_regeneration_refuses_what_is_not_its_own() {
     )));
 }
 
-/// A streamed pattern is whole before `ready`, so a regeneration from one of its final
+/// A streamed pattern whose history is copied is whole before `ready`, so a regeneration from one of its final
 /// samples (the online walker's use: a command while a stream is under way) is the
 /// regeneration of the same pattern streamed to its end, to the last bit (it reads nothing
 /// after the connection); a connection where it is not final yet is refused.
@@ -291,6 +303,20 @@ fn a_streamed_pattern_regenerates_from_its_final_samples() {
         gait_core::command::Side::Left,
     );
     let at2 = Connection::At(finished.t()[k2]);
+    // Until the stream's next call has copied the walk before its connection, a
+    // regeneration from it is refused, naming that connection.
+    assert!(partial.history_pending);
+    match g.regenerate(&partial, at2, &new) {
+        Err(Error::Regen(RegenError::HistoryPending { time })) => {
+            assert_eq!(time, finished.t()[k1])
+        }
+        other => panic!("a regeneration from a pattern without its history: {other:?}"),
+    }
+    let settled = g
+        .regenerate_until(&mut ws, &old, &mut partial, ready)
+        .expect("the history copied");
+    assert_eq!(settled, ready);
+    assert!(!partial.history_pending);
     let from_partial = g.regenerate(&partial, at2, &new).expect("from the stream");
     let from_finished = g
         .regenerate(&finished, at2, &new)

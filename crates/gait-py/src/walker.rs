@@ -171,7 +171,13 @@ impl Walker {
     /// A copy of the pattern being executed (every sample, the handed-out ones and those
     /// planned; copies the whole pattern).
     fn pattern(&self, py: Python<'_>) -> PyResult<Pattern> {
-        let copy = self.core().pattern().clone();
+        let copy = {
+            let mut walker = self.core();
+            walker
+                .settle()
+                .map_err(|e| core_error("Walker.pattern", e))?;
+            walker.pattern().clone()
+        };
         Pattern::new(py, copy, self.robot.clone_ref(py))
     }
 

@@ -232,6 +232,42 @@ impl DynamicsFilter {
         result
     }
 
+    /// How far each pass must be final for samples `..goal` of the final pass: pass `p`
+    /// final up to `k` needs its servo up to `max(k - 1, fix)` (a thinned pass `p` up to two
+    /// strides further, to its next two evaluations), whose preview windows reach `N`
+    /// samples further into pass `p - 1`.
+    fn needs(&self, st: &Stream, goal: usize) -> [usize; 52] {
+        let (n, passes, fix) = (st.n, st.passes, st.fix);
+        let horizon = self.gains.n_preview();
+        // Every pass but the final one is thinned with a spacing.
+        let stride = self.stride;
+        let lag = |p: usize| {
+            if stride > 1 && p < passes {
+                2 * stride
+            } else {
+                0
+            }
+        };
+        let mut need = [0usize; 52];
+        need[passes] = goal.min(n);
+        for p in (2..=passes).rev() {
+            need[p - 1] = match need[p] {
+                0 => 0,
+                k => ((k - 1 + lag(p)).max(fix) + horizon + 1).min(n),
+            };
+        }
+        need
+    }
+
+    /// The input samples that [`DynamicsFilter::stream_advance`] to `goal` may evaluate the
+    /// multibody model at (its sole references): `..` the returned sample. Pass 1 runs until
+    /// its evaluations are final as far as the next pass needs, which with a spacing takes
+    /// its next two evaluations, at most two strides further; the other passes stop before.
+    pub fn stream_reach(&self, ws: &FilterWorkspace, goal: usize) -> usize {
+        let st = &ws.stream;
+        (self.needs(st, goal)[1] + 2 * self.stride + 2).min(st.n)
+    }
+
     fn advance(
         &self,
         ws: &mut FilterWorkspace,
@@ -243,22 +279,9 @@ impl DynamicsFilter {
         let (n, passes, fix) = (ws.stream.n, ws.stream.passes, ws.stream.fix);
         super::SizeError::check("streamed run's samples", n, run.input.zmp_reference.len())?;
         super::SizeError::check("streamed run's samples", n, out.len)?;
-        // How far each pass must be final: pass p final up to k needs its servo up to
-        // max(k - 1, fix) (a thinned pass p up to two strides further, to its next two
-        // evaluations), whose preview windows reach N samples further into pass p - 1.
-        let horizon = self.gains.n_preview();
-        // Every pass but the final one is thinned with a spacing.
         let stride = self.stride;
         let thin = move |p: usize| stride > 1 && p < passes;
-        let lag = |p: usize| if thin(p) { 2 * stride } else { 0 };
-        let mut need = [0usize; 52];
-        need[passes] = goal.min(n);
-        for p in (2..=passes).rev() {
-            need[p - 1] = match need[p] {
-                0 => 0,
-                k => ((k - 1 + lag(p)).max(fix) + horizon + 1).min(n),
-            };
-        }
+        let need = self.needs(&ws.stream, goal);
         // Pass 1 (and pass 0 beside it).
         let mut p1 = ws.stream.pass1;
         if p1.k == 0 {

@@ -97,8 +97,9 @@ impl PatternDynamics {
         !self.effort_excesses.is_empty()
     }
 
-    /// Sizes the arrays for `total` samples, the first `k0` copied from `old`.
-    pub(super) fn prepare(&mut self, total: usize, nj: usize, old: Option<(&Self, usize)>) {
+    /// Sizes the arrays for `total` samples; a regeneration of `old` keeps its effort check
+    /// (the samples it keeps are [`PatternDynamics::copy_history`]'s).
+    pub(super) fn prepare(&mut self, total: usize, nj: usize, old: Option<&Self>) {
         self.nj = nj;
         self.tau.resize(total * nj, 0.0);
         self.left_wrench.resize(total * 6, 0.0);
@@ -106,14 +107,17 @@ impl PatternDynamics {
         self.left_cop.resize(total, Vec3::zeros());
         self.right_cop.resize(total, Vec3::zeros());
         self.effort_excesses.clear();
-        self.within = old.is_none_or(|(old, _)| old.within);
-        if let Some((old, k0)) = old {
-            self.tau[..k0 * nj].copy_from_slice(&old.tau[..k0 * nj]);
-            self.left_wrench[..6 * k0].copy_from_slice(&old.left_wrench[..6 * k0]);
-            self.right_wrench[..6 * k0].copy_from_slice(&old.right_wrench[..6 * k0]);
-            self.left_cop[..k0].copy_from_slice(&old.left_cop[..k0]);
-            self.right_cop[..k0].copy_from_slice(&old.right_cop[..k0]);
-        }
+        self.within = old.is_none_or(|old| old.within);
+    }
+
+    /// Copies samples `..k0` of `old` (the arrays sized by [`PatternDynamics::prepare`]).
+    pub(super) fn copy_history(&mut self, old: &Self, k0: usize) {
+        let nj = self.nj;
+        self.tau[..k0 * nj].copy_from_slice(&old.tau[..k0 * nj]);
+        self.left_wrench[..6 * k0].copy_from_slice(&old.left_wrench[..6 * k0]);
+        self.right_wrench[..6 * k0].copy_from_slice(&old.right_wrench[..6 * k0]);
+        self.left_cop[..k0].copy_from_slice(&old.left_cop[..k0]);
+        self.right_cop[..k0].copy_from_slice(&old.right_cop[..k0]);
     }
 
     /// Writes sample `k`'s sole wrenches and CoPs.

@@ -122,7 +122,7 @@ impl Generator {
         prefix: Option<(&Pattern, usize)>,
     ) -> Result<(), Error> {
         ws.streaming = None;
-        let k0 = self.prepare_pattern(ws, plan, pattern, prefix)?;
+        let k0 = self.prepare_pattern(ws, plan, pattern, prefix, false)?;
         let input = filter_input(plan, &ws.soles);
         let mut record = Recorder::new(self, pattern, k0);
         self.filter.run_into(
@@ -148,6 +148,7 @@ impl Generator {
         plan: &Stage1Plan,
         pattern: &mut Pattern,
         prefix: Option<(&Pattern, usize)>,
+        streamed: bool,
     ) -> Result<usize, Error> {
         let n = plan.len();
         let k0 = prefix.map_or(0, |(_, k0)| k0);
@@ -163,30 +164,9 @@ impl Generator {
             }
             .into());
         }
-        let feet = [
-            (
-                &plan.left_foot,
-                &plan.left_foot_vel,
-                &plan.left_foot_acc,
-                &plan.left_foot_yaw,
-            ),
-            (
-                &plan.right_foot,
-                &plan.right_foot_vel,
-                &plan.right_foot_acc,
-                &plan.right_foot_yaw,
-            ),
-        ];
-        for (soles, (p, v, a, yaw)) in ws.soles.iter_mut().zip(feet) {
-            for k in 0..n {
-                soles[k] = if k > 0 && yaw[k][0] == yaw[k - 1][0] {
-                    // A stance sole: the rotation of the sample before.
-                    let rotation = soles[k - 1].pose.rotation;
-                    sole_reference_turned(&p[k], &v[k], &a[k], &yaw[k], rotation)
-                } else {
-                    sole_reference_yawed(&p[k], &v[k], &a[k], &yaw[k])
-                };
-            }
+        ws.soles_ready = 0;
+        if !streamed {
+            sole_references(&mut ws.soles, &mut ws.soles_ready, plan, n);
         }
         let model = self.robot.model();
         let (nq, nv) = (model.nq(), model.nv());
@@ -195,26 +175,21 @@ impl Generator {
         pattern.nv = nv;
         pattern.generator = self.identity;
         pattern.ready = 0;
+        pattern.history_pending = prefix.is_some() && streamed;
         pattern.q.resize(total * nq, 0.0);
         pattern.v.resize(total * nv, 0.0);
         pattern.a.resize(total * nv, 0.0);
         pattern.com.resize(total, Vec3::zeros());
         pattern.left_hand.resize(total, Vec3::zeros());
         pattern.right_hand.resize(total, Vec3::zeros());
-        let old_dynamics = prefix.map(|(old, k0)| (&old.dynamics, k0));
         pattern
             .dynamics
-            .prepare(total, model.njoints(), old_dynamics);
-        if let Some((old, k0)) = prefix {
-            pattern.q[..k0 * nq].copy_from_slice(&old.q[..k0 * nq]);
-            pattern.v[..k0 * nv].copy_from_slice(&old.v[..k0 * nv]);
-            pattern.a[..k0 * nv].copy_from_slice(&old.a[..k0 * nv]);
-            pattern.com[..k0].copy_from_slice(&old.com[..k0]);
-            pattern.left_hand[..k0].copy_from_slice(&old.left_hand[..k0]);
-            pattern.right_hand[..k0].copy_from_slice(&old.right_hand[..k0]);
-        } else {
+            .prepare(total, model.njoints(), prefix.map(|(old, _)| &old.dynamics));
+        match prefix {
+            Some((old, k0)) if !streamed => copy_samples(pattern, old, k0),
+            Some(_) => {}
             // The arrays that come from the plan alone: the plan itself.
-            pattern.stage1.clone_from(plan);
+            None => pattern.stage1.clone_from(plan),
         }
         Ok(k0)
     }
@@ -335,6 +310,58 @@ impl Generator {
 }
 
 /// The first `k0` entries of an `old` array (none without a prefix).
+/// The sole references of samples `*ready..until` of `plan` into `soles` (those before are
+/// there already; a streamed regeneration sets them as its passes reach them).
+pub(super) fn sole_references(
+    soles: &mut [Vec<BodyReference>; 2],
+    ready: &mut usize,
+    plan: &Stage1Plan,
+    until: usize,
+) {
+    if until <= *ready {
+        return;
+    }
+    let feet = [
+        (
+            &plan.left_foot,
+            &plan.left_foot_vel,
+            &plan.left_foot_acc,
+            &plan.left_foot_yaw,
+        ),
+        (
+            &plan.right_foot,
+            &plan.right_foot_vel,
+            &plan.right_foot_acc,
+            &plan.right_foot_yaw,
+        ),
+    ];
+    for (soles, (p, v, a, yaw)) in soles.iter_mut().zip(feet) {
+        for k in *ready..until {
+            soles[k] = if k > 0 && yaw[k][0] == yaw[k - 1][0] {
+                // A stance sole: the rotation of the sample before.
+                let rotation = soles[k - 1].pose.rotation;
+                sole_reference_turned(&p[k], &v[k], &a[k], &yaw[k], rotation)
+            } else {
+                sole_reference_yawed(&p[k], &v[k], &a[k], &yaw[k])
+            };
+        }
+    }
+    *ready = until;
+}
+
+/// Copies the joint trajectories, the CoM, the hands and the dynamics of samples `..k0` from
+/// `old` into `pattern` (sized for them): the history a regeneration keeps.
+pub(super) fn copy_samples(pattern: &mut Pattern, old: &Pattern, k0: usize) {
+    let (nq, nv) = (pattern.nq, pattern.nv);
+    pattern.q[..k0 * nq].copy_from_slice(&old.q[..k0 * nq]);
+    pattern.v[..k0 * nv].copy_from_slice(&old.v[..k0 * nv]);
+    pattern.a[..k0 * nv].copy_from_slice(&old.a[..k0 * nv]);
+    pattern.com[..k0].copy_from_slice(&old.com[..k0]);
+    pattern.left_hand[..k0].copy_from_slice(&old.left_hand[..k0]);
+    pattern.right_hand[..k0].copy_from_slice(&old.right_hand[..k0]);
+    pattern.dynamics.copy_history(&old.dynamics, k0);
+}
+
 fn head<'a, T>(old: Option<&'a Pattern>, k0: usize, f: impl Fn(&'a Pattern) -> &'a [T]) -> &'a [T] {
     old.map_or(&[], |o| &f(o)[..k0])
 }

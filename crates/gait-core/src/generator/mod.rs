@@ -98,6 +98,8 @@ pub struct Workspace {
     plan: Stage1Plan,
     /// Sole references of every sample, left then right (the filter's input).
     soles: [Vec<BodyReference>; 2],
+    /// The sole references set (`soles[..][..soles_ready]`) for the plan being filtered.
+    soles_ready: usize,
     /// The filter's buffers.
     filter: FilterWorkspace,
     /// The filter's output.
@@ -304,6 +306,7 @@ impl Generator {
             wd: WholeBodyData::new(model, &self.whole_body),
             plan: Stage1Plan::with_capacity(capacity, self.config.max_steps + 4),
             soles: [vec![standing; capacity], vec![standing; capacity]],
+            soles_ready: 0,
             filter: self.filter.new_workspace(),
             out: FilterOutput::new(capacity, passes),
             corrections: Vec::with_capacity(passes),

@@ -66,8 +66,17 @@ pub struct Pattern {
     /// ([`super::Generator::regenerate_start`]) is under way, when only [`Pattern::stage1`]
     /// and `connection` are whole and `q`, `v`, `a`, `com`, the hands and the per-sample
     /// arrays of [`Pattern::dynamics`] are final for samples `..ready` (its effort check once
-    /// all are).
+    /// all are); right after `regenerate_start`, for `connection.sample..ready` only, the
+    /// stage-1 samples included ([`Pattern::history_pending`]).
     pub ready: usize,
+    /// Whether the samples before `connection.sample` are still to be copied from the pattern
+    /// a streamed regeneration started from: [`super::Generator::regenerate_start`] returns
+    /// once the first samples after the join are final and leaves this copy of the walk so
+    /// far to the stream's next call ([`super::Generator::regenerate_until`], or its end), so
+    /// that the first new samples do not wait for it. While true, only samples
+    /// `connection.sample..ready` are final, and a regeneration from this pattern is refused
+    /// ([`crate::regen::RegenError::HistoryPending`]). False otherwise.
+    pub history_pending: bool,
     /// For a regenerated pattern ([`super::Generator::regenerate_into`]), where it joins the
     /// pattern it was regenerated from: samples before `connection.sample` are that
     /// pattern's, and [`Pattern::passes`] are the statistics of the regenerated samples only.
@@ -197,6 +206,7 @@ impl Pattern {
             filter_states: FilterStates::with_capacity(capacity, passes),
             generator,
             ready: 0,
+            history_pending: false,
             connection: None,
             dynamics: PatternDynamics::with_capacity(capacity, nv - 6),
             adjustments: Vec::with_capacity(super::feasible::MAX_ADJUSTMENTS),

@@ -1,7 +1,7 @@
 //! [`Generator::regenerate_into`]: a new pattern joined to an old one at a connection (paper
 //! section 5; the semantics are in [`crate::regen`]).
 
-use super::generate::{filter_input, Recorder};
+use super::generate::{filter_input, sole_references, Recorder};
 use super::{Generator, Pattern, Streaming, Workspace};
 use crate::command::Command;
 use crate::filter::FilterStart;
@@ -81,6 +81,9 @@ impl Generator {
             return Err(RegenError::Incompatible {
                 what: "sampling period, model size or array lengths",
             });
+        }
+        if let (true, Some(c)) = (old.history_pending, old.connection) {
+            return Err(RegenError::HistoryPending { time: c.time });
         }
         let time = match at {
             Connection::At(t) => t,
@@ -222,7 +225,7 @@ impl Generator {
         until: usize,
     ) -> Result<usize, Error> {
         self.regenerate_with(ws, old, at, new_command, pattern, true)?;
-        self.regenerate_until(ws, old, pattern, until)
+        self.stream_until(ws, old, pattern, until, false)
     }
 
     /// Continues the streamed regeneration of `old` into `pattern` until samples `..until`
@@ -240,6 +243,20 @@ impl Generator {
         old: &Pattern,
         pattern: &mut Pattern,
         until: usize,
+    ) -> Result<usize, Error> {
+        self.stream_until(ws, old, pattern, until, true)
+    }
+
+    /// [`Generator::regenerate_until`]; the samples before the connection are copied first
+    /// with `history` (every call but [`Generator::regenerate_start`]'s own), else only when
+    /// the pattern is finished.
+    fn stream_until(
+        &self,
+        ws: &mut Workspace,
+        old: &Pattern,
+        pattern: &mut Pattern,
+        until: usize,
+        history: bool,
     ) -> Result<usize, Error> {
         self.check_workspace(ws)?;
         let Some(run) = ws.streaming else {
@@ -259,6 +276,12 @@ impl Generator {
             }
             .into());
         }
+        if history && pattern.history_pending {
+            self.copy_history(pattern, old, k0);
+        }
+        let goal = until.saturating_sub(k0).max(1);
+        let reach = self.filter.stream_reach(&ws.filter, goal);
+        sole_references(&mut ws.soles, &mut ws.soles_ready, &ws.plan, reach);
         let input = filter_input(&ws.plan, &ws.soles);
         let before = pattern.ready;
         let mut record = Recorder::new(self, pattern, k0);
@@ -269,7 +292,7 @@ impl Generator {
             &mut ws.wd,
             &input,
             &mut ws.out,
-            until.saturating_sub(k0).max(1),
+            goal,
             |k, wd| record.record(k, wd),
         );
         let done = match advanced {
@@ -289,6 +312,9 @@ impl Generator {
             return Ok(pattern.ready);
         }
         ws.streaming = None;
+        if pattern.history_pending {
+            self.copy_history(pattern, old, k0);
+        }
         let finished = self.finish_pattern(ws, &ws.plan, pattern, Some((old, k0)));
         pattern.connection = Some(run.connection);
         finished.map(|_| pattern.ready)
@@ -402,9 +428,14 @@ impl Generator {
             // Paper 5.2: every pass continues the old pass of its rank from its state at
             // k_c, so the final waist keeps position, velocity and acceleration there.
             let start = old.filter_states.start_at(k, old.len(), &mut corrections);
-            pattern
-                .stage1
-                .join_from(&old.stage1, &plan, k, cp.support_footstep, cp.step);
+            pattern.stage1.join_from(
+                &old.stage1,
+                &plan,
+                k,
+                cp.support_footstep,
+                cp.step,
+                !streamed,
+            );
             let filtered = if streamed {
                 self.stream_plan(ws, &plan, start, pattern, old, cp)
             } else {
@@ -429,12 +460,12 @@ impl Generator {
         cp: ConnectionPoint,
     ) -> Result<(), Error> {
         let prefix = Some((old, cp.sample));
-        self.prepare_pattern(ws, plan, pattern, prefix)?;
+        self.prepare_pattern(ws, plan, pattern, prefix, true)?;
         pattern.ready = cp.sample;
         let input = filter_input(plan, &ws.soles);
         self.filter
             .stream_start(&mut ws.filter, &input, start, &mut ws.out)?;
-        self.stream_prefix(ws, pattern, old, cp.sample, plan.len());
+        self.stream_prefix(ws, pattern, cp.sample, plan.len());
         ws.streaming = Some(Streaming {
             connection: cp,
             old_len: old.len(),

@@ -3,9 +3,11 @@
 //! streaming can be regenerated from any sample already final (the online walker's use:
 //! a new command joins without the old stream being finished first).
 //!
-//! At the start ([`Generator::stream_prefix`]) the samples before the connection are copied
-//! from the old pattern and every array is sized to the whole pattern; the old pattern is
-//! not read again. As the passes advance ([`Generator::stream_samples`]) the final samples'
+//! At the start ([`Generator::stream_prefix`]) every array is sized to the whole pattern; the
+//! samples before the connection are copied from the old pattern once the first samples
+//! after the join are final ([`Generator::copy_history`], at the stream's next call or when
+//! it ends), so that a controller's first new samples do not wait for a copy of the walk so
+//! far ([`Pattern::history_pending`]). As the passes advance ([`Generator::stream_samples`]) the final samples'
 //! waist, multibody ZMP, each pass's ZMP and the filter's controller states are copied from
 //! the filter's output, the numbers [`Generator::finish_pattern`] writes at the end.
 
@@ -15,18 +17,11 @@ use crate::math::Vec3;
 use crate::preview::PreviewState;
 
 impl Generator {
-    /// Copies the samples `..k0` of `old` that a streamed regeneration's `pattern` keeps, and
-    /// sizes every array to `k0 + n` (`n` the regenerated samples) with the streamed run's
-    /// passes (started in `ws`: pass 0, pass 1 and its continued correction passes). The
-    /// statistics are NaN until the run ends.
-    pub(super) fn stream_prefix(
-        &self,
-        ws: &Workspace,
-        pattern: &mut Pattern,
-        old: &Pattern,
-        k0: usize,
-        n: usize,
-    ) {
+    /// Sizes every array of a streamed regeneration's `pattern` to `k0 + n` samples (`n` the
+    /// regenerated ones) for the streamed run's passes (started in `ws`: pass 0, pass 1 and
+    /// its continued correction passes), leaving the samples `..k0` that it keeps of the old
+    /// pattern to [`Generator::copy_history`]. The statistics are NaN until the run ends.
+    pub(super) fn stream_prefix(&self, ws: &Workspace, pattern: &mut Pattern, k0: usize, n: usize) {
         let total = k0 + n;
         let corrections = ws.out.correction_gains.len();
         let passes = corrections + 2;
@@ -37,58 +32,67 @@ impl Generator {
         pattern.returned_pass = passes - 1;
         pattern.converged = false;
         let nan = [f64::NAN; 2];
-        pattern.zmp_multibody.clear();
-        pattern
-            .zmp_multibody
-            .extend_from_slice(&old.zmp_multibody[..k0]);
         pattern.zmp_multibody.resize(total, nan);
-        pattern.zmp_passes.clear();
+        pattern.zmp_passes.resize(passes * total, nan);
+        for array in [
+            &mut pattern.waist,
+            &mut pattern.waist_velocity,
+            &mut pattern.waist_acceleration,
+        ] {
+            array.resize(total, Vec3::zeros());
+        }
+        let states = &mut pattern.filter_states;
+        let rest = PreviewState::default();
+        states.pass1_x.resize(total, rest);
+        states.pass1_y.resize(total, rest);
+        states.corrections_x.resize(corrections * total, rest);
+        states.corrections_y.resize(corrections * total, rest);
+        states.correction_gains.clear();
+        states
+            .correction_gains
+            .extend_from_slice(&ws.out.correction_gains);
+    }
+
+    /// Copies the samples `..k0` of `old` that a streamed regeneration's `pattern` keeps,
+    /// sized by [`Generator::stream_prefix`] (the stage-1 plan, the joint trajectories, the
+    /// dynamics, the waist, the ZMPs and the filter's states), and clears
+    /// [`Pattern::history_pending`].
+    pub(super) fn copy_history(&self, pattern: &mut Pattern, old: &Pattern, k0: usize) {
+        pattern.stage1.copy_history(&old.stage1, k0);
+        super::generate::copy_samples(pattern, old, k0);
+        let total = pattern.len();
+        pattern.zmp_multibody[..k0].copy_from_slice(&old.zmp_multibody[..k0]);
         let last = old.passes.len().saturating_sub(1);
-        for p in 0..passes {
-            pattern
-                .zmp_passes
-                .extend_from_slice(&old.zmp_of_pass(p.min(last))[..k0]);
-            pattern.zmp_passes.resize((p + 1) * total, nan);
+        for p in 0..pattern.passes.len() {
+            pattern.zmp_passes[p * total..p * total + k0]
+                .copy_from_slice(&old.zmp_of_pass(p.min(last))[..k0]);
         }
         for (array, old_array) in [
             (&mut pattern.waist, &old.waist),
             (&mut pattern.waist_velocity, &old.waist_velocity),
             (&mut pattern.waist_acceleration, &old.waist_acceleration),
         ] {
-            array.clear();
-            array.extend_from_slice(&old_array[..k0]);
-            array.resize(total, Vec3::zeros());
+            array[..k0].copy_from_slice(&old_array[..k0]);
         }
         let (states, os) = (&mut pattern.filter_states, &old.filter_states);
-        let rest = PreviewState::default();
-        for (array, old_array) in [
-            (&mut states.pass1_x, &os.pass1_x),
-            (&mut states.pass1_y, &os.pass1_y),
-        ] {
-            array.clear();
-            array.extend_from_slice(&old_array[..k0]);
-            array.resize(total, rest);
-        }
+        states.pass1_x[..k0].copy_from_slice(&os.pass1_x[..k0]);
+        states.pass1_y[..k0].copy_from_slice(&os.pass1_y[..k0]);
         let m = old.len();
         for (array, old_array) in [
             (&mut states.corrections_x, &os.corrections_x),
             (&mut states.corrections_y, &os.corrections_y),
         ] {
-            array.clear();
-            for q in 0..corrections {
+            for q in 0..states.correction_gains.len() {
+                let kept = &mut array[q * total..q * total + k0];
                 // Before the connection: the old pass of this rank, zero if it had none.
                 if q < os.correction_gains.len() {
-                    array.extend_from_slice(&old_array[q * m..q * m + k0]);
+                    kept.copy_from_slice(&old_array[q * m..q * m + k0]);
                 } else {
-                    array.resize(q * total + k0, rest);
+                    kept.fill(PreviewState::default());
                 }
-                array.resize((q + 1) * total, rest);
             }
         }
-        states.correction_gains.clear();
-        states
-            .correction_gains
-            .extend_from_slice(&ws.out.correction_gains);
+        pattern.history_pending = false;
     }
 
     /// Copies samples `range` (final, at or after the connection `k0`) from the streamed

@@ -134,6 +134,16 @@ pub enum RegenError {
         /// The time of the first sample not final (s).
         final_until: f64,
     },
+    /// The old pattern is a streamed regeneration whose samples before its connection are
+    /// still to be copied ([`crate::generator::Pattern::history_pending`]).
+    #[error(
+        "the pattern is a streamed regeneration whose samples before its connection at {time} s \
+         are not copied yet: continue it (Generator::regenerate_until) before regenerating from it"
+    )]
+    HistoryPending {
+        /// The time of the streamed regeneration's connection (s).
+        time: f64,
+    },
     /// The connection lies after the old pattern ends.
     #[error("the connection time {time} s lies after the pattern ends ({duration} s)")]
     AfterEnd {

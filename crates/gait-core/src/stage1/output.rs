@@ -6,6 +6,30 @@ use super::sagittal::{ApexSpec, Transition};
 use crate::command::Side;
 use crate::math::Vec3;
 
+/// Invokes the macro `$m` with the names of [`Stage1Plan`]'s per-sample arrays.
+macro_rules! with_sample_arrays {
+    ($m:ident) => {
+        $m!(
+            t,
+            com,
+            com_vel,
+            com_acc,
+            left_foot,
+            left_foot_vel,
+            left_foot_acc,
+            right_foot,
+            right_foot_vel,
+            right_foot_acc,
+            left_foot_yaw,
+            right_foot_yaw,
+            waist_yaw,
+            zmp_ref,
+            phase,
+            zmp_raw
+        )
+    };
+}
+
 /// Support phase of a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Phase {
@@ -236,28 +260,13 @@ impl Clone for Stage1Plan {
             footsteps,
             steps,
             clamps,
-            t,
-            com,
-            com_vel,
-            com_acc,
-            left_foot,
-            left_foot_vel,
-            left_foot_acc,
-            right_foot,
-            right_foot_vel,
-            right_foot_acc,
-            left_foot_yaw,
-            right_foot_yaw,
-            waist_yaw,
-            zmp_ref,
-            phase,
             pivots_x,
             pivots_y,
-            zmp_raw,
             supports,
             transitions,
             apexes
         );
+        with_sample_arrays!(copy);
         self.start_zmp_shift = start_zmp_shift;
         self.stop_zmp_shift = stop_zmp_shift;
         self.duration = duration;
@@ -308,27 +317,22 @@ impl Stage1Plan {
     }
 
     pub(crate) fn clear(&mut self) {
+        self.clear_schedule();
+        macro_rules! clear {
+            ($($field:ident),*) => {$(
+                self.$field.clear();
+            )*};
+        }
+        with_sample_arrays!(clear);
+    }
+
+    /// Clears everything but the per-sample arrays.
+    fn clear_schedule(&mut self) {
         self.footsteps.clear();
         self.steps.clear();
         self.clamps.clear();
-        self.t.clear();
-        self.com.clear();
-        self.com_vel.clear();
-        self.com_acc.clear();
-        self.left_foot.clear();
-        self.left_foot_vel.clear();
-        self.left_foot_acc.clear();
-        self.right_foot.clear();
-        self.right_foot_vel.clear();
-        self.right_foot_acc.clear();
-        self.left_foot_yaw.clear();
-        self.right_foot_yaw.clear();
-        self.waist_yaw.clear();
-        self.zmp_ref.clear();
-        self.phase.clear();
         self.pivots_x.clear();
         self.pivots_y.clear();
-        self.zmp_raw.clear();
         self.supports.clear();
         self.transitions.clear();
         self.apexes.clear();
@@ -358,6 +362,11 @@ impl Stage1Plan {
     /// Samples before `sample` and pivot segments starting before `new`'s first come from
     /// `old`; footsteps up to the support foot (its lift-off from `new`) and steps before `step`
     /// too; the rest from `new`, with its step indices shifted by `step`. Reuses the buffers.
+    ///
+    /// With `history` false the samples before `sample` are left to
+    /// [`Stage1Plan::copy_history`] (a streamed regeneration copies them after its first
+    /// samples are final): only those beyond what the buffers already hold are copied now,
+    /// so that every array has its length.
     pub(crate) fn join_from(
         &mut self,
         old: &Stage1Plan,
@@ -365,8 +374,23 @@ impl Stage1Plan {
         sample: usize,
         support_footstep: usize,
         step: usize,
+        history: bool,
     ) {
-        self.clear();
+        let k = sample.min(old.len());
+        macro_rules! join {
+            ($($field:ident),*) => {$(
+                if history {
+                    self.$field.clear();
+                } else {
+                    self.$field.truncate(k);
+                }
+                let have = self.$field.len();
+                self.$field.extend_from_slice(&old.$field[have..k]);
+                self.$field.extend_from_slice(&new.$field);
+            )*};
+        }
+        with_sample_arrays!(join);
+        self.clear_schedule();
         self.footsteps
             .extend_from_slice(&old.footsteps[..=support_footstep]);
         if let (Some(last), Some(replanned)) = (self.footsteps.last_mut(), new.footsteps.get(1)) {
@@ -386,31 +410,6 @@ impl Stage1Plan {
         self.start_zmp_shift = old.start_zmp_shift;
         self.stop_zmp_shift = new.stop_zmp_shift;
         self.duration = new.duration;
-        let k = sample.min(old.len());
-        macro_rules! join {
-            ($($field:ident),*) => {$(
-                self.$field.extend_from_slice(&old.$field[..k]);
-                self.$field.extend_from_slice(&new.$field);
-            )*};
-        }
-        join!(
-            t,
-            com,
-            com_vel,
-            com_acc,
-            left_foot,
-            left_foot_vel,
-            left_foot_acc,
-            right_foot,
-            right_foot_vel,
-            right_foot_acc,
-            left_foot_yaw,
-            right_foot_yaw,
-            waist_yaw,
-            zmp_ref,
-            phase,
-            zmp_raw
-        );
         let t_c = new.pivots_x.first().map_or(f64::INFINITY, |p| p.start);
         self.pivots_x
             .extend(old.pivots_x.iter().filter(|p| p.start < t_c).copied());
@@ -419,5 +418,17 @@ impl Stage1Plan {
         self.pivots_y
             .extend(old.pivots_y.iter().filter(|p| p.start < t_c).copied());
         self.pivots_y.extend_from_slice(&new.pivots_y);
+    }
+
+    /// Copies the samples `..sample` of `old` that [`Stage1Plan::join_from`] without its
+    /// history left out.
+    pub(crate) fn copy_history(&mut self, old: &Stage1Plan, sample: usize) {
+        let k = sample.min(old.len());
+        macro_rules! copy {
+            ($($field:ident),*) => {$(
+                self.$field[..k].copy_from_slice(&old.$field[..k]);
+            )*};
+        }
+        with_sample_arrays!(copy);
     }
 }
