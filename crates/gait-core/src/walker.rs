@@ -53,6 +53,10 @@ pub struct Walker {
     previous: Pattern,
     /// The buffer a regeneration is tried into.
     spare: Pattern,
+    /// Samples `..shared` of `spare` that are `current`'s already (the pattern `previous`
+    /// was regenerated from, kept up to the joins since), so that a regeneration into it
+    /// copies only the walk after them.
+    shared: usize,
     /// The workspace of a regeneration being tried (`ws` keeps the stream under way).
     spare_ws: Workspace,
     /// Whether `current` is a streamed regeneration of `previous` not yet finished.
@@ -126,6 +130,7 @@ impl Walker {
         Ok(Self {
             previous: generator.new_pattern(),
             spare: generator.new_pattern(),
+            shared: 0,
             spare_ws: generator.new_workspace(),
             generator,
             ws,
@@ -340,15 +345,24 @@ impl Walker {
             // sets its side); a walk given for the other foot is refused there, like any
             // connection that cannot be used, and the next sample is tried. The stream under
             // way keeps its workspace and both its patterns until one is admitted.
-            match g.regenerate_start(
+            let started = g.regenerate_start_keeping(
                 &mut self.spare_ws,
                 &self.current,
                 at,
                 command,
                 &mut self.spare,
                 k + 1,
-            ) {
+                self.shared.min(k),
+            );
+            // A try writes the spare from its connection on.
+            self.shared = self.shared.min(k);
+            match started {
                 Ok(_) => {
+                    // The pattern executed until now was regenerated from `previous` at its
+                    // own connection: they agree before it, and the new one agrees with it
+                    // before `k`; `previous` becomes the spare.
+                    let joined = self.current.connection.map_or(0, |c| c.sample);
+                    self.shared = joined.min(k);
                     // The new pattern is executed, continuing the one executed until now.
                     std::mem::swap(&mut self.previous, &mut self.spare);
                     std::mem::swap(&mut self.current, &mut self.previous);
@@ -402,5 +416,80 @@ impl Walker {
             }
             .into(),
         )))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::command::Side;
+    use crate::generator::GeneratorConfig;
+    use crate::test_support::{gaitbot, Rng};
+
+    /// Whether samples `..m` of `a` and `b` are equal in every per-sample array a
+    /// regeneration keeps (the layout-independent ones; the passes' ZMPs and correction
+    /// states are always copied whole).
+    fn same_before(a: &Pattern, b: &Pattern, m: usize) -> bool {
+        let (nq, nv, nj) = (a.nq, a.nv, a.dynamics.nj);
+        let (s, t) = (&a.stage1, &b.stage1);
+        a.q[..m * nq] == b.q[..m * nq]
+            && a.v[..m * nv] == b.v[..m * nv]
+            && a.a[..m * nv] == b.a[..m * nv]
+            && a.com[..m] == b.com[..m]
+            && a.left_hand[..m] == b.left_hand[..m]
+            && a.dynamics.tau[..m * nj] == b.dynamics.tau[..m * nj]
+            && a.dynamics.left_wrench[..6 * m] == b.dynamics.left_wrench[..6 * m]
+            && a.dynamics.right_cop[..m] == b.dynamics.right_cop[..m]
+            && a.waist[..m] == b.waist[..m]
+            && a.waist_acceleration[..m] == b.waist_acceleration[..m]
+            && a.filter_states.pass1_x[..m] == b.filter_states.pass1_x[..m]
+            && a.zmp_multibody[..m]
+                .iter()
+                .zip(&b.zmp_multibody[..m])
+                .all(|(x, y)| x.map(f64::to_bits) == y.map(f64::to_bits))
+            && s.t[..m] == t.t[..m]
+            && s.left_foot[..m] == t.left_foot[..m]
+            && s.right_foot_yaw[..m] == t.right_foot_yaw[..m]
+            && s.zmp_ref[..m] == t.zmp_ref[..m]
+            && s.phase[..m] == t.phase[..m]
+    }
+
+    /// The walker copies into its spare buffer only the walk after the samples it shares
+    /// with the executed pattern: over a session of command changes (and the re-plans at
+    /// every single support), after every change the executed pattern is, before its
+    /// connection, the one it was regenerated from, and the spare is, before `shared`, the
+    /// executed one, bit for bit, so that the samples not copied are the right ones.
+    #[test]
+    fn the_spare_shares_what_it_is_not_copied() {
+        let config = GeneratorConfig {
+            max_duration: 60.0,
+            ..GeneratorConfig::default()
+        };
+        let g = Arc::new(Generator::new(&gaitbot(), config).expect("generator"));
+        let first = VelocityCommand::new(0.1, 0.0);
+        let mut w = Walker::new(g, &Command::Velocity(first, Side::Left)).expect("start");
+        let mut rng = Rng(2026121719);
+        let mut checked = 0;
+        for change in 0..12 {
+            let c = VelocityCommand::new(rng.uniform(-0.1, 0.2), rng.uniform(-0.3, 0.3));
+            w.set_velocity(c).expect("set");
+            for _ in 0..(20 + 10 * (change % 4)) {
+                w.advance(5).expect("advance");
+                w.settle().expect("settle");
+                let joined = w.current.connection.map_or(0, |c| c.sample);
+                assert!(
+                    same_before(&w.current, &w.previous, joined),
+                    "change {change}"
+                );
+                assert!(w.shared <= w.spare.len().min(w.current.len()));
+                assert!(
+                    same_before(&w.spare, &w.current, w.shared),
+                    "change {change}"
+                );
+                checked += usize::from(w.shared > 0);
+            }
+        }
+        // The sharing is used: most checks had a spare sharing samples.
+        assert!(checked > 100, "{checked}");
     }
 }

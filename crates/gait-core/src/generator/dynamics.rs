@@ -110,14 +110,14 @@ impl PatternDynamics {
         self.within = old.is_none_or(|old| old.within);
     }
 
-    /// Copies samples `..k0` of `old` (the arrays sized by [`PatternDynamics::prepare`]).
-    pub(super) fn copy_history(&mut self, old: &Self, k0: usize) {
-        let nj = self.nj;
-        self.tau[..k0 * nj].copy_from_slice(&old.tau[..k0 * nj]);
-        self.left_wrench[..6 * k0].copy_from_slice(&old.left_wrench[..6 * k0]);
-        self.right_wrench[..6 * k0].copy_from_slice(&old.right_wrench[..6 * k0]);
-        self.left_cop[..k0].copy_from_slice(&old.left_cop[..k0]);
-        self.right_cop[..k0].copy_from_slice(&old.right_cop[..k0]);
+    /// Copies samples `h` of `old` (the arrays sized by [`PatternDynamics::prepare`]).
+    pub(super) fn copy_history(&mut self, old: &Self, h: std::ops::Range<usize>) {
+        let (rj, r6) = (h.start * self.nj..h.end * self.nj, 6 * h.start..6 * h.end);
+        self.tau[rj.clone()].copy_from_slice(&old.tau[rj]);
+        self.left_wrench[r6.clone()].copy_from_slice(&old.left_wrench[r6.clone()]);
+        self.right_wrench[r6.clone()].copy_from_slice(&old.right_wrench[r6]);
+        self.left_cop[h.clone()].copy_from_slice(&old.left_cop[h.clone()]);
+        self.right_cop[h.clone()].copy_from_slice(&old.right_cop[h]);
     }
 
     /// Writes sample `k`'s sole wrenches and CoPs.

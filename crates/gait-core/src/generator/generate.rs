@@ -186,7 +186,7 @@ impl Generator {
             .dynamics
             .prepare(total, model.njoints(), prefix.map(|(old, _)| &old.dynamics));
         match prefix {
-            Some((old, k0)) if !streamed => copy_samples(pattern, old, k0),
+            Some((old, k0)) if !streamed => copy_samples(pattern, old, 0..k0),
             Some(_) => {}
             // The arrays that come from the plan alone: the plan itself.
             None => pattern.stage1.clone_from(plan),
@@ -349,17 +349,18 @@ pub(super) fn sole_references(
     *ready = until;
 }
 
-/// Copies the joint trajectories, the CoM, the hands and the dynamics of samples `..k0` from
+/// Copies the joint trajectories, the CoM, the hands and the dynamics of samples `h` from
 /// `old` into `pattern` (sized for them): the history a regeneration keeps.
-pub(super) fn copy_samples(pattern: &mut Pattern, old: &Pattern, k0: usize) {
+pub(super) fn copy_samples(pattern: &mut Pattern, old: &Pattern, h: std::ops::Range<usize>) {
     let (nq, nv) = (pattern.nq, pattern.nv);
-    pattern.q[..k0 * nq].copy_from_slice(&old.q[..k0 * nq]);
-    pattern.v[..k0 * nv].copy_from_slice(&old.v[..k0 * nv]);
-    pattern.a[..k0 * nv].copy_from_slice(&old.a[..k0 * nv]);
-    pattern.com[..k0].copy_from_slice(&old.com[..k0]);
-    pattern.left_hand[..k0].copy_from_slice(&old.left_hand[..k0]);
-    pattern.right_hand[..k0].copy_from_slice(&old.right_hand[..k0]);
-    pattern.dynamics.copy_history(&old.dynamics, k0);
+    let (rq, rv) = (h.start * nq..h.end * nq, h.start * nv..h.end * nv);
+    pattern.q[rq.clone()].copy_from_slice(&old.q[rq]);
+    pattern.v[rv.clone()].copy_from_slice(&old.v[rv.clone()]);
+    pattern.a[rv.clone()].copy_from_slice(&old.a[rv]);
+    pattern.com[h.clone()].copy_from_slice(&old.com[h.clone()]);
+    pattern.left_hand[h.clone()].copy_from_slice(&old.left_hand[h.clone()]);
+    pattern.right_hand[h.clone()].copy_from_slice(&old.right_hand[h.clone()]);
+    pattern.dynamics.copy_history(&old.dynamics, h);
 }
 
 fn head<'a, T>(old: Option<&'a Pattern>, k0: usize, f: impl Fn(&'a Pattern) -> &'a [T]) -> &'a [T] {

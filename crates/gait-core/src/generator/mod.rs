@@ -131,6 +131,8 @@ pub struct Workspace {
 struct Streaming {
     connection: ConnectionPoint,
     old_len: usize,
+    /// Samples `..kept` of the new pattern that already are the old one's (not copied).
+    kept: usize,
 }
 
 /// The default `max_turn` (rad) of a robot (`limits.max_turn` absent): twice the smaller

@@ -193,7 +193,7 @@ impl Generator {
         new_command: &Command,
         pattern: &mut Pattern,
     ) -> Result<(), Error> {
-        self.regenerate_with(ws, old, at, new_command, pattern, false)
+        self.regenerate_with(ws, old, at, new_command, pattern, None)
     }
 
     /// Starts a streamed regeneration of `old` from `at` into `pattern`, and returns once
@@ -224,7 +224,24 @@ impl Generator {
         pattern: &mut Pattern,
         until: usize,
     ) -> Result<usize, Error> {
-        self.regenerate_with(ws, old, at, new_command, pattern, true)?;
+        self.regenerate_start_keeping(ws, old, at, new_command, pattern, until, 0)
+    }
+
+    /// [`Generator::regenerate_start`] into a `pattern` whose samples `..kept` already are
+    /// `old`'s (the online walker's buffers, which it alone writes): those are not copied
+    /// again.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn regenerate_start_keeping(
+        &self,
+        ws: &mut Workspace,
+        old: &Pattern,
+        at: Connection,
+        new_command: &Command,
+        pattern: &mut Pattern,
+        until: usize,
+        kept: usize,
+    ) -> Result<usize, Error> {
+        self.regenerate_with(ws, old, at, new_command, pattern, Some(kept))?;
         self.stream_until(ws, old, pattern, until, false)
     }
 
@@ -277,7 +294,7 @@ impl Generator {
             .into());
         }
         if history && pattern.history_pending {
-            self.copy_history(pattern, old, k0);
+            self.copy_history(pattern, old, k0, run.kept);
         }
         let goal = until.saturating_sub(k0).max(1);
         let reach = self.filter.stream_reach(&ws.filter, goal);
@@ -313,15 +330,15 @@ impl Generator {
         }
         ws.streaming = None;
         if pattern.history_pending {
-            self.copy_history(pattern, old, k0);
+            self.copy_history(pattern, old, k0, run.kept);
         }
         let finished = self.finish_pattern(ws, &ws.plan, pattern, Some((old, k0)));
         pattern.connection = Some(run.connection);
         finished.map(|_| pattern.ready)
     }
 
-    /// [`Generator::regenerate_into`], or with `streamed` the start of
-    /// [`Generator::regenerate_start`] (nothing filtered yet).
+    /// [`Generator::regenerate_into`], or with `streamed = Some(kept)` the start of
+    /// [`Generator::regenerate_start_keeping`] (nothing filtered yet).
     fn regenerate_with(
         &self,
         ws: &mut Workspace,
@@ -329,7 +346,7 @@ impl Generator {
         at: Connection,
         new_command: &Command,
         pattern: &mut Pattern,
-        streamed: bool,
+        streamed: Option<usize>,
     ) -> Result<(), Error> {
         self.check_workspace(ws)?;
         ws.streaming = None;
@@ -434,10 +451,10 @@ impl Generator {
                 k,
                 cp.support_footstep,
                 cp.step,
-                !streamed,
+                streamed.is_none(),
             );
-            let filtered = if streamed {
-                self.stream_plan(ws, &plan, start, pattern, old, cp)
+            let filtered = if let Some(kept) = streamed {
+                self.stream_plan(ws, &plan, start, pattern, old, (cp, kept))
             } else {
                 self.filter_plan(ws, &plan, start, pattern, Some((old, k)))
             };
@@ -449,7 +466,8 @@ impl Generator {
         result
     }
 
-    /// Prepares `pattern` for a streamed run of `plan` joined to `old` at `cp` and starts it.
+    /// Prepares `pattern` (samples `..kept` already `old`'s) for a streamed run of `plan`
+    /// joined to `old` at `cp` and starts it.
     fn stream_plan(
         &self,
         ws: &mut Workspace,
@@ -457,7 +475,7 @@ impl Generator {
         start: FilterStart<'_>,
         pattern: &mut Pattern,
         old: &Pattern,
-        cp: ConnectionPoint,
+        (cp, kept): (ConnectionPoint, usize),
     ) -> Result<(), Error> {
         let prefix = Some((old, cp.sample));
         self.prepare_pattern(ws, plan, pattern, prefix, true)?;
@@ -469,6 +487,7 @@ impl Generator {
         ws.streaming = Some(Streaming {
             connection: cp,
             old_len: old.len(),
+            kept: kept.min(cp.sample),
         });
         Ok(())
     }

@@ -53,15 +53,24 @@ impl Generator {
             .extend_from_slice(&ws.out.correction_gains);
     }
 
-    /// Copies the samples `..k0` of `old` that a streamed regeneration's `pattern` keeps,
+    /// Copies the samples `kept..k0` of `old` that a streamed regeneration's `pattern` keeps,
     /// sized by [`Generator::stream_prefix`] (the stage-1 plan, the joint trajectories, the
-    /// dynamics, the waist, the ZMPs and the filter's states), and clears
+    /// dynamics, the waist, the ZMPs and the filter's states; those before `kept` are
+    /// `old`'s already, but for each pass's ZMP and correction states, whose place in their
+    /// arrays moves with the pattern's length: those from 0), and clears
     /// [`Pattern::history_pending`].
-    pub(super) fn copy_history(&self, pattern: &mut Pattern, old: &Pattern, k0: usize) {
-        pattern.stage1.copy_history(&old.stage1, k0);
-        super::generate::copy_samples(pattern, old, k0);
+    pub(super) fn copy_history(
+        &self,
+        pattern: &mut Pattern,
+        old: &Pattern,
+        k0: usize,
+        kept: usize,
+    ) {
+        let h = kept..k0;
+        pattern.stage1.copy_history(&old.stage1, h.clone());
+        super::generate::copy_samples(pattern, old, h.clone());
         let total = pattern.len();
-        pattern.zmp_multibody[..k0].copy_from_slice(&old.zmp_multibody[..k0]);
+        pattern.zmp_multibody[h.clone()].copy_from_slice(&old.zmp_multibody[h.clone()]);
         let last = old.passes.len().saturating_sub(1);
         for p in 0..pattern.passes.len() {
             pattern.zmp_passes[p * total..p * total + k0]
@@ -72,11 +81,11 @@ impl Generator {
             (&mut pattern.waist_velocity, &old.waist_velocity),
             (&mut pattern.waist_acceleration, &old.waist_acceleration),
         ] {
-            array[..k0].copy_from_slice(&old_array[..k0]);
+            array[h.clone()].copy_from_slice(&old_array[h.clone()]);
         }
         let (states, os) = (&mut pattern.filter_states, &old.filter_states);
-        states.pass1_x[..k0].copy_from_slice(&os.pass1_x[..k0]);
-        states.pass1_y[..k0].copy_from_slice(&os.pass1_y[..k0]);
+        states.pass1_x[h.clone()].copy_from_slice(&os.pass1_x[h.clone()]);
+        states.pass1_y[h.clone()].copy_from_slice(&os.pass1_y[h]);
         let m = old.len();
         for (array, old_array) in [
             (&mut states.corrections_x, &os.corrections_x),

@@ -420,13 +420,13 @@ impl Stage1Plan {
         self.pivots_y.extend_from_slice(&new.pivots_y);
     }
 
-    /// Copies the samples `..sample` of `old` that [`Stage1Plan::join_from`] without its
-    /// history left out.
-    pub(crate) fn copy_history(&mut self, old: &Stage1Plan, sample: usize) {
-        let k = sample.min(old.len());
+    /// Copies the samples `samples` of `old` that [`Stage1Plan::join_from`] without its
+    /// history left out (before the connection).
+    pub(crate) fn copy_history(&mut self, old: &Stage1Plan, samples: std::ops::Range<usize>) {
+        let h = samples.start..samples.end.min(old.len());
         macro_rules! copy {
             ($($field:ident),*) => {$(
-                self.$field[..k].copy_from_slice(&old.$field[..k]);
+                self.$field[h.clone()].copy_from_slice(&old.$field[h.clone()]);
             )*};
         }
         with_sample_arrays!(copy);
