@@ -105,6 +105,22 @@ def test_ideal_playback_of_the_session_in_mujoco(session) -> None:
     assert away["rms"] < 1e-3, res.summary()
 
 
+def test_the_pattern_mid_stream_holds_the_walk_so_far() -> None:
+    """Right after a command change the new pattern's history (the walk before its
+    connection) is still to be copied (``Pattern::history_pending`` in the core);
+    ``Walker.pattern()`` copies it first, so its samples before the cursor are those handed
+    out, bit for bit."""
+    generator = gait.Generator(gait.Robot.load("gaitbot"))
+    walker = gait.Walker(generator, gait.VelocityCommand(vx=0.1))
+    handed = [walker.advance(150)["q"]]
+    cp = walker.set_command(gait.VelocityCommand(vx=0.15, yaw_rate=0.2))
+    assert cp.sample >= 150
+    p = walker.pattern()
+    np.testing.assert_array_equal(p.q[:150], handed[0])
+    handed.append(walker.advance(200)["q"])
+    np.testing.assert_array_equal(walker.pattern().q[:350], np.concatenate(handed))
+
+
 def _random_sequence(generator: gait.Generator, seed: int) -> gait.Pattern:
     """A short joystick session: a random start, a new random velocity command every 1 to 3
     s over 5 s (forward and backward, turning either way), then the quickest stop."""
