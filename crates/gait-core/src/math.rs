@@ -23,6 +23,24 @@ pub fn yaw_quaternion(yaw: f64) -> Quat {
     Quat::new_unchecked(nalgebra::Quaternion::new(c, 0.0, 0.0, s))
 }
 
+/// Writes every element of `buffer`'s capacity once and leaves it as it was: an operating
+/// system maps a buffer's memory on its first write (a page fault per page), so a buffer
+/// sized at construction but first written in a control loop would pay for the mapping
+/// there, at the first long pattern ([`crate::generator::Pattern::prefault`]).
+pub(crate) fn prefault<T: Clone>(buffer: &mut Vec<T>, fill: T) {
+    let len = buffer.len();
+    buffer.resize(buffer.capacity(), fill);
+    buffer.truncate(len);
+}
+
+/// `vec![value; n]` with every element written: `vec!` of zeros takes memory the operating
+/// system maps lazily, on the first write in the control loop ([`prefault`]).
+pub(crate) fn written<T: Clone>(n: usize, value: T) -> Vec<T> {
+    let mut buffer = Vec::with_capacity(n);
+    buffer.resize(n, value);
+    buffer
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -123,13 +123,18 @@ impl Walker {
         let mut ws = generator.new_workspace();
         let mut current = generator.new_pattern();
         generator.generate_into(&mut ws, initial, &mut current)?;
+        // The buffers' memory mapped now, not at the first long walk in the loop.
+        let (mut previous, mut spare) = (generator.new_pattern(), generator.new_pattern());
+        for p in [&mut current, &mut previous, &mut spare] {
+            p.prefault();
+        }
         let velocity = match initial {
             Command::Velocity(v, _) => Some(*v),
             _ => None,
         };
         Ok(Self {
-            previous: generator.new_pattern(),
-            spare: generator.new_pattern(),
+            previous,
+            spare,
             shared: 0,
             spare_ws: generator.new_workspace(),
             generator,
@@ -452,6 +457,26 @@ mod tests {
             && s.right_foot_yaw[..m] == t.right_foot_yaw[..m]
             && s.zmp_ref[..m] == t.zmp_ref[..m]
             && s.phase[..m] == t.phase[..m]
+    }
+
+    /// `Pattern::prefault` writes the buffers' capacity without changing the pattern or
+    /// moving a buffer (no reallocation: the point is to map the memory the loop will use).
+    #[test]
+    fn prefaulting_leaves_the_pattern_as_it_was() {
+        let g = Generator::new(&gaitbot(), GeneratorConfig::default()).expect("generator");
+        let mut p = g.new_pattern();
+        let c = Command::Velocity(VelocityCommand::new(0.1, 0.0), Side::Left);
+        g.generate_into(&mut g.new_workspace(), &c, &mut p)
+            .expect("walk");
+        let before = p.clone();
+        let (q_at, t_at) = (p.q.as_ptr(), p.stage1.t.as_ptr());
+        p.prefault();
+        assert!(same_before(&p, &before, before.len()));
+        assert_eq!(p.len(), before.len());
+        assert_eq!(p.q.len(), before.q.len());
+        assert_eq!(p.zmp_passes, before.zmp_passes);
+        assert_eq!(p.filter_states, before.filter_states);
+        assert_eq!((p.q.as_ptr(), p.stage1.t.as_ptr()), (q_at, t_at));
     }
 
     /// The walker copies into its spare buffer only the walk after the samples it shares

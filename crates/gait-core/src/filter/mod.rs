@@ -326,12 +326,12 @@ impl DynamicsFilter {
     pub fn new_workspace(&self) -> FilterWorkspace {
         let capacity = self.capacity;
         let scratch = Scratch {
-            reference_x: vec![0.0; capacity],
-            reference_y: vec![0.0; capacity],
-            feedforward_x: vec![0.0; capacity],
-            feedforward_y: vec![0.0; capacity],
-            dzmp_cart_x: vec![0.0; capacity],
-            dzmp_cart_y: vec![0.0; capacity],
+            reference_x: crate::math::written(capacity, 0.0),
+            reference_y: crate::math::written(capacity, 0.0),
+            feedforward_x: crate::math::written(capacity, 0.0),
+            feedforward_y: crate::math::written(capacity, 0.0),
+            dzmp_cart_x: crate::math::written(capacity, 0.0),
+            dzmp_cart_y: crate::math::written(capacity, 0.0),
             correction_x: vec![CartState::default(); capacity],
             correction_y: vec![CartState::default(); capacity],
             best_x: vec![Vector3::zeros(); capacity],

@@ -51,7 +51,7 @@ impl FilterOutput {
             corrections_x: vec![PreviewState::default(); corrections],
             corrections_y: vec![PreviewState::default(); corrections],
             correction_gains: Vec::with_capacity(max_passes),
-            zmp_passes: vec![[0.0; 2]; capacity * (max_passes + 1)],
+            zmp_passes: crate::math::written(capacity * (max_passes + 1), [0.0; 2]),
             passes: Vec::with_capacity(max_passes + 1),
             converged: false,
             returned: 0,

@@ -304,9 +304,12 @@ impl Generator {
         let capacity = self.capacity;
         let standing = sole_reference(&Vec3::zeros(), &Vec3::zeros(), &Vec3::zeros());
         let passes = self.config.filter.max_passes;
+        // Workspaces are made once (a pool, a controller's own): their memory mapped then.
+        let mut plan = Stage1Plan::with_capacity(capacity, self.config.max_steps + 4);
+        plan.prefault();
         Workspace {
             wd: WholeBodyData::new(model, &self.whole_body),
-            plan: Stage1Plan::with_capacity(capacity, self.config.max_steps + 4),
+            plan,
             soles: [vec![standing; capacity], vec![standing; capacity]],
             soles_ready: 0,
             filter: self.filter.new_workspace(),

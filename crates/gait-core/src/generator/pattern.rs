@@ -176,6 +176,48 @@ impl Pattern {
         &self.zmp_passes[pass * n..(pass + 1) * n]
     }
 
+    /// Writes every per-sample buffer over its whole capacity once and leaves the pattern as
+    /// it was. The operating system maps a buffer's memory at its first write, a page fault
+    /// per 4 KiB page; a pattern whose buffers are first written in a control loop, as a
+    /// walk grows longer than any before it, pays for that there (about a millisecond per
+    /// few MB). A real-time user calls this once after [`super::Generator::new_pattern`]
+    /// (the online walker does for its buffers); it writes the capacity's megabytes once.
+    pub fn prefault(&mut self) {
+        use crate::math::prefault;
+        let p = self;
+        for b in [&mut p.q, &mut p.v, &mut p.a] {
+            prefault(b, 0.0);
+        }
+        for b in [
+            &mut p.waist,
+            &mut p.waist_velocity,
+            &mut p.waist_acceleration,
+            &mut p.com,
+            &mut p.left_hand,
+            &mut p.right_hand,
+        ] {
+            prefault(b, Vec3::zeros());
+        }
+        prefault(&mut p.zmp_multibody, [0.0; 2]);
+        prefault(&mut p.zmp_passes, [0.0; 2]);
+        let fs = &mut p.filter_states;
+        for b in [
+            &mut fs.pass1_x,
+            &mut fs.pass1_y,
+            &mut fs.corrections_x,
+            &mut fs.corrections_y,
+        ] {
+            prefault(b, Default::default());
+        }
+        let d = &mut p.dynamics;
+        for b in [&mut d.tau, &mut d.left_wrench, &mut d.right_wrench] {
+            prefault(b, 0.0);
+        }
+        prefault(&mut d.left_cop, Vec3::zeros());
+        prefault(&mut d.right_cop, Vec3::zeros());
+        p.stage1.prefault();
+    }
+
     pub(super) fn with_capacity(
         capacity: usize,
         steps: usize,

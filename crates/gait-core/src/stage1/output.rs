@@ -30,14 +30,15 @@ macro_rules! with_sample_arrays {
     };
 }
 
-/// Support phase of a sample.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// Support phase of a sample (default: both feet on the ground).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Phase {
     /// Only the left foot is on the ground.
     LeftSupport,
     /// Only the right foot is on the ground.
     RightSupport,
     /// Both feet are on the ground.
+    #[default]
     DoubleSupport,
 }
 
@@ -304,6 +305,16 @@ impl Stage1Plan {
             apexes: Vec::with_capacity(s),
             ..Self::default()
         }
+    }
+
+    /// Writes every per-sample array over its capacity once ([`crate::math::prefault`]).
+    pub(crate) fn prefault(&mut self) {
+        macro_rules! prefault {
+            ($($field:ident),*) => {$(
+                crate::math::prefault(&mut self.$field, Default::default());
+            )*};
+        }
+        with_sample_arrays!(prefault);
     }
 
     /// Number of samples.
