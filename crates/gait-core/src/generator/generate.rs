@@ -309,7 +309,6 @@ impl Generator {
     }
 }
 
-/// The first `k0` entries of an `old` array (none without a prefix).
 /// The sole references of samples `*ready..until` of `plan` into `soles` (those before are
 /// there already; a streamed regeneration sets them as its passes reach them).
 pub(super) fn sole_references(
@@ -363,6 +362,7 @@ pub(super) fn copy_samples(pattern: &mut Pattern, old: &Pattern, h: std::ops::Ra
     pattern.dynamics.copy_history(&old.dynamics, h);
 }
 
+/// The first `k0` entries of an `old` array (none without a prefix).
 fn head<'a, T>(old: Option<&'a Pattern>, k0: usize, f: impl Fn(&'a Pattern) -> &'a [T]) -> &'a [T] {
     old.map_or(&[], |o| &f(o)[..k0])
 }

@@ -483,7 +483,7 @@ impl Generator {
         let input = filter_input(plan, &ws.soles);
         self.filter
             .stream_start(&mut ws.filter, &input, start, &mut ws.out)?;
-        self.stream_prefix(ws, pattern, cp.sample, plan.len());
+        self.stream_sizes(ws, pattern, cp.sample, plan.len());
         ws.streaming = Some(Streaming {
             connection: cp,
             old_len: old.len(),

@@ -3,13 +3,14 @@
 //! streaming can be regenerated from any sample already final (the online walker's use:
 //! a new command joins without the old stream being finished first).
 //!
-//! At the start ([`Generator::stream_prefix`]) every array is sized to the whole pattern; the
+//! At the start ([`Generator::stream_sizes`]) every array is sized to the whole pattern; the
 //! samples before the connection are copied from the old pattern once the first samples
 //! after the join are final ([`Generator::copy_history`], at the stream's next call or when
 //! it ends), so that a controller's first new samples do not wait for a copy of the walk so
-//! far ([`Pattern::history_pending`]). As the passes advance ([`Generator::stream_samples`]) the final samples'
-//! waist, multibody ZMP, each pass's ZMP and the filter's controller states are copied from
-//! the filter's output, the numbers [`Generator::finish_pattern`] writes at the end.
+//! far ([`Pattern::history_pending`]). As the passes advance ([`Generator::stream_samples`])
+//! the final samples' waist, multibody ZMP, each pass's ZMP and the filter's controller
+//! states are copied from the filter's output, the numbers [`Generator::finish_pattern`]
+//! writes at the end.
 
 use super::{Generator, Pattern, Workspace};
 use crate::filter::PassStats;
@@ -21,7 +22,7 @@ impl Generator {
     /// regenerated ones) for the streamed run's passes (started in `ws`: pass 0, pass 1 and
     /// its continued correction passes), leaving the samples `..k0` that it keeps of the old
     /// pattern to [`Generator::copy_history`]. The statistics are NaN until the run ends.
-    pub(super) fn stream_prefix(&self, ws: &Workspace, pattern: &mut Pattern, k0: usize, n: usize) {
+    pub(super) fn stream_sizes(&self, ws: &Workspace, pattern: &mut Pattern, k0: usize, n: usize) {
         let total = k0 + n;
         let corrections = ws.out.correction_gains.len();
         let passes = corrections + 2;
@@ -54,7 +55,7 @@ impl Generator {
     }
 
     /// Copies the samples `kept..k0` of `old` that a streamed regeneration's `pattern` keeps,
-    /// sized by [`Generator::stream_prefix`] (the stage-1 plan, the joint trajectories, the
+    /// sized by [`Generator::stream_sizes`] (the stage-1 plan, the joint trajectories, the
     /// dynamics, the waist, the ZMPs and the filter's states; those before `kept` are
     /// `old`'s already, but for each pass's ZMP and correction states, whose place in their
     /// arrays moves with the pattern's length: those from 0), and clears
